@@ -1,0 +1,95 @@
+# SPDX-FileCopyrightText: 2026 The vpf authors
+# SPDX-License-Identifier: Apache-2.0
+cmake_minimum_required(VERSION 3.25)
+project(vpf VERSION 0.1.0 LANGUAGES CXX
+  DESCRIPTION "Velocity-potential-field control of self-organizing robot formations")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VPF_BUILD_SIM "Build the simulator library and vpfsim" ${PROJECT_IS_TOP_LEVEL})
+option(VPF_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
+option(VPF_BUILD_BENCH "Build the benchmarks (registered in ctest, label bench)" ${PROJECT_IS_TOP_LEVEL})
+option(VPF_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+option(VPF_WERROR "Treat warnings as errors (CI)" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# warnings for our own targets only (dependencies are consumed as SYSTEM imported targets)
+add_library(vpf_warnings INTERFACE)
+target_compile_options(vpf_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wdouble-promotion
+  # golden outputs must not depend on whether the compiler fuses multiply-adds
+  -ffp-contract=off
+  $<$<BOOL:${VPF_WERROR}>:-Werror>)
+
+# ---- vpf::core: header-only, Eigen only ---------------------------------------------------------
+add_library(vpf_core INTERFACE)
+add_library(vpf::core ALIAS vpf_core)
+set_target_properties(vpf_core PROPERTIES EXPORT_NAME core)
+target_compile_features(vpf_core INTERFACE cxx_std_17)
+target_include_directories(vpf_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(vpf_core INTERFACE Eigen3::Eigen)
+
+# ---- vpf::sim and vpfsim ------------------------------------------------------------------------
+if(VPF_BUILD_SIM)
+  find_package(box2d 2.4 REQUIRED CONFIG)
+  find_package(fcl 0.7 REQUIRED CONFIG)
+  find_package(tomlplusplus 3 REQUIRED)
+  find_package(CLI11 2 REQUIRED CONFIG)
+  find_package(Threads REQUIRED)
+
+  file(GLOB VPF_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+  add_library(vpf_sim STATIC ${VPF_SIM_SOURCES})
+  add_library(vpf::sim ALIAS vpf_sim)
+  set_target_properties(vpf_sim PROPERTIES EXPORT_NAME sim POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(vpf_sim PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(vpf_sim PRIVATE
+    VPF_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/data/scenarios"
+    VPF_VERSION_STRING="${PROJECT_VERSION}")
+  target_link_libraries(vpf_sim PUBLIC vpf::core
+    PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus Threads::Threads
+    $<BUILD_INTERFACE:vpf_warnings>)
+
+  file(GLOB VPFSIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/vpfsim/*.cpp)
+  add_executable(vpfsim ${VPFSIM_SOURCES})
+  target_include_directories(vpfsim PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps/vpfsim)
+  target_compile_definitions(vpfsim PRIVATE VPF_VERSION_STRING="${PROJECT_VERSION}")
+  target_link_libraries(vpfsim PRIVATE vpf::sim CLI11::CLI11 vpf_warnings)
+endif()
+
+# ---- tests and benchmarks -----------------------------------------------------------------------
+if(VPF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---- install and package ------------------------------------------------------------------------
+if(VPF_INSTALL)
+  install(DIRECTORY include/vpf DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+    PATTERN "sim" EXCLUDE)
+  install(TARGETS vpf_core EXPORT vpfTargets)
+  if(VPF_BUILD_SIM)
+    install(TARGETS vpfsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    install(DIRECTORY data/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/vpf)
+  endif()
+  set(VPF_CMAKE_DIR ${CMAKE_INSTALL_DATADIR}/cmake/vpf)
+  install(EXPORT vpfTargets NAMESPACE vpf:: DESTINATION ${VPF_CMAKE_DIR})
+  configure_package_config_file(cmake/vpfConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/vpfConfig.cmake INSTALL_DESTINATION ${VPF_CMAKE_DIR})
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/vpfConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${PROJECT_BINARY_DIR}/vpfConfig.cmake ${PROJECT_BINARY_DIR}/vpfConfigVersion.cmake
+    DESTINATION ${VPF_CMAKE_DIR})
+  # build-tree package, so that tests can consume it without installing
+  export(EXPORT vpfTargets NAMESPACE vpf:: FILE ${PROJECT_BINARY_DIR}/vpfTargets.cmake)
+endif()

@@ -1,0 +1,105 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// The simulator's entry points: load a scenario, run one seed, report what happened.
+/// Host code (exceptions, standard containers). vpfsim, the tests and the benchmarks all go
+/// through these functions; scenario setup lives only in src/scenario.cpp.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vpf::sim {
+
+/// A bad scenario file or override. what() is "file:line:col: message" (key named in message).
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario;  // defined in vpf/sim/scenario.hpp
+
+/// One built-in scenario, as `vpfsim list` shows it.
+struct ScenarioInfo {
+  std::string name;         ///< what --scenario takes
+  std::string description;  ///< one line
+  std::string path;         ///< the TOML file
+};
+
+/// Controllers selectable with --controller (method.md §2, §6.1; issue #6).
+/// "vpf" (escape on), "vpf-reactive", "vpf-paper", "vpf-kt0", "apf" (later: "agv").
+std::vector<std::string> controller_names();
+
+/// Built-in scenarios, sorted by name.
+std::vector<ScenarioInfo> list_scenarios();
+
+/// Loads NAME (a file in the scenario directory) or PATH, applies `overrides` ("a.b.c", "value"
+/// strings, parsed as TOML values and validated exactly like the file) and an optional controller
+/// name ("" keeps the scenario's). Throws ScenarioError naming file:line:col and the key.
+Scenario load_scenario(const std::string& name_or_path,
+                       const std::vector<std::pair<std::string, std::string>>& overrides = {},
+                       const std::string& controller = "");
+
+/// What a run records per control tick and robot (trajectories/seed_NNNNNN.csv).
+struct TrajectorySample {
+  double time_s = 0;
+  int robot = 0;
+  double x_m = 0, y_m = 0, theta_rad = 0;
+  double v_mps = 0, omega_radps = 0;  ///< commanded
+  std::string mode;                   ///< controller mode: free|avoid|circulate|follow|done|...
+  std::string status;                 ///< core Status name: ok|delivered|non_finite_input|...
+  double clearance_m = 0;             ///< nearest body-to-anything clearance this tick
+  double formation_error_m = 0;       ///< l - l_d for followers, 0 otherwise
+  double formation_error_rad = 0;     ///< wrap(psi_d - psi) for followers, 0 otherwise
+};
+
+/// Metrics of one robot over one seed (robots.csv; method.md §5.3, issue #5).
+struct RobotResult {
+  int robot = 0;
+  std::string name;
+  std::string role;     ///< single|leader|follower
+  std::string outcome;  ///< success|stuck|collision|timeout|crashed
+  double time_s = 0;    ///< time at which it stopped (or the end of the run)
+  double path_length_m = 0;
+  double min_clearance_static_m = 0;
+  double min_clearance_robot_m = 0;
+  int collisions = 0;
+  double formation_rms_l_m = 0, formation_max_l_m = 0;
+  double formation_rms_psi_rad = 0, formation_max_psi_rad = 0;
+  int circulation_episodes = 0;
+  int pallets_delivered = 0;
+};
+
+/// Everything one seed produced. Depends only on (scenario, seed, options): byte-identical
+/// when written by the same binary.
+struct SeedResult {
+  std::uint64_t seed = 0;
+  std::string outcome;  ///< success only when every robot's is
+  double time_s = 0;    ///< simulated time at the end of the run
+  int collisions = 0;
+  double min_clearance_m = 0;  ///< over robots, static and robot-robot
+  double path_length_m = 0;    ///< sum over robots
+  int pallets_delivered = 0;
+  std::vector<RobotResult> robots;
+  std::vector<TrajectorySample> trajectory;  ///< empty unless RunOptions::record_trajectory
+};
+
+/// Options of one run that are not part of the scenario.
+struct RunOptions {
+  bool record_trajectory = true;
+};
+
+/// Runs one seed to its end. Throws only for programmer errors; robot failures are data.
+SeedResult run_seed(const Scenario& scenario, std::uint64_t seed, const RunOptions& options = {});
+
+/// The scenario in canonical TOML after overrides (for manifest.json and its hash).
+std::string canonical_text(const Scenario& scenario);
+
+/// The scenario's name and its default seed range [first, last).
+std::string scenario_name(const Scenario& scenario);
+std::pair<std::uint64_t, std::uint64_t> default_seeds(const Scenario& scenario);
+
+}  // namespace vpf::sim

@@ -1,0 +1,13 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// Umbrella header of the vpf core.
+
+#include <vpf/config.hpp>
+#include <vpf/controller.hpp>
+#include <vpf/kinematics.hpp>
+#include <vpf/params.hpp>
+#include <vpf/scan.hpp>
+#include <vpf/status.hpp>
+#include <vpf/types.hpp>

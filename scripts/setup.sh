@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# SPDX-FileCopyrightText: 2026 The vpf authors
+# SPDX-License-Identifier: Apache-2.0
+#
+# Installs the Debian 12 packages vpf needs, and only those that are missing (idempotent).
+#   scripts/setup.sh            build + test dependencies
+#   scripts/setup.sh --full     also the extra tools of the `full` CI mode (arm cross compiler, ...)
+set -euo pipefail
+
+# why each package is here:
+#   cmake ninja-build g++       the build
+#   libeigen3-dev               core linear algebra (the only dependency of vpf::core)
+#   libbox2d-dev                simulator world and ray casts
+#   libfcl-dev libccd-dev       broad-phase and primitive clearance queries
+#   libtomlplusplus-dev         scenario files (best diagnostics, strict about duplicate keys)
+#   libcli11-dev                vpfsim command line
+#   libgtest-dev libgmock-dev   unit tests
+#   libbenchmark-dev            benchmarks registered in ctest
+#   clang-format                format check in CI
+#   librsvg2-bin libxml2-utils  picture tests rasterize and parse the SVG we write
+packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
+  libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
+  librsvg2-bin libxml2-utils)
+if [[ "${1:-}" == "--full" ]]; then
+  # firmware cross build of the core, clang for sanitizers and fuzzing
+  packages+=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib clang libclang-rt-14-dev)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed'; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+as_root=()
+if [[ $(id -u) -ne 0 ]]; then
+  as_root=(sudo)
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${as_root[@]}" apt-get update -qq
+"${as_root[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"

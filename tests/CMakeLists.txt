@@ -1,0 +1,64 @@
+# SPDX-FileCopyrightText: 2026 The vpf authors
+# SPDX-License-Identifier: Apache-2.0
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# one test binary per area; a new tests/<area>/*_test.cpp is picked up on the next configure
+function(vpf_test_area area)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${area}_tests ${sources})
+  target_link_libraries(${area}_tests PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main
+    vpf_warnings)
+  target_compile_definitions(${area}_tests PRIVATE
+    VPF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VPF_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    $<$<TARGET_EXISTS:vpfsim>:VPFSIM_EXE="$<TARGET_FILE:vpfsim>">)
+  gtest_discover_tests(${area}_tests PROPERTIES LABELS ${area} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vpf_test_area(core vpf::core)
+if(VPF_BUILD_SIM)
+  vpf_test_area(sim vpf::sim)
+  # the private sim headers are part of what the sim tests check
+  if(TARGET sim_tests)
+    target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_link_libraries(sim_tests PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus)
+  endif()
+  vpf_test_area(app vpf::sim)
+  if(TARGET app_tests)
+    add_dependencies(app_tests vpfsim)
+    target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
+      ${PROJECT_SOURCE_DIR}/apps/vpfsim)
+  endif()
+endif()
+
+# every public core header compiles alone, without exceptions or RTTI, for float and double
+file(GLOB freestanding CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/freestanding/*.cpp)
+if(freestanding)
+  add_library(vpf_freestanding OBJECT ${freestanding})
+  target_link_libraries(vpf_freestanding PRIVATE vpf::core vpf_warnings)
+  target_compile_options(vpf_freestanding PRIVATE -fno-exceptions -fno-rtti -Werror)
+  target_compile_definitions(vpf_freestanding PRIVATE EIGEN_NO_MALLOC EIGEN_NO_IO)
+endif()
+
+# the no-heap and no-forbidden-facility rules of the firmware contract
+add_test(NAME core.forbidden_includes
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/include/vpf
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_forbidden.cmake)
+set_tests_properties(core.forbidden_includes PROPERTIES LABELS core)
+
+# a consumer project finds the package and builds against vpf::core without exceptions/RTTI
+add_test(NAME package.consumer
+  COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
+  ${CMAKE_CURRENT_SOURCE_DIR}/package ${CMAKE_CURRENT_BINARY_DIR}/package
+  --build-generator ${CMAKE_GENERATOR}
+  --build-options -Dvpf_DIR=${PROJECT_BINARY_DIR} -DCMAKE_BUILD_TYPE=Release
+  --test-command consumer)
+set_tests_properties(package.consumer PROPERTIES LABELS package)
+
+if(VPF_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
