@@ -2,11 +2,18 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file
-/// Goal-seeking controller (velocity potential or APF) and the follower controller.
-/// (Interface frozen; implementation in progress.)
+/// Goal-seeking controller (velocity potential, method.md §2-§3, or the APF baseline, §6.1)
+/// and the leader-follower controller (§4). Both turn a range scan and a pose into (v, omega).
+///
+/// Firmware contract: no heap, no exceptions, no I/O; all state is inline and explicit
+/// (reset() forgets it); every input, however bad, yields a finite command with
+/// |v| <= v_max and |omega| <= omega_max, or a stop with a Status saying why.
 
+#include <array>
 #include <cstdint>
+#include <limits>
 
+#include <vpf/detail/obstacles.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>
@@ -52,9 +59,11 @@ struct StepInfo {
   T clearance_robot = std::numeric_limits<T>::infinity();   ///< min clearance to robot returns [m]
   int clusters = 0;               ///< obstacle clusters in the window
   int circulation_episodes = 0;   ///< trap-escape episodes since reset()
+  bool circulation_failed = false;  ///< an episode ended by T_circ timeout (a failure, §2.7)
   bool engaged = false;           ///< an obstacle has been inside the window recently
   T formation_error_l = T(0);     ///< follower: l - l_d [m]
   T formation_error_psi = T(0);   ///< follower: wrap(psi_d - psi) [rad]
+  bool leader_visible = false;    ///< follower: the leader was observed this tick
 };
 
 /// A follower's measurement of its leader (method.md §4.3), in the follower's robot frame.
@@ -79,77 +88,549 @@ struct FormationSlot {
   T bearing = kPi<T>;
 };
 
+/// The follower's estimate of its leader (§4.3).
+template <class T>
+struct LeaderEstimate {
+  bool valid = false;      ///< at least one observation so far
+  Vec2<T> position = Vec2<T>::Zero();  ///< p_L in the world [m]
+  T heading = T(0);        ///< theta_L [rad]
+  T speed = T(0);          ///< v_L [m/s]
+  T turn_rate = T(0);      ///< omega_L [rad/s]
+  T occluded_time = T(0);  ///< time since the last observation [s]
+};
+
+namespace detail {
+
+/// Maps a desired velocity of the robot centre to (v, omega) with the resultant law (§2.6).
+template <class T>
+Command<T> map_resultant(const Vec2<T>& v_r, T theta, const Params<T>& p) noexcept {
+  Command<T> cmd;
+  const Vec2<T> h = unit(theta);
+  cmd.v = clamp(v_r.dot(h), p.v_min, p.v_max);
+  if (v_r.norm() > T(1e-6)) {
+    const T dth = wrap(std::atan2(v_r.y(), v_r.x()) - theta);
+    cmd.omega = clamp(p.k_h * dth / p.tau_h, -p.omega_max, p.omega_max);
+  }
+  return cmd;
+}
+
+/// Last line of defence: a finite command within the limits, or a stop.
+template <class T>
+Command<T> bounded(Command<T> cmd, const Params<T>& p) noexcept {
+  if (!all_finite(cmd.v, cmd.omega)) {
+    return {};
+  }
+  cmd.v = clamp(cmd.v, -p.v_max, p.v_max);
+  cmd.omega = clamp(cmd.omega, -p.omega_max, p.omega_max);
+  return cmd;
+}
+
+/// Minimum clearance to static and robot returns of a scan.
+template <class T, int N>
+void scan_clearances(const RayScan<T, N>& scan, T radius, T& c_static, T& c_robot) noexcept {
+  c_static = std::numeric_limits<T>::infinity();
+  c_robot = std::numeric_limits<T>::infinity();
+  for (int k = 0; k < scan.count; ++k) {
+    T r;
+    bool has_return;
+    if (!ray_range(scan, k, r, has_return) || !has_return) {
+      continue;
+    }
+    if (scan.hit[static_cast<std::size_t>(k)] == HitClass::kRobot) {
+      c_robot = std::min(c_robot, r - radius);
+    } else {
+      c_static = std::min(c_static, r - radius);
+    }
+  }
+}
+
+}  // namespace detail
+
 /// Goal-seeking controller for a leader or a robot travelling alone.
+///
+/// Params::method selects the velocity-potential law (default) or the APF baseline; the VP
+/// ablations are parameters (k_t = 0: no vortex; escape = false: the paper's reactive law;
+/// omega_mode = kPaperSum: the paper's literal heading law). The APF never circulates.
+/// @tparam MaxRays scan capacity; @tparam MaxClusters obstacle clusters kept per tick.
 template <class T, int MaxRays = 360, int MaxClusters = 32>
 class GoalController {
- public:
-  explicit GoalController(const Params<T>& params = default_params<T>()) noexcept
-      : params_(params) {}
+  static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
 
-  /// Forgets all state kept between ticks (clusters, latches, trap history).
-  void reset() noexcept { info_ = StepInfo<T>{}; }
+ public:
+  /// Longest trap-detection history, in control periods (T_p / T_c must not exceed it).
+  static constexpr int kMaxHistory = 512;
+
+  explicit GoalController(const Params<T>& params = default_params<T>()) noexcept {
+    set_params(params);
+  }
+
+  /// Replaces the parameters and forgets all state. Invalid parameters make every step()
+  /// return kInvalidParams and a stop.
+  void set_params(const Params<T>& params) noexcept {
+    params_ = params;
+    params_status_ = validate(params);
+    if (params_status_ == Status::kOk &&
+        !(params.trap_window / params.control_period <= T(kMaxHistory))) {
+      params_status_ = Status::kInvalidParams;
+    }
+    history_len_ = params_status_ == Status::kOk
+                       ? static_cast<int>(std::lround(params.trap_window / params.control_period))
+                       : 1;
+    reset();
+  }
+
+  /// Forgets all state kept between ticks: clusters and sign latches, engagement, trap
+  /// history, circulation, the delivered latch.
+  void reset() noexcept {
+    field_.reset();
+    info_ = StepInfo<T>{};
+    delivered_ = false;
+    history_count_ = 0;
+    history_head_ = 0;
+    circulating_ = false;
+    circulation_time_ = T(0);
+    d_hit_ = T(0);
+    last_tangent_ = Vec2<T>::Zero();
+    last_sign_ = 1;
+  }
 
   /// Parameters in use.
   const Params<T>& params() const noexcept { return params_; }
 
-  /// One control step. Writes a finite command to `out` for any input; see Status.
-  [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
-                            const RayScan<T, MaxRays>& scan, T dt, Command<T>& out) noexcept {
-    (void)scan;
-    (void)dt;
-    const Vec2<T> d = goal_W - pose_W.position();
-    const T rho = d.norm();
-    if (rho < params_.eps_goal) {
-      out = {};
-      info_.mode = Mode::kDelivered;
-      return info_.status = Status::kDelivered;
-    }
-    const T dth = wrap(std::atan2(d.y(), d.x()) - pose_W.theta);
-    out.v = clamp(params_.v_max * (T(1) - std::exp(-rho / params_.rho_gr)) * std::cos(dth),
-                  T(0), params_.v_max);
-    out.omega = clamp(params_.k_h * dth / params_.tau_h, -params_.omega_max, params_.omega_max);
-    info_.mode = Mode::kFree;
-    return info_.status = Status::kOk;
-  }
-
   /// Diagnostics of the last step.
   const StepInfo<T>& info() const noexcept { return info_; }
 
+  /// One control step.
+  /// @param pose_W robot pose in the world [m, m, rad]
+  /// @param goal_W goal position in the world [m]
+  /// @param scan range scan in the robot frame (REP-117 ranges)
+  /// @param dt time since the previous step [s], > 0 (normally Params::control_period)
+  /// @param out the command; a stop unless the status is usable (kOk, kClusterOverflow)
+  /// @return kOk, kDelivered (latched until reset()), or why the robot stopped.
+  [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
+                            const RayScan<T, MaxRays>& scan, T dt, Command<T>& out) noexcept {
+    out = Command<T>{};
+    const int episodes = info_.circulation_episodes;
+    const bool failed = info_.circulation_failed;
+    info_ = StepInfo<T>{};
+    info_.circulation_episodes = episodes;
+    info_.circulation_failed = failed;
+    const Status input = check_inputs(pose_W, goal_W, scan, dt);
+    if (input != Status::kOk) {
+      return finish(input, Mode::kStopped);
+    }
+    detail::scan_clearances(scan, params_.radius, info_.clearance_static, info_.clearance_robot);
+    const Params<T>& p = params_;
+    const Vec2<T> d = goal_W - pose_W.position();
+    const T rho_g = d.norm();
+    if (delivered_ || rho_g < p.eps_goal) {
+      delivered_ = true;
+      return finish(Status::kDelivered, Mode::kDelivered);
+    }
+    const Vec2<T> g = d / rho_g;
+    const detail::RobotTerm<T> robot = detail::robot_term(pose_W, scan, p);
+    Command<T> cmd;
+    Mode mode = Mode::kFree;
+    bool overflow = false;
+    if (p.method == Method::kApf) {
+      cmd = apf_command(pose_W, goal_W, scan, robot, mode);
+    } else {
+      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, mode, overflow);
+    }
+    cmd.v = detail::safety_limit(scan, p, cmd.v);
+    out = detail::bounded(cmd, p);
+    return finish(overflow ? Status::kClusterOverflow : Status::kOk, mode);
+  }
+
  private:
-  Params<T> params_;
-  StepInfo<T> info_;
+  Status check_inputs(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
+                      const RayScan<T, MaxRays>& scan, T dt) const noexcept {
+    if (params_status_ != Status::kOk) {
+      return params_status_;
+    }
+    if (!std::isfinite(dt) || !(dt > T(0))) {
+      return Status::kInvalidDt;
+    }
+    if (!pose_W.finite() || !all_finite(goal_W.x(), goal_W.y())) {
+      return Status::kNonFiniteInput;
+    }
+    return detail::check_scan(scan);
+  }
+
+  Status finish(Status s, Mode m) noexcept {
+    info_.status = s;
+    info_.mode = m;
+    info_.engaged = field_.engaged();
+    return s;
+  }
+
+  // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
+  Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
+                        const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot,
+                        T dt, Mode& mode, bool& overflow) noexcept {
+    const Params<T>& p = params_;
+    // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
+    const T f_g = std::exp(-rho_g / p.rho_gr);
+    Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g;
+    detail::ObstacleTerm<T> obs = field_.update(pose, scan, g, p, p.k_n, p.k_t, dt);
+    overflow = obs.overflow;
+    info_.clusters = obs.clusters;
+    Vec2<T> o = obs.velocity;
+    T w_o = obs.weight;
+    // §2.5: obstacle terms fade faster than the attraction near the goal (GNRON)
+    if (p.gnron) {
+      const T r = std::min(T(1), rho_g / p.rho_gr);
+      o *= r * r;
+      w_o *= r * r;
+    }
+    if (p.escape && circulation(pose, g, rho_g, f_g, scan, obs, dt, a, o)) {
+      mode = Mode::kCirculate;
+    } else if (w_o > T(0) || robot.weight > T(0)) {
+      mode = Mode::kAvoid;
+    }
+    const Vec2<T> v_r = a + o + robot.velocity;
+    Command<T> cmd = detail::map_resultant(v_r, pose.theta, p);
+    if (p.omega_mode == OmegaMode::kPaperSum && mode != Mode::kCirculate) {
+      T omega = p.k_h * (T(1) - f_g) * wrap(std::atan2(g.y(), g.x()) - pose.theta);
+      if (w_o > T(0)) {
+        omega += p.k_o * w_o * wrap(std::atan2(o.y(), o.x()) - pose.theta);
+      }
+      if (robot.weight > T(0)) {
+        omega += p.k_o * robot.weight *
+                 wrap(std::atan2(robot.velocity.y(), robot.velocity.x()) - pose.theta);
+      }
+      cmd.omega = clamp(omega / p.tau_h, -p.omega_max, p.omega_max);
+    }
+    if (p.speed_mode == SpeedMode::kMagnitude && w_o <= T(0) && robot.weight <= T(0)) {
+      cmd.v = std::min(p.v_max, v_r.norm());
+    }
+    return cmd;
+  }
+
+  // §2.7: detect a trap from missing progress, then follow the boundary until the goal is
+  // closer than where the trap was hit and the way to it is free. Returns true while
+  // circulating, with a and o replaced.
+  bool circulation(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, T f_g,
+                   const RayScan<T, MaxRays>& scan, const detail::ObstacleTerm<T>& obs, T dt,
+                   Vec2<T>& a, Vec2<T>& o) noexcept {
+    const Params<T>& p = params_;
+    push_history(rho_g, p.v_max * (T(1) - f_g) * dt);
+    if (!circulating_ && field_.engaged() && rho_g > p.rho_gr &&
+        history_count_ == history_len_) {
+      const T progress = oldest_rho() - rho_g;
+      if (progress < p.trap_progress * expected_sum()) {
+        circulating_ = true;
+        d_hit_ = rho_g;
+        circulation_time_ = T(0);
+        ++info_.circulation_episodes;
+      }
+    }
+    if (!circulating_) {
+      return false;
+    }
+    circulation_time_ += dt;
+    if ((rho_g < d_hit_ - p.leave_margin && goal_ray_free(pose, g, rho_g, scan)) ||
+        circulation_time_ > p.circulation_timeout) {
+      if (circulation_time_ > p.circulation_timeout) {
+        info_.circulation_failed = true;
+      }
+      circulating_ = false;
+      history_count_ = 0;
+      history_head_ = 0;
+      return false;
+    }
+    a = Vec2<T>::Zero();
+    if (obs.closest >= 0) {
+      // follow the closest cluster's boundary at clearance c_ref, on its latched side
+      const detail::Cluster<T>& cl = field_.cluster(obs.closest);
+      const T corr = clamp(p.k_c * (p.c_ref - obs.clearance) / p.c_ref, T(-1), T(1));
+      const Vec2<T> u = cl.tangent + corr * cl.normal;
+      o = p.v_max * u / std::max(T(1), u.norm());
+      last_tangent_ = cl.tangent;
+      last_sign_ = cl.sign;
+    } else {
+      // lost the wall: turn back toward the side it was on
+      const Vec2<T> t = last_tangent_.norm() > T(0) ? last_tangent_ : g;
+      o = T(0.5) * p.v_max * rotate(t, -T(last_sign_) * kPi<T> / T(4));
+    }
+    return true;
+  }
+
+  // the ray nearest the goal bearing has no return, or more clearance than the goal needs
+  bool goal_ray_free(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
+                     const RayScan<T, MaxRays>& scan) const noexcept {
+    const T bearing = wrap(std::atan2(g.y(), g.x()) - pose.theta);
+    int best = -1;
+    T best_d = std::numeric_limits<T>::infinity();
+    for (int k = 0; k < scan.count; ++k) {
+      const T dd = std::abs(wrap(scan.angle[static_cast<std::size_t>(k)] - bearing));
+      if (dd < best_d) {
+        best_d = dd;
+        best = k;
+      }
+    }
+    if (best < 0) {
+      return true;
+    }
+    T r;
+    bool has_return;
+    if (!detail::ray_range(scan, best, r, has_return)) {
+      return false;
+    }
+    return !has_return || (r - params_.radius) > std::min(rho_g, params_.rho_or);
+  }
+
+  // §6.1: conic-quadratic attraction, FIRAS repulsion from the closest static return
+  Command<T> apf_command(const Pose2<T>& pose, const Vec2<T>& goal, const RayScan<T, MaxRays>& scan,
+                         const detail::RobotTerm<T>& robot, Mode& mode) const noexcept {
+    const Params<T>& p = params_;
+    const Vec2<T> d = goal - pose.position();
+    const T rho_g = d.norm();
+    const T k_att = p.v_max / p.apf_d_star;
+    Vec2<T> f = rho_g <= p.apf_d_star ? Vec2<T>(k_att * d) : Vec2<T>(k_att * p.apf_d_star * d / rho_g);
+    T c_min = std::numeric_limits<T>::infinity();
+    int closest = -1;
+    for (int k = 0; k < scan.count; ++k) {
+      T r;
+      bool has_return;
+      if (scan.hit[static_cast<std::size_t>(k)] != HitClass::kStatic ||
+          !detail::ray_range(scan, k, r, has_return) || !has_return) {
+        continue;
+      }
+      if (r - p.radius < c_min) {
+        c_min = r - p.radius;
+        closest = k;
+      }
+    }
+    if (closest >= 0 && c_min < p.apf_rho0) {
+      const T c = std::max(c_min, p.rho_floor);
+      const Vec2<T> n = -unit(pose.theta + scan.angle[static_cast<std::size_t>(closest)]);
+      f += p.apf_eta * (T(1) / c - T(1) / p.apf_rho0) / (c * c) * n;
+      mode = Mode::kAvoid;
+    }
+    if (robot.weight > T(0)) {
+      mode = Mode::kAvoid;
+    }
+    return detail::map_resultant(Vec2<T>(f + robot.velocity), pose.theta, p);
+  }
+
+  void push_history(T rho, T expected) noexcept {
+    const auto head = static_cast<std::size_t>(history_head_);
+    history_rho_[head] = rho;
+    history_expected_[head] = expected;
+    history_head_ = (history_head_ + 1) % history_len_;
+    history_count_ = std::min(history_count_ + 1, history_len_);
+  }
+
+  T oldest_rho() const noexcept {
+    // the ring is full when asked: the oldest entry is the one about to be overwritten
+    return history_rho_[static_cast<std::size_t>(history_head_)];
+  }
+
+  T expected_sum() const noexcept {
+    T s = T(0);
+    for (int i = 0; i < history_count_; ++i) {
+      s += history_expected_[static_cast<std::size_t>(i)];
+    }
+    return s;
+  }
+
+  Params<T> params_{};
+  Status params_status_ = Status::kOk;
+  StepInfo<T> info_{};
+  detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
+  bool delivered_ = false;
+  // trap detection history (ring of the last T_p/T_c ticks)
+  int history_len_ = 1;
+  int history_count_ = 0;
+  int history_head_ = 0;
+  std::array<T, kMaxHistory> history_rho_{};
+  std::array<T, kMaxHistory> history_expected_{};
+  // circulation state
+  bool circulating_ = false;
+  T circulation_time_ = T(0);
+  T d_hit_ = T(0);
+  Vec2<T> last_tangent_ = Vec2<T>::Zero();
+  std::int8_t last_sign_ = 1;
 };
 
-/// Follower controller: l-psi formation law plus VP obstacle and robot terms (§4).
+/// Leader-follower controller (§4): the separation-bearing (l-psi) law on the offset point,
+/// driven by an estimate of the leader built from range/bearing measurements, plus the VP
+/// obstacle and inter-robot terms so that the formation deforms around obstacles.
+/// The follower never knows the leader's goal.
 template <class T, int MaxRays = 360, int MaxClusters = 32>
 class FollowerController {
- public:
-  explicit FollowerController(const Params<T>& params = default_follower_params<T>()) noexcept
-      : params_(params) {}
+  static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
 
-  void reset() noexcept { info_ = StepInfo<T>{}; }
+ public:
+  explicit FollowerController(const Params<T>& params = default_follower_params<T>()) noexcept {
+    set_params(params);
+  }
+
+  /// Replaces the parameters and forgets all state.
+  void set_params(const Params<T>& params) noexcept {
+    params_ = params;
+    params_status_ = validate(params);
+    reset();
+  }
+
+  /// Forgets the leader estimate and the obstacle latches.
+  void reset() noexcept {
+    field_.reset();
+    info_ = StepInfo<T>{};
+    estimate_ = LeaderEstimate<T>{};
+    previous_measurement_ = Vec2<T>::Zero();
+    velocity_ = Vec2<T>::Zero();
+    was_visible_ = false;
+  }
 
   const Params<T>& params() const noexcept { return params_; }
 
-  /// One control step toward `slot` behind the observed leader.
+  const StepInfo<T>& info() const noexcept { return info_; }
+
+  /// The current estimate of the leader's state.
+  const LeaderEstimate<T>& leader_estimate() const noexcept { return estimate_; }
+
+  /// One control step toward `slot` of the observed leader. A non-finite measurement counts
+  /// as "not visible" (dead reckoning); a follower that never saw its leader stops
+  /// (kLeaderUnknown).
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const LeaderObservation<T>& leader,
                             const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan, T dt,
                             Command<T>& out) noexcept {
-    (void)pose_W;
-    (void)leader;
-    (void)slot;
-    (void)scan;
-    (void)dt;
-    out = {};
-    info_.mode = Mode::kFollow;
-    return info_.status = Status::kOk;
+    out = Command<T>{};
+    info_ = StepInfo<T>{};
+    Status s = params_status_;
+    if (s == Status::kOk && (!std::isfinite(dt) || !(dt > T(0)))) {
+      s = Status::kInvalidDt;
+    }
+    if (s == Status::kOk && (!pose_W.finite() || !all_finite(slot.range, slot.bearing))) {
+      s = Status::kNonFiniteInput;
+    }
+    if (s == Status::kOk) {
+      s = detail::check_scan(scan);
+    }
+    if (s != Status::kOk) {
+      return finish(s, Mode::kStopped);
+    }
+    detail::scan_clearances(scan, params_.radius, info_.clearance_static, info_.clearance_robot);
+    update_estimate(pose_W, leader, dt);
+    if (!estimate_.valid) {
+      return finish(Status::kLeaderUnknown, Mode::kStopped);
+    }
+    const Params<T>& p = params_;
+    const LeaderEstimate<T>& e = estimate_;
+    // §4.1-4.2: geometry of the offset point and the linearizing law in point-velocity form
+    const Vec2<T> h = unit(pose_W.theta);
+    const Vec2<T> p_f = pose_W.position() + p.offset_d * h;
+    const Vec2<T> rel = p_f - e.position;
+    const T l = rel.norm();
+    const T psi = l > T(1e-9) ? wrap(std::atan2(rel.y(), rel.x()) - e.heading) : slot.bearing;
+    const T beta = e.heading + psi;
+    const bool holding = e.occluded_time > p.dead_reckon_time;
+    const T v_l = holding ? T(0) : e.speed;
+    const T w_l = holding ? T(0) : e.turn_rate;
+    const T psi_err = wrap(slot.bearing - psi);
+    Vec2<T> u_f = v_l * unit(e.heading) + p.a1 * (slot.range - l) * unit(beta) +
+                  l * (w_l + p.a2 * psi_err) * perp(Vec2<T>(unit(beta)));
+    const T n_u = u_f.norm();
+    if (n_u > p.v_max) {
+      u_f *= p.v_max / n_u;
+    }
+    // §4.4: tangent signs refer to the direction of the leader
+    const Vec2<T> to_leader = e.position - pose_W.position();
+    const T n_l = to_leader.norm();
+    const Vec2<T> g_ref = n_l > T(1e-9) ? Vec2<T>(to_leader / n_l) : h;
+    const detail::ObstacleTerm<T> obs = field_.update(pose_W, scan, g_ref, p, p.k_n, p.k_t, dt);
+    const detail::RobotTerm<T> robot = detail::robot_term(pose_W, scan, p);
+    const Vec2<T> u = u_f + obs.velocity + robot.velocity;
+    Command<T> cmd;
+    cmd.v = clamp(u.dot(h), p.v_min, p.v_max);
+    cmd.omega = clamp(u.dot(perp(h)) / p.offset_d, -p.omega_max, p.omega_max);
+    cmd.v = detail::safety_limit(scan, p, cmd.v);
+    out = detail::bounded(cmd, p);
+    info_.clusters = obs.clusters;
+    info_.formation_error_l = l - slot.range;
+    info_.formation_error_psi = psi_err;
+    const Mode mode = (obs.weight > T(0) || robot.weight > T(0)) ? Mode::kAvoid : Mode::kFollow;
+    return finish(obs.overflow ? Status::kClusterOverflow : Status::kOk, mode);
   }
 
-  const StepInfo<T>& info() const noexcept { return info_; }
-
  private:
-  Params<T> params_;
-  StepInfo<T> info_;
+  Status finish(Status s, Mode m) noexcept {
+    info_.status = s;
+    info_.mode = m;
+    info_.engaged = field_.engaged();
+    info_.leader_visible = was_visible_;
+    return s;
+  }
+
+  // §4.3: filtered leader velocity and heading from successive position measurements;
+  // dead reckoning while occluded
+  void update_estimate(const Pose2<T>& pose, const LeaderObservation<T>& z, T dt) noexcept {
+    const Params<T>& p = params_;
+    LeaderEstimate<T>& e = estimate_;
+    if (z.oracle) {
+      if (z.oracle_pose.finite() && all_finite(z.oracle_v, z.oracle_omega)) {
+        e.valid = true;
+        e.position = z.oracle_pose.position();
+        e.heading = z.oracle_pose.theta;
+        e.speed = z.oracle_v;
+        e.turn_rate = z.oracle_omega;
+        e.occluded_time = T(0);
+        was_visible_ = true;
+      }
+      return;
+    }
+    const bool usable = z.visible && all_finite(z.range, z.bearing) && z.range >= T(0) &&
+                        (!z.has_heading || std::isfinite(z.relative_heading));
+    if (!usable) {
+      was_visible_ = false;
+      if (!e.valid) {
+        return;
+      }
+      e.occluded_time += dt;
+      if (e.occluded_time <= p.dead_reckon_time) {
+        e.position += e.speed * dt * unit(e.heading);
+        e.heading = wrap(e.heading + e.turn_rate * dt);
+      }
+      return;
+    }
+    const Vec2<T> m = pose.position() + z.range * unit(pose.theta + z.bearing);
+    if (!e.valid) {
+      e.valid = true;
+      e.heading = z.has_heading ? wrap(pose.theta + z.relative_heading) : pose.theta;
+      velocity_ = Vec2<T>::Zero();
+      e.turn_rate = T(0);
+    } else {
+      const T a = p.est_alpha;
+      if (was_visible_) {
+        // a velocity from a measurement and a dead-reckoned point would be a spike
+        velocity_ = (T(1) - a) * velocity_ + a * (m - previous_measurement_) / dt;
+      }
+      T heading = e.heading;
+      if (z.has_heading) {
+        heading = wrap(pose.theta + z.relative_heading);
+      } else if (velocity_.norm() > p.est_v_threshold) {
+        heading = std::atan2(velocity_.y(), velocity_.x());
+      }
+      e.turn_rate = (T(1) - a) * e.turn_rate + a * wrap(heading - e.heading) / dt;
+      e.heading = heading;
+    }
+    previous_measurement_ = m;
+    e.position = m;
+    e.speed = velocity_.norm();
+    e.occluded_time = T(0);
+    was_visible_ = true;
+  }
+
+  Params<T> params_{};
+  Status params_status_ = Status::kOk;
+  StepInfo<T> info_{};
+  detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
+  LeaderEstimate<T> estimate_{};
+  Vec2<T> previous_measurement_ = Vec2<T>::Zero();
+  Vec2<T> velocity_ = Vec2<T>::Zero();
+  bool was_visible_ = false;
 };
 
 }  // namespace vpf

@@ -19,6 +19,7 @@ enum class Status : std::uint8_t {
   kScanOverflow,     ///< the scan claims more rays than the compile-time capacity: stop
   kClusterOverflow,  ///< more obstacle clusters than capacity: the closest ones are used
   kInvalidScan,      ///< scan angles not finite or not sorted: stop
+  kLeaderUnknown,    ///< follower has never observed its leader: stop
 };
 
 /// Short lower-case name of a status, for logs and CSV (no allocation).
@@ -40,6 +41,8 @@ constexpr const char* to_string(Status s) noexcept {
       return "cluster_overflow";
     case Status::kInvalidScan:
       return "invalid_scan";
+    case Status::kLeaderUnknown:
+      return "leader_unknown";
   }
   return "unknown";
 }

@@ -1,0 +1,527 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// Internal: scan preprocessing, obstacle clusters with sign latch (method.md §2.2-2.4), the
+/// spiral-vortex obstacle term (§2.3), the inter-robot term (§3) and the safety layer (§2.6).
+/// Not API: may change without notice.
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include <vpf/params.hpp>
+#include <vpf/scan.hpp>
+#include <vpf/status.hpp>
+#include <vpf/types.hpp>
+
+namespace vpf::detail {
+
+/// Continuous window weight w(rho; R) = (exp(-rho/R) - 1/e)/(1 - 1/e) for rho < R, else 0.
+/// 1 at contact (and below), 0 at and beyond R (continuous version of eq. 14).
+template <class T>
+T window_weight(T rho, T window) noexcept {
+  if (!(rho < window)) {
+    return T(0);
+  }
+  const T e1 = T(0.36787944117144233);
+  const T r = rho < T(0) ? T(0) : rho;
+  return (std::exp(-r / window) - e1) / (T(1) - e1);
+}
+
+/// Usable range of ray k: -inf (too close) is 0, NaN (invalid) returns false, +inf or a
+/// kNone hit is "no return" (returns true with `has_return` false).
+template <class T, int N>
+bool ray_range(const RayScan<T, N>& scan, int k, T& range, bool& has_return) noexcept {
+  const auto i = static_cast<std::size_t>(k);
+  const T r = scan.range[i];
+  if (std::isnan(r) || !std::isfinite(scan.angle[i])) {
+    return false;
+  }
+  if (r == -std::numeric_limits<T>::infinity()) {
+    range = T(0);
+    has_return = scan.hit[i] != HitClass::kNone;
+    return true;
+  }
+  has_return = scan.hit[i] != HitClass::kNone && std::isfinite(r);
+  range = has_return ? (r < T(0) ? T(0) : r) : std::numeric_limits<T>::infinity();
+  return true;
+}
+
+/// Checks the structure of a scan (count, finite sorted angles). Ranges may be anything.
+template <class T, int N>
+Status check_scan(const RayScan<T, N>& scan) noexcept {
+  if (scan.overflow || scan.count > N) {
+    return Status::kScanOverflow;
+  }
+  if (scan.count < 0 || !(scan.range_max > T(0)) || !std::isfinite(scan.range_max)) {
+    return Status::kInvalidScan;
+  }
+  for (int k = 0; k < scan.count; ++k) {
+    const T a = scan.angle[static_cast<std::size_t>(k)];
+    if (!std::isfinite(a) || a < -T(2) * kPi<T> || a > T(2) * kPi<T>) {
+      return Status::kInvalidScan;
+    }
+    if (k > 0 && a < scan.angle[static_cast<std::size_t>(k - 1)]) {
+      return Status::kInvalidScan;
+    }
+  }
+  return Status::kOk;
+}
+
+/// Safety layer (§2.6): limits v by the minimum clearance over rays within the front sector.
+template <class T, int N>
+T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
+  T c_front = std::numeric_limits<T>::infinity();
+  for (int k = 0; k < scan.count; ++k) {
+    T r;
+    bool has_return;
+    if (!ray_range(scan, k, r, has_return) || !has_return) {
+      continue;
+    }
+    if (std::abs(wrap(scan.angle[static_cast<std::size_t>(k)])) < p.safety_sector) {
+      c_front = std::min(c_front, r - p.radius);
+    }
+  }
+  if (!std::isfinite(c_front)) {
+    return v;
+  }
+  if (c_front < p.c_stop) {
+    return std::min(v, T(0));
+  }
+  if (p.c_slow > T(0)) {
+    const T f = std::max(T(0.1), std::min(T(1), (c_front - p.c_stop) / p.c_slow));
+    v = std::min(v, p.v_max * f);
+  }
+  return v;
+}
+
+/// Inter-robot term (§3) from the closest robot return: normal push plus the fixed +pi/2
+/// ("keep right") tangent.
+template <class T>
+struct RobotTerm {
+  Vec2<T> velocity = Vec2<T>::Zero();  ///< I [m/s]
+  T weight = T(0);                     ///< w(rho_R; rho_RR)
+  T clearance = std::numeric_limits<T>::infinity();  ///< rho_R [m]
+};
+
+template <class T, int N>
+RobotTerm<T> robot_term(const Pose2<T>& pose, const RayScan<T, N>& scan,
+                        const Params<T>& p) noexcept {
+  RobotTerm<T> out;
+  int closest = -1;
+  for (int k = 0; k < scan.count; ++k) {
+    T r;
+    bool has_return;
+    if (scan.hit[static_cast<std::size_t>(k)] != HitClass::kRobot ||
+        !ray_range(scan, k, r, has_return) || !has_return) {
+      continue;
+    }
+    const T c = r - p.radius;
+    if (c < out.clearance) {
+      out.clearance = c;
+      closest = k;
+    }
+  }
+  if (closest < 0 || !(out.clearance < p.rho_rr)) {
+    return out;
+  }
+  const Vec2<T> n = -unit(pose.theta + scan.angle[static_cast<std::size_t>(closest)]);
+  out.weight = window_weight(out.clearance, p.rho_rr);
+  const T m = T(1) / std::max(out.clearance, p.rho_floor);
+  out.velocity = out.weight * m * (p.k_nr * n + p.k_tr * perp(n));
+  return out;
+}
+
+/// One obstacle cluster of this tick (§2.2 step 3).
+template <class T>
+struct Cluster {
+  Vec2<T> normal_sum = Vec2<T>::Zero();  ///< N_C (weighted mean normal, |N_C| <= 1)
+  Vec2<T> normal = Vec2<T>::Zero();      ///< unit N_C
+  Vec2<T> tangent = Vec2<T>::Zero();     ///< R(s pi/2) N_C
+  T clearance = std::numeric_limits<T>::infinity();  ///< rho_C [m]
+  std::int8_t sign = 1;                  ///< s_C
+  bool is_new = true;
+};
+
+/// Result of the obstacle field for one tick.
+template <class T>
+struct ObstacleTerm {
+  Vec2<T> velocity = Vec2<T>::Zero();  ///< O [m/s]
+  T weight = T(0);                     ///< w_O = max_C w(rho_C)
+  T clearance = std::numeric_limits<T>::infinity();  ///< rho_O: min static clearance [m]
+  int closest = -1;                    ///< index of the closest cluster, -1 when none
+  int clusters = 0;
+  bool overflow = false;               ///< more clusters than capacity (closest kept)
+};
+
+/// Static obstacles seen in the scan, clustered and latched across ticks (§2.2-§2.4).
+/// Keeps, between ticks, each cluster's sample hit points (world frame) and sign.
+/// @tparam MaxClusters clusters kept per tick; beyond it the closest are kept (a status).
+template <class T, int MaxRays, int MaxClusters>
+class ObstacleField {
+ public:
+  static constexpr int kSamples = 12;  ///< hit points kept per cluster for association
+
+  /// Forgets every latched cluster.
+  void reset() noexcept {
+    prev_count_ = 0;
+    count_ = 0;
+    engaged_ = false;
+    far_time_ = T(0);
+  }
+
+  /// An obstacle has been inside the window and has not been beyond release for long.
+  bool engaged() const noexcept { return engaged_; }
+
+  const Cluster<T>& cluster(int i) const noexcept { return clusters_[static_cast<std::size_t>(i)]; }
+
+  int count() const noexcept { return count_; }
+
+  /// Computes O for this tick. `g_ref` is the unit reference direction for new signs (§2.4).
+  ObstacleTerm<T> update(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
+                         const Vec2<T>& g_ref, const Params<T>& p, T k_n, T k_t,
+                         T dt) noexcept {
+    ObstacleTerm<T> out;
+    const Vec2<T> p_WR = pose.position();
+    // window rays: static returns with clearance below rho_OR, in angular order
+    int nw = 0;
+    for (int k = 0; k < scan.count; ++k) {
+      T r;
+      bool has_return;
+      const auto ku = static_cast<std::size_t>(k);
+      in_window_[ku] = false;
+      if (scan.hit[ku] != HitClass::kStatic || !ray_range(scan, k, r, has_return) ||
+          !has_return) {
+        continue;
+      }
+      const T c = r - p.radius;
+      out.clearance = std::min(out.clearance, c);
+      if (c < p.rho_or) {
+        in_window_[ku] = true;
+        window_[static_cast<std::size_t>(nw)] = k;
+        clear_[ku] = c;
+        hit_[ku] = p_WR + r * unit(pose.theta + scan.angle[ku]);
+        ++nw;
+      }
+    }
+    // engagement is released only after release_time beyond release_factor * rho_OR
+    if (out.clearance > p.release_factor * p.rho_or) {
+      far_time_ += dt;
+      if (engaged_ && far_time_ > p.release_time) {
+        engaged_ = false;
+        prev_count_ = 0;
+      }
+    } else {
+      far_time_ = T(0);
+    }
+    if (nw == 0) {
+      count_ = 0;
+      return out;
+    }
+    engaged_ = true;
+    label_window(scan, nw, p);
+    build_clusters(scan, nw, pose, p, out);
+    associate_and_sign(scan, nw, pose, g_ref, p);
+    // the spiral-vortex element of each cluster (eqs 13, 18, 19, 22)
+    T best = std::numeric_limits<T>::infinity();
+    for (int c = 0; c < count_; ++c) {
+      Cluster<T>& cl = clusters_[static_cast<std::size_t>(c)];
+      cl.tangent = cl.sign > 0 ? perp(cl.normal) : Vec2<T>(-perp(cl.normal));
+      if (cl.clearance < best) {
+        best = cl.clearance;
+        out.closest = c;
+      }
+    }
+    for (int c = 0; c < count_; ++c) {
+      if (p.obstacle_mode == ObstacleMode::kClosest && c != out.closest) {
+        continue;
+      }
+      const Cluster<T>& cl = clusters_[static_cast<std::size_t>(c)];
+      const T w = window_weight(cl.clearance, p.rho_or);
+      const T scale = w * cl.normal_sum.norm() / std::max(cl.clearance, p.rho_floor);
+      out.velocity += scale * (k_n * cl.normal + k_t * cl.tangent);
+      out.weight = std::max(out.weight, w);
+    }
+    out.clusters = count_;
+    remember(nw);
+    return out;
+  }
+
+ private:
+  // find-union over window positions (indices into window_)
+  int find(int i) noexcept {
+    while (parent_[static_cast<std::size_t>(i)] != i) {
+      const auto iu = static_cast<std::size_t>(i);
+      parent_[iu] = parent_[static_cast<std::size_t>(parent_[iu])];
+      i = parent_[iu];
+    }
+    return i;
+  }
+
+  void unite(int a, int b) noexcept {
+    a = find(a);
+    b = find(b);
+    if (a != b) {
+      parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+  }
+
+  T hit_distance(int ka, int kb) const noexcept {
+    return (hit_[static_cast<std::size_t>(ka)] - hit_[static_cast<std::size_t>(kb)]).norm();
+  }
+
+  // §2.2 steps 2 and 2b: link neighbouring window rays, then close see-through gaps
+  void label_window(const RayScan<T, MaxRays>& scan, int nw, const Params<T>& p) noexcept {
+    const int n = scan.count;
+    for (int i = 0; i < nw; ++i) {
+      parent_[static_cast<std::size_t>(i)] = i;
+      pos_of_ray_[static_cast<std::size_t>(window_[static_cast<std::size_t>(i)])] = i;
+    }
+    for (int i = 0; i < nw; ++i) {
+      const int k = window_[static_cast<std::size_t>(i)];
+      int prev = k - 1;
+      if (prev < 0) {
+        if (!scan.full_circle) {
+          continue;
+        }
+        prev = n - 1;
+      }
+      if (prev != k && in_window_[static_cast<std::size_t>(prev)] &&
+          hit_distance(k, prev) < p.d_link) {
+        unite(i, pos_of_ray_[static_cast<std::size_t>(prev)]);
+      }
+    }
+    if (!p.gap_close || nw < 2) {
+      return;
+    }
+    // maximal runs of consecutive window rays (circular for a full scan)
+    int runs = 0;
+    for (int i = 0; i < nw; ++i) {
+      const int k = window_[static_cast<std::size_t>(i)];
+      if (i == 0 || window_[static_cast<std::size_t>(i - 1)] != k - 1) {
+        run_first_[static_cast<std::size_t>(runs)] = i;
+        ++runs;
+      }
+      run_last_[static_cast<std::size_t>(runs - 1)] = i;
+    }
+    if (scan.full_circle && runs > 1 && window_[0] == 0 &&
+        window_[static_cast<std::size_t>(nw - 1)] == n - 1) {
+      // the first and the last run touch across the seam: one run
+      run_first_[0] = run_first_[static_cast<std::size_t>(runs - 1)];
+      --runs;
+    }
+    if (runs < 2) {
+      return;
+    }
+    const int pairs = scan.full_circle ? runs : runs - 1;
+    for (int u = 0; u < pairs; ++u) {
+      const int a = run_last_[static_cast<std::size_t>(u)];
+      const int b = run_first_[static_cast<std::size_t>((u + 1) % runs)];
+      if (hit_distance(window_[static_cast<std::size_t>(a)], window_[static_cast<std::size_t>(b)]) <
+          p.d_link) {
+        unite(a, b);
+      }
+    }
+  }
+
+  // §2.2 step 3: weighted normal, clearance and sample points of each cluster
+  void build_clusters(const RayScan<T, MaxRays>& scan, int nw, const Pose2<T>& pose,
+                      const Params<T>& p, ObstacleTerm<T>& out) noexcept {
+    int roots = 0;
+    for (int i = 0; i < nw; ++i) {
+      if (find(i) == i) {
+        root_slot_[static_cast<std::size_t>(i)] = roots++;
+      }
+    }
+    // raw clusters may exceed capacity: accumulate all, keep the closest MaxClusters
+    for (int c = 0; c < roots; ++c) {
+      raw_[static_cast<std::size_t>(c)] = RawCluster{};
+    }
+    for (int i = 0; i < nw; ++i) {
+      const int k = window_[static_cast<std::size_t>(i)];
+      const auto ku = static_cast<std::size_t>(k);
+      RawCluster& rc = raw_[static_cast<std::size_t>(root_slot_[static_cast<std::size_t>(find(i))])];
+      const T c = clear_[ku];
+      const T q = window_weight(c, p.rho_or) / std::max(c, p.rho_floor);
+      const Vec2<T> n = -unit(pose.theta + scan.angle[ku]);
+      rc.sum += q * n;
+      rc.weight += q;
+      if (c < rc.clearance) {
+        rc.clearance = c;
+        rc.closest_normal = n;
+      }
+      ++rc.rays;
+    }
+    for (int c = 0; c < roots; ++c) {
+      order_[static_cast<std::size_t>(c)] = c;
+    }
+    int keep = roots;
+    if (roots > MaxClusters) {
+      out.overflow = true;
+      keep = MaxClusters;
+      // partial selection sort by clearance: clusters are few in practice
+      for (int a = 0; a < keep; ++a) {
+        int best = a;
+        for (int b = a + 1; b < roots; ++b) {
+          if (raw_[static_cast<std::size_t>(order_[static_cast<std::size_t>(b)])].clearance <
+              raw_[static_cast<std::size_t>(order_[static_cast<std::size_t>(best)])].clearance) {
+            best = b;
+          }
+        }
+        std::swap(order_[static_cast<std::size_t>(a)], order_[static_cast<std::size_t>(best)]);
+      }
+    }
+    for (int c = 0; c < roots; ++c) {
+      slot_of_raw_[static_cast<std::size_t>(c)] = -1;
+    }
+    count_ = keep;
+    for (int c = 0; c < keep; ++c) {
+      const int r = order_[static_cast<std::size_t>(c)];
+      slot_of_raw_[static_cast<std::size_t>(r)] = c;
+      const RawCluster& rc = raw_[static_cast<std::size_t>(r)];
+      Cluster<T>& cl = clusters_[static_cast<std::size_t>(c)];
+      cl = Cluster<T>{};
+      cl.normal_sum = rc.weight > T(0) ? Vec2<T>(rc.sum / rc.weight) : Vec2<T>(Vec2<T>::Zero());
+      const T len = cl.normal_sum.norm();
+      cl.normal = len > T(1e-9) ? Vec2<T>(cl.normal_sum / len) : rc.closest_normal;
+      cl.clearance = rc.clearance;
+      samples_n_[static_cast<std::size_t>(c)] = 0;
+      rays_[static_cast<std::size_t>(c)] = rc.rays;
+      seen_[static_cast<std::size_t>(c)] = 0;
+    }
+    // sample points for association: evenly spaced over each cluster's rays
+    for (int i = 0; i < nw; ++i) {
+      const int slot =
+          slot_of_raw_[static_cast<std::size_t>(root_slot_[static_cast<std::size_t>(find(i))])];
+      if (slot < 0) {
+        continue;
+      }
+      const auto su = static_cast<std::size_t>(slot);
+      const int idx = seen_[su]++;
+      const int rays = rays_[su];
+      // keep ray idx when it falls on one of kSamples even positions (first and last included)
+      const int want = samples_n_[su];
+      if (want < kSamples &&
+          (rays <= kSamples || idx * (kSamples - 1) >= want * (rays - 1))) {
+        samples_[su][static_cast<std::size_t>(want)] =
+            hit_[static_cast<std::size_t>(window_[static_cast<std::size_t>(i)])];
+        samples_n_[su] = want + 1;
+      }
+    }
+  }
+
+  // §2.2 step 4 and §2.4: inherit the sign of a nearby previous cluster, else choose it
+  void associate_and_sign(const RayScan<T, MaxRays>& scan, int nw, const Pose2<T>& pose,
+                          const Vec2<T>& g_ref, const Params<T>& p) noexcept {
+    (void)nw;
+    const T radius = p.d_assoc + p.v_max * p.control_period;
+    for (int c = 0; c < count_; ++c) {
+      const auto cu = static_cast<std::size_t>(c);
+      Cluster<T>& cl = clusters_[cu];
+      T best = std::numeric_limits<T>::infinity();
+      int match = -1;
+      for (int q = 0; q < prev_count_; ++q) {
+        const auto qu = static_cast<std::size_t>(q);
+        for (int a = 0; a < samples_n_[cu]; ++a) {
+          for (int b = 0; b < prev_samples_n_[qu]; ++b) {
+            const T d = (samples_[cu][static_cast<std::size_t>(a)] -
+                         prev_samples_[qu][static_cast<std::size_t>(b)])
+                            .norm();
+            if (d < best) {
+              best = d;
+              match = q;
+            }
+          }
+        }
+      }
+      if (match >= 0 && best < radius) {
+        cl.sign = prev_sign_[static_cast<std::size_t>(match)];
+        cl.is_new = false;
+        continue;
+      }
+      cl.is_new = true;
+      const Vec2<T> t_plus = perp(cl.normal);
+      const T tau = t_plus.dot(g_ref);
+      if (std::abs(tau) > p.tau_tie) {
+        cl.sign = tau > T(0) ? 1 : -1;
+      } else {
+        const T f_plus = free_space(scan, pose, t_plus);
+        const T f_minus = free_space(scan, pose, Vec2<T>(-t_plus));
+        // equal within a centimetre is a tie (rounding of a symmetric scan): s = +1
+        cl.sign = f_plus >= f_minus - T(0.01) ? 1 : -1;
+      }
+    }
+  }
+
+  // mean range of the rays within +-45 degrees of a world direction (no return = range_max)
+  static T free_space(const RayScan<T, MaxRays>& scan, const Pose2<T>& pose,
+                      const Vec2<T>& dir_W) noexcept {
+    const T a_R = std::atan2(dir_W.y(), dir_W.x()) - pose.theta;
+    T sum = T(0);
+    int n = 0;
+    for (int k = 0; k < scan.count; ++k) {
+      T r;
+      bool has_return;
+      if (!ray_range(scan, k, r, has_return)) {
+        continue;
+      }
+      if (std::abs(wrap(scan.angle[static_cast<std::size_t>(k)] - a_R)) < kPi<T> / T(4)) {
+        sum += has_return ? std::min(r, scan.range_max) : scan.range_max;
+        ++n;
+      }
+    }
+    return n > 0 ? sum / T(n) : T(0);
+  }
+
+  void remember(int nw) noexcept {
+    (void)nw;
+    prev_count_ = count_;
+    for (int c = 0; c < count_; ++c) {
+      const auto cu = static_cast<std::size_t>(c);
+      prev_sign_[cu] = clusters_[cu].sign;
+      prev_samples_n_[cu] = samples_n_[cu];
+      prev_samples_[cu] = samples_[cu];
+    }
+  }
+
+  struct RawCluster {
+    Vec2<T> sum = Vec2<T>::Zero();
+    T weight = T(0);
+    T clearance = std::numeric_limits<T>::infinity();
+    Vec2<T> closest_normal = Vec2<T>(1, 0);
+    int rays = 0;
+  };
+
+  template <class U, int Size>
+  using Buf = std::array<U, static_cast<std::size_t>(Size)>;
+
+  // state kept between ticks
+  int prev_count_ = 0;
+  Buf<std::int8_t, MaxClusters> prev_sign_{};
+  Buf<int, MaxClusters> prev_samples_n_{};
+  Buf<Buf<Vec2<T>, kSamples>, MaxClusters> prev_samples_{};
+  bool engaged_ = false;
+  T far_time_ = T(0);
+  // this tick (kept as members so that the step's stack use stays small on firmware)
+  int count_ = 0;
+  Buf<Cluster<T>, MaxClusters> clusters_{};
+  Buf<int, MaxClusters> samples_n_{};
+  Buf<int, MaxClusters> rays_{};
+  Buf<int, MaxClusters> seen_{};
+  Buf<Buf<Vec2<T>, kSamples>, MaxClusters> samples_{};
+  Buf<bool, MaxRays> in_window_{};
+  Buf<int, MaxRays> window_{};
+  Buf<int, MaxRays> pos_of_ray_{};
+  Buf<T, MaxRays> clear_{};
+  Buf<Vec2<T>, MaxRays> hit_{};
+  Buf<int, MaxRays> parent_{};
+  Buf<int, MaxRays> root_slot_{};
+  Buf<int, MaxRays> run_first_{};
+  Buf<int, MaxRays> run_last_{};
+  Buf<RawCluster, MaxRays> raw_{};
+  Buf<int, MaxRays> order_{};
+  Buf<int, MaxRays> slot_of_raw_{};
+};
+
+}  // namespace vpf::detail

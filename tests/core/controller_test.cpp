@@ -1,0 +1,334 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <vpf/controller.hpp>
+
+#include "test_world.hpp"
+
+namespace vpf {
+namespace {
+
+using testing::box_walls;
+using testing::run_goal;
+using testing::scan_at;
+using testing::Segment;
+using testing::trap;
+
+template <class T>
+class ControllerTyped : public ::testing::Test {};
+
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(ControllerTyped, Scalars);
+
+template <class T>
+T tol() {
+  return std::is_same_v<T, float> ? T(1e-4) : T(1e-9);
+}
+
+TYPED_TEST(ControllerTyped, FreeSpaceDrivesStraightAtCruiseAndSlowsNearGoal) {
+  using T = TypeParam;
+  GoalController<T, 360> ctl;
+  RayScan<T, 360> empty;
+  scan_at(Pose2<T>{}, {}, {}, empty);  // no walls: every ray is +inf
+  Command<T> cmd;
+  // far from the goal and facing it: v = v_max (1 - e^{-rho/rho_GR}), no turn
+  ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(10), T(0)), empty, T(0.1), cmd), Status::kOk);
+  EXPECT_NEAR(cmd.v, T(0.4) * (T(1) - std::exp(T(-20))), tol<T>());
+  EXPECT_NEAR(cmd.omega, T(0), tol<T>());
+  EXPECT_EQ(ctl.info().mode, Mode::kFree);
+  // at rho = rho_GR the speed is 63 % of cruise
+  ctl.reset();
+  ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(0.5), T(0)), empty, T(0.1), cmd), Status::kOk);
+  EXPECT_NEAR(cmd.v, T(0.4) * (T(1) - std::exp(T(-1))), tol<T>());
+}
+
+TYPED_TEST(ControllerTyped, FreeSpaceRunStopsWithinGoalTolerance) {
+  using T = TypeParam;
+  GoalController<T, 360> ctl;
+  const auto res = run_goal(ctl, Pose2<double>{0, 0, 0}, Vec2<double>(4, 0), {}, 60);
+  ASSERT_TRUE(res.delivered);
+  EXPECT_LT(std::hypot(res.final_pose.x - 4, res.final_pose.y), 0.05);
+  // 4 m at 0.4 m/s is 10 s; the exponential approach adds a few time constants (1.25 s each)
+  EXPECT_GT(res.time, 10.0);
+  EXPECT_LT(res.time, 20.0);
+  // delivered is latched: a later step keeps the stop even off the goal
+  RayScan<T, 360> empty;
+  Command<T> cmd{T(1), T(1)};
+  EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(4), T(0)), empty, T(0.1), cmd), Status::kDelivered);
+  EXPECT_EQ(cmd.v, T(0));
+  EXPECT_EQ(cmd.omega, T(0));
+}
+
+TYPED_TEST(ControllerTyped, TurnsTowardGoalBehind) {
+  using T = TypeParam;
+  GoalController<T, 360> ctl;
+  RayScan<T, 360> empty;
+  scan_at(Pose2<T>{}, {}, {}, empty);
+  Command<T> cmd;
+  ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(0), T(5)), empty, T(0.1), cmd), Status::kOk);
+  EXPECT_NEAR(cmd.v, T(0), tol<T>());  // goal at 90 degrees: no forward component
+  EXPECT_NEAR(cmd.omega, T(1), tol<T>());  // k_h (pi/2) / tau_h saturates at omega_max
+}
+
+// mirroring the world about the heading mirrors the command, except on an exact tie
+TYPED_TEST(ControllerTyped, MirrorSymmetricScanMirrorsCommandOutsideTie) {
+  using T = TypeParam;
+  const std::vector<Segment> wall = {{1.2, -1.0, 1.2, 1.5}};
+  const std::vector<Segment> mirrored = {{1.2, 1.0, 1.2, -1.5}};
+  GoalController<T, 360> a, b;
+  RayScan<T, 360> sa, sb;
+  scan_at(Pose2<T>{}, wall, {}, sa);
+  scan_at(Pose2<T>{}, mirrored, {}, sb);
+  Command<T> ca, cb;
+  ASSERT_EQ(a.step(Pose2<T>{}, Vec2<T>(T(5), T(0.8)), sa, T(0.1), ca), Status::kOk);
+  ASSERT_EQ(b.step(Pose2<T>{}, Vec2<T>(T(5), T(-0.8)), sb, T(0.1), cb), Status::kOk);
+  EXPECT_NEAR(ca.v, cb.v, T(1e-4));
+  EXPECT_NEAR(ca.omega, -cb.omega, T(1e-4));
+  EXPECT_GT(std::abs(ca.omega), T(0.01));
+}
+
+TYPED_TEST(ControllerTyped, ExactTieIsBrokenTheSameWayEveryTime) {
+  using T = TypeParam;
+  // a wall straight across the goal line, symmetric about the heading: tau = 0
+  const std::vector<Segment> wall = {{1.0, -2.0, 1.0, 2.0}};
+  RayScan<T, 360> s;
+  scan_at(Pose2<T>{}, wall, {}, s);
+  GoalController<T, 360> ctl;
+  Command<T> c1;
+  ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0)), s, T(0.1), c1), Status::kOk);
+  // equal free space on both sides: s = +1, the tangent R(+pi/2) N points to -y (N = -x)
+  // so the robot turns right (omega < 0); a fresh controller does the same
+  EXPECT_LT(c1.omega, T(0));
+  GoalController<T, 360> again;
+  Command<T> c2;
+  ASSERT_EQ(again.step(Pose2<T>{}, Vec2<T>(T(5), T(0)), s, T(0.1), c2), Status::kOk);
+  EXPECT_EQ(c1.omega, c2.omega);
+}
+
+TYPED_TEST(ControllerTyped, CorridorWallsCancel) {
+  using T = TypeParam;
+  // 1.4 m corridor along x; robot on the centre line, goal ahead
+  const std::vector<Segment> corridor = {{-5, 0.7, 5, 0.7}, {-5, -0.7, 5, -0.7}};
+  RayScan<T, 360> s;
+  scan_at(Pose2<T>{}, corridor, {}, s);
+  GoalController<T, 360> ctl;
+  Command<T> cmd;
+  ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0)), s, T(0.1), cmd), Status::kOk);
+  EXPECT_EQ(ctl.info().clusters, 2);
+  EXPECT_NEAR(cmd.omega, T(0), T(1e-3));
+  EXPECT_GT(cmd.v, T(0.35));
+  // off-centre, the push is back toward the middle
+  RayScan<T, 360> off;
+  const Pose2<T> p{T(0), T(0.2), T(0)};
+  scan_at(p, corridor, {}, off);
+  GoalController<T, 360> ctl2;
+  ASSERT_EQ(ctl2.step(p, Vec2<T>(T(5), T(0.2)), off, T(0.1), cmd), Status::kOk);
+  EXPECT_LT(cmd.omega, T(0));
+}
+
+TYPED_TEST(ControllerTyped, WallAheadNeverRaisesSpeedAsItGetsCloser) {
+  using T = TypeParam;
+  T last = T(1e9);
+  for (double x = 3.0; x > 0.055; x -= 0.01) {
+    const std::vector<Segment> wall = {{x + 0.25, -3, x + 0.25, 3}};
+    RayScan<T, 360> s;
+    scan_at(Pose2<T>{}, wall, {}, s);
+    GoalController<T, 360> ctl;
+    Command<T> cmd;
+    ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(10), T(0.5)), s, T(0.1), cmd), Status::kOk);
+    EXPECT_LE(cmd.v, last + T(1e-6)) << "wall clearance " << x;
+    last = cmd.v;
+  }
+  EXPECT_LE(last, T(0.4 * 0.1) + T(1e-6));  // the safety layer's floor near contact
+}
+
+TEST(ControllerTrap, FlatWallVpPassesApfAndKt0Stall) {
+  const auto wall = trap("wall");
+  const Vec2<double> goal(9, 0);
+  Params<double> vp = default_params<double>();
+  vp.escape = false;
+  GoalController<double, 360> reactive(vp);
+  const auto r_vp = run_goal(reactive, Pose2<double>{1, 0.1, 0}, goal, wall, 240);
+  EXPECT_TRUE(r_vp.delivered);
+  EXPECT_GT(r_vp.min_clearance, 0.05);
+
+  Params<double> kt0 = vp;
+  kt0.k_t = 0;
+  GoalController<double, 360> no_vortex(kt0);
+  const auto r_kt0 = run_goal(no_vortex, Pose2<double>{1, 0.1, 0}, goal, wall, 60);
+  EXPECT_FALSE(r_kt0.delivered);
+  EXPECT_LT(r_kt0.final_pose.x, 6.0);
+  EXPECT_LT(r_kt0.moved_last_10s, 0.05);  // stalled in the local minimum
+
+  Params<double> apf = vp;
+  apf.method = Method::kApf;
+  GoalController<double, 360> baseline(apf);
+  const auto r_apf = run_goal(baseline, Pose2<double>{1, 0.1, 0}, goal, wall, 60);
+  EXPECT_FALSE(r_apf.delivered);
+  EXPECT_LT(r_apf.final_pose.x, 6.0);
+  EXPECT_LT(r_apf.moved_last_10s, 0.05);
+}
+
+TEST(ControllerTrap, DeepUTrapNeedsTheEscapeMode) {
+  const auto u3 = trap("U3");
+  const Vec2<double> goal(9, 0);
+  Params<double> reactive_p = default_params<double>();
+  reactive_p.escape = false;
+  GoalController<double, 360> reactive(reactive_p);
+  const auto r = run_goal(reactive, Pose2<double>{1, 0.0, 0}, goal, u3, 240);
+  EXPECT_FALSE(r.delivered);  // §6.2: the paper's reactive law loops in a deep U
+
+  GoalController<double, 360> with_escape;  // default: escape on
+  const auto e = run_goal(with_escape, Pose2<double>{1, 0.0, 0}, goal, u3, 240);
+  EXPECT_TRUE(e.delivered);
+  EXPECT_GE(e.circulation_episodes, 1);
+  EXPECT_GT(e.min_clearance, 0.05);
+}
+
+TEST(ControllerRobots, HeadOnPairResolvedByKeepRight) {
+  // two robots swap places along the x axis; each sees the other as a robot return
+  using testing::Disc;
+  GoalController<double, 360> a, b;
+  Pose2<double> pa{0, 0, 0}, pb{6, 0, kPi<double>};
+  const Vec2<double> ga(6, 0), gb(0, 0);
+  RayScan<double, 360> sa, sb;
+  double min_clear = 1e9;
+  bool da = false, db = false;
+  for (int k = 0; k < 600 && !(da && db); ++k) {
+    scan_at(pa, {}, {Disc{pb.x, pb.y, 0.25, 1}}, sa);
+    scan_at(pb, {}, {Disc{pa.x, pa.y, 0.25, 0}}, sb);
+    Command<double> ca, cb;
+    da = a.step(pa, ga, sa, 0.1, ca) == Status::kDelivered;
+    db = b.step(pb, gb, sb, 0.1, cb) == Status::kDelivered;
+    for (int s = 0; s < 5; ++s) {
+      pa = integrate_unicycle(pa, ca, 0.02);
+      pb = integrate_unicycle(pb, cb, 0.02);
+      min_clear = std::min(min_clear, std::hypot(pa.x - pb.x, pa.y - pb.y) - 0.5);
+    }
+  }
+  EXPECT_TRUE(da);
+  EXPECT_TRUE(db);
+  EXPECT_GT(min_clear, 0.0);
+}
+
+TEST(ControllerRobots, WithoutTangentHeadOnPairDeadlocks) {
+  using testing::Disc;
+  Params<double> p = default_params<double>();
+  p.k_tr = 0;
+  GoalController<double, 360> a(p), b(p);
+  Pose2<double> pa{0, 0, 0}, pb{6, 0, kPi<double>};
+  RayScan<double, 360> sa, sb;
+  bool da = false;
+  for (int k = 0; k < 600; ++k) {
+    scan_at(pa, {}, {Disc{pb.x, pb.y, 0.25, 1}}, sa);
+    scan_at(pb, {}, {Disc{pa.x, pa.y, 0.25, 0}}, sb);
+    Command<double> ca, cb;
+    da = a.step(pa, Vec2<double>(6, 0), sa, 0.1, ca) == Status::kDelivered || da;
+    (void)b.step(pb, Vec2<double>(0, 0), sb, 0.1, cb);
+    pa = integrate_unicycle(pa, ca, 0.1);
+    pb = integrate_unicycle(pb, cb, 0.1);
+  }
+  EXPECT_FALSE(da);  // the control for the test above: keep-right is what resolves it
+}
+
+TEST(ControllerGoal, GoalNextToWallIsReachedWithGnron) {
+  // goal 0.45 m in front of a wall (§8 GNRON test)
+  const std::vector<Segment> wall = {{5.45, -3, 5.45, 3}};
+  GoalController<double, 360> on;
+  const auto r_on = run_goal(on, Pose2<double>{0, 0, 0}, Vec2<double>(5, 0), wall, 60);
+  EXPECT_TRUE(r_on.delivered);
+  Params<double> p = default_params<double>();
+  p.gnron = false;
+  p.escape = false;
+  GoalController<double, 360> off(p);
+  const auto r_off = run_goal(off, Pose2<double>{0, 0, 0}, Vec2<double>(5, 0), wall, 60);
+  EXPECT_FALSE(r_off.delivered);
+  EXPECT_GT(std::hypot(r_off.final_pose.x - 5, r_off.final_pose.y), 0.2);
+}
+
+TEST(ControllerSafety, StopsWhenSomethingIsTooCloseInFront) {
+  const std::vector<Segment> wall = {{0.28, -1, 0.28, 1}};  // clearance 0.03 m < c_stop
+  RayScan<double, 360> s;
+  scan_at(Pose2<double>{}, wall, {}, s);
+  Params<double> p = default_params<double>();
+  p.k_n = 0;
+  p.k_t = 0;  // only the safety layer can stop it
+  GoalController<double, 360> ctl(p);
+  Command<double> cmd;
+  ASSERT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(5, 0), s, 0.1, cmd), Status::kOk);
+  EXPECT_EQ(cmd.v, 0.0);
+}
+
+TEST(ControllerState, ResetForgetsEverything) {
+  const std::vector<Segment> wall = {{1.0, -2.0, 1.0, 2.0}};
+  RayScan<double, 360> s;
+  scan_at(Pose2<double>{}, wall, {}, s);
+  GoalController<double, 360> ctl;
+  Command<double> first, again;
+  ASSERT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(5, 0), s, 0.1, first), Status::kOk);
+  for (int i = 0; i < 20; ++i) {
+    Command<double> c;
+    (void)ctl.step(Pose2<double>{0, 0, 0.3}, Vec2<double>(5, 1), s, 0.1, c);
+  }
+  ctl.reset();
+  ASSERT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(5, 0), s, 0.1, again), Status::kOk);
+  EXPECT_EQ(first.v, again.v);
+  EXPECT_EQ(first.omega, again.omega);
+  EXPECT_EQ(ctl.info().circulation_episodes, 0);
+}
+
+TEST(ControllerStatus, BadInputsStopWithAStatus) {
+  GoalController<double, 8> ctl;
+  RayScan<double, 8> s;
+  Command<double> cmd{1, 1};
+  const double nan = std::nan("");
+  EXPECT_EQ(ctl.step(Pose2<double>{nan, 0, 0}, Vec2<double>(1, 0), s, 0.1, cmd),
+            Status::kNonFiniteInput);
+  EXPECT_EQ(cmd.v, 0.0);
+  EXPECT_EQ(cmd.omega, 0.0);
+  EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(nan, 0), s, 0.1, cmd), Status::kNonFiniteInput);
+  EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(1, 0), s, 0.0, cmd), Status::kInvalidDt);
+  EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(1, 0), s, -1.0, cmd), Status::kInvalidDt);
+  for (int i = 0; i < 9; ++i) {
+    (void)s.push_back(0.1 * i, 1.0, HitClass::kStatic);
+  }
+  EXPECT_TRUE(s.overflow);
+  EXPECT_EQ(s.count, 8);
+  EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(1, 0), s, 0.1, cmd), Status::kScanOverflow);
+  s.clear();
+  (void)s.push_back(0.5, 1.0, HitClass::kStatic);
+  (void)s.push_back(0.1, 1.0, HitClass::kStatic);  // not sorted
+  EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(1, 0), s, 0.1, cmd), Status::kInvalidScan);
+  Params<double> bad = default_params<double>();
+  bad.v_max = -1;
+  EXPECT_EQ(validate(bad), Status::kInvalidParams);
+  GoalController<double, 8> invalid(bad);
+  s.clear();
+  EXPECT_EQ(invalid.step(Pose2<double>{}, Vec2<double>(1, 0), s, 0.1, cmd), Status::kInvalidParams);
+  EXPECT_EQ(cmd.v, 0.0);
+}
+
+TEST(ControllerStatus, ReportsClusterOverflowAndKeepsClosest) {
+  // many separate posts around the robot: more clusters than capacity 4
+  std::vector<Segment> posts;
+  for (int i = 0; i < 12; ++i) {
+    const double a = i * 2 * kPi<double> / 12;
+    const double r = 0.6 + 0.02 * i;
+    posts.push_back({r * std::cos(a) - 0.01, r * std::sin(a), r * std::cos(a) + 0.01, r * std::sin(a)});
+  }
+  RayScan<double, 720> s;
+  scan_at(Pose2<double>{}, posts, {}, s);
+  Params<double> p = default_params<double>();
+  p.gap_close = false;  // the posts are closer than d_link: gap closing would merge them
+  GoalController<double, 720, 4> ctl(p);
+  Command<double> cmd;
+  EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(5, 0), s, 0.1, cmd), Status::kClusterOverflow);
+  EXPECT_EQ(ctl.info().clusters, 4);
+  EXPECT_TRUE(std::isfinite(cmd.v));
+}
+
+}  // namespace
+}  // namespace vpf

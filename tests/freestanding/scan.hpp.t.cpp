@@ -1,0 +1,4 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// Compile-only: <vpf/scan.hpp> stands alone without exceptions, RTTI or heap.
+#include <vpf/scan.hpp>
