@@ -1,0 +1,38 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// BM_ControllerStep/<rays> (double) and BM_ControllerStepFloat/<rays>: one VP controller
+// step with a wall, a corner and a robot in view. Items = controller steps.
+#include <benchmark/benchmark.h>
+
+#include <vpf/controller.hpp>
+
+#include "../core/test_world.hpp"
+
+namespace {
+
+template <class T, int N>
+void controller_step(benchmark::State& state) {
+  const int rays = static_cast<int>(state.range(0));
+  const auto walls = vpf::testing::trap("U3");
+  const vpf::Pose2<T> pose{T(4.6), T(0.4), T(0.3)};
+  vpf::RayScan<T, N> scan;
+  vpf::testing::scan_at(pose, walls, {vpf::testing::Disc{5.2, 0.9, 0.25, 1}}, scan, rays);
+  vpf::GoalController<T, N> ctl;
+  const vpf::Vec2<T> goal(T(9), T(0));
+  vpf::Command<T> cmd;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ctl.step(pose, goal, scan, T(0.1), cmd));
+    benchmark::DoNotOptimize(cmd);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_ControllerStep(benchmark::State& state) { controller_step<double, 360>(state); }
+
+void BM_ControllerStepFloat(benchmark::State& state) { controller_step<float, 360>(state); }
+
+}  // namespace
+
+BENCHMARK(BM_ControllerStep)->Arg(64)->Arg(360);
+BENCHMARK(BM_ControllerStepFloat)->Arg(64)->Arg(360);
+BENCHMARK_MAIN();

@@ -1,0 +1,146 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <vpf/controller.hpp>
+#include <vpf/kinematics.hpp>
+
+#include "test_world.hpp"
+
+namespace vpf {
+namespace {
+
+// range/bearing of the leader's centre as the follower's sensor would report it
+template <class T>
+LeaderObservation<T> observe(const Pose2<T>& f, const Pose2<T>& l, bool with_heading) {
+  LeaderObservation<T> z;
+  z.visible = true;
+  z.range = std::hypot(l.x - f.x, l.y - f.y);
+  z.bearing = wrap(std::atan2(l.y - f.y, l.x - f.x) - f.theta);
+  z.has_heading = with_heading;
+  z.relative_heading = wrap(l.theta - f.theta);
+  return z;
+}
+
+struct FormationRun {
+  double final_l_error = 0;
+  double final_psi_error = 0;
+  double max_abs_v = 0;
+};
+
+template <class T>
+FormationRun run_formation(bool with_heading, double occlude_from, double occlude_to) {
+  FollowerController<T, 360> follower;
+  const FormationSlot<T> slot{T(1.2), T(2.53)};
+  Pose2<double> leader{0, 0, 0};
+  Pose2<double> f{-1.5, 1.5, -0.3};  // off its slot
+  RayScan<T, 360> empty;
+  testing::scan_at(Pose2<T>{}, {}, {}, empty);
+  FormationRun out;
+  const Command<double> lead_cmd{0.3, 0.0};
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * 0.1;
+    const Pose2<T> ft{T(f.x), T(f.y), T(f.theta)};
+    LeaderObservation<T> z =
+        observe(ft, Pose2<T>{T(leader.x), T(leader.y), T(leader.theta)}, with_heading);
+    z.visible = !(t >= occlude_from && t < occlude_to);
+    Command<T> cmd;
+    const Status s = follower.step(ft, z, slot, empty, T(0.1), cmd);
+    EXPECT_TRUE(is_usable(s));
+    out.max_abs_v = std::max(out.max_abs_v, std::abs(double(cmd.v)));
+    f = integrate_unicycle(f, Command<double>{double(cmd.v), double(cmd.omega)}, 0.1);
+    leader = integrate_unicycle(leader, lead_cmd, 0.1);
+  }
+  // errors of the true geometry, on the offset point
+  const double px = f.x + 0.2 * std::cos(f.theta), py = f.y + 0.2 * std::sin(f.theta);
+  const double l = std::hypot(px - leader.x, py - leader.y);
+  const double psi = wrap(std::atan2(py - leader.y, px - leader.x) - leader.theta);
+  out.final_l_error = l - 1.2;
+  out.final_psi_error = wrap(2.53 - psi);
+  return out;
+}
+
+template <class T>
+class FollowerTyped : public ::testing::Test {};
+
+using Scalars = ::testing::Types<float, double>;
+TYPED_TEST_SUITE(FollowerTyped, Scalars);
+
+TYPED_TEST(FollowerTyped, ConvergesToSlotFromRangeBearingOnly) {
+  const FormationRun r = run_formation<TypeParam>(false, -1, -1);
+  EXPECT_LT(std::abs(r.final_l_error), 0.05);
+  EXPECT_LT(std::abs(r.final_psi_error), 0.05);
+  EXPECT_LE(r.max_abs_v, 0.5 + 1e-6);
+}
+
+TYPED_TEST(FollowerTyped, ConvergesWithRelativeHeading) {
+  const FormationRun r = run_formation<TypeParam>(true, -1, -1);
+  EXPECT_LT(std::abs(r.final_l_error), 0.05);
+  EXPECT_LT(std::abs(r.final_psi_error), 0.05);
+}
+
+TYPED_TEST(FollowerTyped, DeadReckonsThroughAShortOcclusion) {
+  // occluded for 2 s late in the run: the estimate coasts with the leader, no jump after
+  const FormationRun r = run_formation<TypeParam>(false, 30, 32);
+  EXPECT_LT(std::abs(r.final_l_error), 0.05);
+  EXPECT_LT(std::abs(r.final_psi_error), 0.05);
+}
+
+TEST(Follower, NeverSeenLeaderStops) {
+  FollowerController<double, 16> f;
+  RayScan<double, 16> s;
+  Command<double> cmd{1, 1};
+  LeaderObservation<double> z;  // not visible
+  EXPECT_EQ(f.step(Pose2<double>{}, z, FormationSlot<double>{}, s, 0.1, cmd),
+            Status::kLeaderUnknown);
+  EXPECT_EQ(cmd.v, 0.0);
+  EXPECT_EQ(cmd.omega, 0.0);
+}
+
+TEST(Follower, OccludedLongerThanDeadReckoningHoldsTheEstimate) {
+  FollowerController<double, 16> f;
+  RayScan<double, 16> s;
+  Command<double> cmd;
+  LeaderObservation<double> z;
+  z.visible = true;
+  // leader ahead, moving +x at 0.3 m/s (consecutive measurements 3 cm apart)
+  for (int k = 0; k < 30; ++k) {
+    z.range = 1.2 + 0.03 * k;
+    z.bearing = 0;
+    ASSERT_EQ(f.step(Pose2<double>{}, z, FormationSlot<double>{1.2, kPi<double>}, s, 0.1, cmd),
+              Status::kOk);
+  }
+  EXPECT_NEAR(f.leader_estimate().speed, 0.3, 0.01);
+  z.visible = false;
+  for (int k = 0; k < 60; ++k) {
+    ASSERT_EQ(f.step(Pose2<double>{}, z, FormationSlot<double>{1.2, kPi<double>}, s, 0.1, cmd),
+              Status::kOk);
+  }
+  // dead reckoning for 3 s at 0.3 m/s moved the estimate 0.9 m, then it held
+  EXPECT_NEAR(f.leader_estimate().position.x(), 1.2 + 0.03 * 29 + 0.9, 0.05);
+  EXPECT_FALSE(f.info().leader_visible);
+}
+
+TEST(Follower, CommandIsInvariantUnderARigidMotionOfTheWholeScene) {
+  // the follower's command depends only on relative geometry
+  const Pose2<double> f0{0.3, -0.2, 0.4};
+  const Pose2<double> l0{1.5, 0.5, 0.1};
+  const double rot = 1.1, tx = 5.0, ty = -3.0;
+  auto move = [&](const Pose2<double>& p) {
+    return Pose2<double>{tx + std::cos(rot) * p.x - std::sin(rot) * p.y,
+                         ty + std::sin(rot) * p.x + std::cos(rot) * p.y, wrap(p.theta + rot)};
+  };
+  RayScan<double, 16> s;
+  FollowerController<double, 16> a, b;
+  Command<double> ca, cb;
+  const FormationSlot<double> slot{1.2, 2.53};
+  ASSERT_EQ(a.step(f0, observe(f0, l0, true), slot, s, 0.1, ca), Status::kOk);
+  ASSERT_EQ(b.step(move(f0), observe(move(f0), move(l0), true), slot, s, 0.1, cb), Status::kOk);
+  EXPECT_NEAR(ca.v, cb.v, 1e-9);
+  EXPECT_NEAR(ca.omega, cb.omega, 1e-9);
+}
+
+}  // namespace
+}  // namespace vpf

@@ -1,0 +1,61 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// Zero heap allocations per step: a replaced global operator new counts every allocation.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include <gtest/gtest.h>
+
+#include <vpf/controller.hpp>
+
+#include "test_world.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// NOLINTBEGIN(cppcoreguidelines-no-malloc)
+void* operator new(std::size_t n) {
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) {
+    return p;
+  }
+  throw std::bad_alloc();
+}
+
+void operator delete(void* p) noexcept { std::free(p); }
+
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// NOLINTEND(cppcoreguidelines-no-malloc)
+
+namespace vpf {
+namespace {
+
+TEST(NoAlloc, StepsAllocateNothing) {
+  const auto walls = testing::trap("U3");
+  RayScan<double, 360> scan;
+  testing::scan_at(Pose2<double>{4.5, 0.3, 0.2}, walls, {testing::Disc{5, 1, 0.25, 3}}, scan);
+  GoalController<double, 360> goal;
+  FollowerController<float, 360> follower;
+  RayScan<float, 360> scan_f;
+  testing::scan_at(Pose2<float>{4.5f, 0.3f, 0.2f}, walls, {}, scan_f);
+  LeaderObservation<float> z;
+  z.visible = true;
+  z.range = 1.2f;
+  z.bearing = 0.3f;
+  const long before = g_allocations.load();
+  for (int i = 0; i < 200; ++i) {
+    Command<double> c;
+    (void)goal.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
+    Command<float> cf;
+    (void)follower.step(Pose2<float>{4.5f, 0.3f, 0.2f}, z, FormationSlot<float>{}, scan_f, 0.1f, cf);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  // the counter works: a vector allocates
+  { std::vector<int> v(10); (void)v; }
+  EXPECT_GT(g_allocations.load() - before, 0);
+}
+
+}  // namespace
+}  // namespace vpf
