@@ -4,7 +4,7 @@
 #
 # Installs the Debian 12 packages vpf needs, and only those that are missing (idempotent).
 #   scripts/setup.sh            build + test dependencies
-#   scripts/setup.sh --full     also the extra tools of the `full` CI mode (arm cross compiler, ...)
+#   scripts/setup.sh --full     also the extra tools of the `full` CI mode (clang sanitizers, fuzzers)
 set -euo pipefail
 
 # why each package is here:
@@ -18,12 +18,13 @@ set -euo pipefail
 #   libbenchmark-dev            benchmarks registered in ctest
 #   clang-format                format check in CI
 #   librsvg2-bin libxml2-utils  picture tests rasterize and parse the SVG we write
+#   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib   the core links into a Cortex-M4F image
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
-  librsvg2-bin libxml2-utils)
+  librsvg2-bin libxml2-utils gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib)
 if [[ "${1:-}" == "--full" ]]; then
-  # firmware cross build of the core, clang for sanitizers and fuzzing
-  packages+=(gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib clang libclang-rt-14-dev)
+  # clang for sanitizers and fuzzing
+  packages+=(clang libclang-rt-14-dev)
 fi
 
 missing=()

@@ -62,3 +62,17 @@ set_tests_properties(package.consumer PROPERTIES LABELS package)
 if(VPF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# the core links into a real Cortex-M4F image (Debian gcc-arm-none-eabi + newlib libstdc++)
+find_program(VPF_ARM_CXX arm-none-eabi-g++)
+if(VPF_ARM_CXX)
+  add_test(NAME firmware.cortex_m4 COMMAND ${CMAKE_COMMAND} -DCXX=${VPF_ARM_CXX}
+    -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/firmware/firmware_main.cpp
+    -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN=${EIGEN3_INCLUDE_DIR}
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build.cmake)
+else()
+  # fail, not skip: the firmware contract is part of what the suite checks
+  add_test(NAME firmware.cortex_m4 COMMAND ${CMAKE_COMMAND} -E false)
+  message(WARNING "arm-none-eabi-g++ not found: firmware.cortex_m4 will fail (run scripts/setup.sh)")
+endif()
+set_tests_properties(firmware.cortex_m4 PROPERTIES LABELS firmware)
