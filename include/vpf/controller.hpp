@@ -57,13 +57,13 @@ struct StepInfo {
   Mode mode = Mode::kStopped;
   T clearance_static = std::numeric_limits<T>::infinity();  ///< min clearance to static returns [m]
   T clearance_robot = std::numeric_limits<T>::infinity();   ///< min clearance to robot returns [m]
-  int clusters = 0;               ///< obstacle clusters in the window
-  int circulation_episodes = 0;   ///< trap-escape episodes since reset()
+  int clusters = 0;                                         ///< obstacle clusters in the window
+  int circulation_episodes = 0;                             ///< trap-escape episodes since reset()
   bool circulation_failed = false;  ///< an episode ended by T_circ timeout (a failure, §2.7)
-  bool engaged = false;           ///< an obstacle has been inside the window recently
-  T formation_error_l = T(0);     ///< follower: l - l_d [m]
-  T formation_error_psi = T(0);   ///< follower: wrap(psi_d - psi) [rad]
-  bool leader_visible = false;    ///< follower: the leader was observed this tick
+  bool engaged = false;             ///< an obstacle has been inside the window recently
+  T formation_error_l = T(0);       ///< follower: l - l_d [m]
+  T formation_error_psi = T(0);     ///< follower: wrap(psi_d - psi) [rad]
+  bool leader_visible = false;      ///< follower: the leader was observed this tick
 };
 
 /// A follower's measurement of its leader (method.md §4.3), in the follower's robot frame.
@@ -91,12 +91,12 @@ struct FormationSlot {
 /// The follower's estimate of its leader (§4.3).
 template <class T>
 struct LeaderEstimate {
-  bool valid = false;      ///< at least one observation so far
+  bool valid = false;                  ///< at least one observation so far
   Vec2<T> position = Vec2<T>::Zero();  ///< p_L in the world [m]
-  T heading = T(0);        ///< theta_L [rad]
-  T speed = T(0);          ///< v_L [m/s]
-  T turn_rate = T(0);      ///< omega_L [rad/s]
-  T occluded_time = T(0);  ///< time since the last observation [s]
+  T heading = T(0);                    ///< theta_L [rad]
+  T speed = T(0);                      ///< v_L [m/s]
+  T turn_rate = T(0);                  ///< omega_L [rad/s]
+  T occluded_time = T(0);              ///< time since the last observation [s]
 };
 
 namespace detail {
@@ -266,8 +266,8 @@ class GoalController {
 
   // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
   Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
-                        const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot,
-                        T dt, Mode& mode, bool& overflow) noexcept {
+                        const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot, T dt,
+                        Mode& mode, bool& overflow) noexcept {
     const Params<T>& p = params_;
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
@@ -315,8 +315,7 @@ class GoalController {
                    Vec2<T>& a, Vec2<T>& o) noexcept {
     const Params<T>& p = params_;
     push_history(rho_g, p.v_max * (T(1) - f_g) * dt);
-    if (!circulating_ && field_.engaged() && rho_g > p.rho_gr &&
-        history_count_ == history_len_) {
+    if (!circulating_ && field_.engaged() && rho_g > p.rho_gr && history_count_ == history_len_) {
       const T progress = oldest_rho() - rho_g;
       if (progress < p.trap_progress * expected_sum()) {
         circulating_ = true;
@@ -387,7 +386,8 @@ class GoalController {
     const Vec2<T> d = goal - pose.position();
     const T rho_g = d.norm();
     const T k_att = p.v_max / p.apf_d_star;
-    Vec2<T> f = rho_g <= p.apf_d_star ? Vec2<T>(k_att * d) : Vec2<T>(k_att * p.apf_d_star * d / rho_g);
+    Vec2<T> f =
+        rho_g <= p.apf_d_star ? Vec2<T>(k_att * d) : Vec2<T>(k_att * p.apf_d_star * d / rho_g);
     T c_min = std::numeric_limits<T>::infinity();
     int closest = -1;
     for (int k = 0; k < scan.count; ++k) {

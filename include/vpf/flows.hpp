@@ -51,8 +51,7 @@ Vec2<T> vortex(const Vec2<T>& p, const Vec2<T>& center, T circulation) noexcept 
 
 /// Spiral vortex: a source and a vortex at the same point (eqs 7-9).
 template <class T>
-Vec2<T> spiral_vortex(const Vec2<T>& p, const Vec2<T>& center, T strength,
-                      T circulation) noexcept {
+Vec2<T> spiral_vortex(const Vec2<T>& p, const Vec2<T>& center, T strength, T circulation) noexcept {
   return source(p, center, strength) + vortex(p, center, circulation);
 }
 

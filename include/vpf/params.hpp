@@ -41,61 +41,61 @@ template <class T>
 struct Params {
   Method method = Method::kVelocityPotential;  ///< goal-seeking law
   // robot
-  T radius = T(0.25);          ///< body radius r [m], > 0
-  T v_max = T(0.4);            ///< forward speed limit [m/s], > 0
-  T v_min = T(0);              ///< lowest forward speed [m/s], 0 = no reversing, <= v_max
-  T omega_max = T(1.0);        ///< turn-rate limit [rad/s], > 0
-  T control_period = T(0.1);   ///< T_c [s], > 0; the rate step() is called at
+  T radius = T(0.25);         ///< body radius r [m], > 0
+  T v_max = T(0.4);           ///< forward speed limit [m/s], > 0
+  T v_min = T(0);             ///< lowest forward speed [m/s], 0 = no reversing, <= v_max
+  T omega_max = T(1.0);       ///< turn-rate limit [rad/s], > 0
+  T control_period = T(0.1);  ///< T_c [s], > 0; the rate step() is called at
   // attraction (eqs 11, 12, 15, 21)
-  T k_a = T(1);                ///< attraction gain (eq. 21 forces 1)
-  T rho_gr = T(0.5);           ///< goal slow-down length scale rho_GR [m], > 0
-  T eps_goal = T(0.05);        ///< goal tolerance eps_G [m], > 0
-  bool gnron = true;           ///< attenuate obstacle terms near the goal (§2.5)
+  T k_a = T(1);          ///< attraction gain (eq. 21 forces 1)
+  T rho_gr = T(0.5);     ///< goal slow-down length scale rho_GR [m], > 0
+  T eps_goal = T(0.05);  ///< goal tolerance eps_G [m], > 0
+  bool gnron = true;     ///< attenuate obstacle terms near the goal (§2.5)
   // static obstacles (§2.2-2.4)
-  T rho_or = T(0.8);           ///< safety window on clearance rho_OR [m], > 0
-  T k_n = T(0.10);             ///< normal (source) gain [m^2/s], >= 0
-  T k_t = T(0.20);             ///< tangential (vortex) gain [m^2/s], >= 0
-  T rho_floor = T(0.02);       ///< floor on rho in 1/rho [m], > 0
-  T d_link = T(0.6);           ///< hit points closer than this join one cluster [m], > 0
-  T d_assoc = T(0.3);          ///< association radius across ticks [m], >= 0
-  T tau_tie = T(0.1);          ///< |tangent . goal| below this is a tie, in [0, 1)
-  bool gap_close = true;       ///< merge clusters across see-through sub-robot gaps (§2.2 2b)
+  T rho_or = T(0.8);      ///< safety window on clearance rho_OR [m], > 0
+  T k_n = T(0.10);        ///< normal (source) gain [m^2/s], >= 0
+  T k_t = T(0.20);        ///< tangential (vortex) gain [m^2/s], >= 0
+  T rho_floor = T(0.02);  ///< floor on rho in 1/rho [m], > 0
+  T d_link = T(0.6);      ///< hit points closer than this join one cluster [m], > 0
+  T d_assoc = T(0.3);     ///< association radius across ticks [m], >= 0
+  T tau_tie = T(0.1);     ///< |tangent . goal| below this is a tie, in [0, 1)
+  bool gap_close = true;  ///< merge clusters across see-through sub-robot gaps (§2.2 2b)
   ObstacleMode obstacle_mode = ObstacleMode::kAllClusters;  ///< cluster combination
-  T release_factor = T(1.2);   ///< engagement drops beyond release_factor*rho_OR ...
-  T release_time = T(1.0);     ///< ... for this long [s]
+  T release_factor = T(1.2);  ///< engagement drops beyond release_factor*rho_OR ...
+  T release_time = T(1.0);    ///< ... for this long [s]
   // heading law (§2.6)
-  OmegaMode omega_mode = OmegaMode::kResultant;  ///< omega law
+  OmegaMode omega_mode = OmegaMode::kResultant;   ///< omega law
   SpeedMode speed_mode = SpeedMode::kProjection;  ///< v law
-  T k_h = T(1);                ///< heading gain (the paper's k_a of eq. 23)
-  T tau_h = T(0.5);            ///< heading time constant [s], > 0
-  T k_o = T(3);                ///< obstacle heading gain of paper_sum
+  T k_h = T(1);                                   ///< heading gain (the paper's k_a of eq. 23)
+  T tau_h = T(0.5);                               ///< heading time constant [s], > 0
+  T k_o = T(3);                                   ///< obstacle heading gain of paper_sum
   // safety layer (§2.6)
-  T c_stop = T(0.05);          ///< front clearance below which v = 0 [m], >= 0
-  T c_slow = T(0.3);           ///< slow-down band above c_stop [m], >= 0 (0 = off)
+  T c_stop = T(0.05);                       ///< front clearance below which v = 0 [m], >= 0
+  T c_slow = T(0.3);                        ///< slow-down band above c_stop [m], >= 0 (0 = off)
   T safety_sector = T(1.0471975511965976);  ///< half-angle of the front sector [rad], (0, pi]
   // inter-robot term (§3)
-  T rho_rr = T(0.5);           ///< inter-robot window on clearance [m], > 0
-  T k_nr = T(0.20);            ///< inter-robot normal gain [m^2/s], >= 0
-  T k_tr = T(0.10);            ///< inter-robot "keep right" tangential gain [m^2/s], >= 0
+  T rho_rr = T(0.5);  ///< inter-robot window on clearance [m], > 0
+  T k_nr = T(0.20);   ///< inter-robot normal gain [m^2/s], >= 0
+  T k_tr = T(0.10);   ///< inter-robot "keep right" tangential gain [m^2/s], >= 0
   // trap escape / circulation (§2.7)
-  bool escape = true;          ///< enable the circulation mode
-  T trap_window = T(8);        ///< T_p [s], > control_period
-  T trap_progress = T(0.2);    ///< kappa in (0, 1)
-  T leave_margin = T(0.2);     ///< delta [m], >= 0
-  T c_ref = T(0.4);            ///< boundary-following clearance [m], > 0
-  T k_c = T(1.5);              ///< boundary-following gain, >= 0
+  bool escape = true;              ///< enable the circulation mode
+  T trap_window = T(8);            ///< T_p [s], > control_period
+  T trap_progress = T(0.2);        ///< kappa in (0, 1)
+  T leave_margin = T(0.2);         ///< delta [m], >= 0
+  T c_ref = T(0.4);                ///< boundary-following clearance [m], > 0
+  T k_c = T(1.5);                  ///< boundary-following gain, >= 0
   T circulation_timeout = T(200);  ///< T_circ [s], > 0
   // APF baseline (§6.1)
-  T apf_d_star = T(1.0);       ///< conic/quadratic switch distance [m], > 0
-  T apf_rho0 = T(0.8);         ///< repulsion range [m], > 0
-  T apf_eta = T(0.009);        ///< repulsion gain [m^3/s], >= 0
+  T apf_d_star = T(1.0);  ///< conic/quadratic switch distance [m], > 0
+  T apf_rho0 = T(0.8);    ///< repulsion range [m], > 0
+  T apf_eta = T(0.009);   ///< repulsion gain [m^3/s], >= 0
   // leader-follower (§4)
-  T offset_d = T(0.2);         ///< controlled point ahead of the axle d [m], > 0
-  T a1 = T(0.8);               ///< separation gain [1/s], > 0
-  T a2 = T(0.8);               ///< bearing gain [1/s], > 0
-  T est_alpha = T(0.3);        ///< leader velocity filter weight in (0, 1]
-  T est_v_threshold = T(0.05); ///< below this the rb estimator holds the heading [m/s]
-  T dead_reckon_time = T(3);   ///< dead-reckon an occluded leader this long, then hold [s]
+  T offset_d = T(0.2);          ///< controlled point ahead of the axle d [m], > 0
+  T a1 = T(0.8);                ///< separation gain [1/s], > 0
+  T a2 = T(0.8);                ///< bearing gain [1/s], > 0
+  T est_alpha = T(0.3);         ///< leader velocity filter weight in (0, 1]
+  T est_v_threshold = T(0.05);  ///< below this the rb estimator holds the heading [m/s]
+  T dead_reckon_time = T(3);    ///< dead-reckon an occluded leader this long, then hold [s]
 };
 
 /// The defaults of method.md §9 for a leader or single robot.
@@ -135,17 +135,16 @@ template <class T>
       positive(p.rho_gr) && positive(p.eps_goal) && positive(p.rho_or) && non_negative(p.k_n) &&
       non_negative(p.k_t) && positive(p.rho_floor) && positive(p.d_link) &&
       non_negative(p.d_assoc) && non_negative(p.tau_tie) && p.tau_tie < T(1) &&
-      p.release_factor >= T(1) && std::isfinite(p.release_factor) &&
-      non_negative(p.release_time) && non_negative(p.k_h) && positive(p.tau_h) &&
-      non_negative(p.k_o) && non_negative(p.c_stop) && non_negative(p.c_slow) &&
-      positive(p.safety_sector) && p.safety_sector <= kPi<T> && positive(p.rho_rr) &&
-      non_negative(p.k_nr) && non_negative(p.k_tr) && positive(p.trap_window) &&
-      p.trap_window > p.control_period && positive(p.trap_progress) && p.trap_progress < T(1) &&
-      non_negative(p.leave_margin) && positive(p.c_ref) && non_negative(p.k_c) &&
-      positive(p.circulation_timeout) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
-      non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) && positive(p.a2) &&
-      positive(p.est_alpha) && p.est_alpha <= T(1) && non_negative(p.est_v_threshold) &&
-      non_negative(p.dead_reckon_time);
+      p.release_factor >= T(1) && std::isfinite(p.release_factor) && non_negative(p.release_time) &&
+      non_negative(p.k_h) && positive(p.tau_h) && non_negative(p.k_o) && non_negative(p.c_stop) &&
+      non_negative(p.c_slow) && positive(p.safety_sector) && p.safety_sector <= kPi<T> &&
+      positive(p.rho_rr) && non_negative(p.k_nr) && non_negative(p.k_tr) &&
+      positive(p.trap_window) && p.trap_window > p.control_period && positive(p.trap_progress) &&
+      p.trap_progress < T(1) && non_negative(p.leave_margin) && positive(p.c_ref) &&
+      non_negative(p.k_c) && positive(p.circulation_timeout) && positive(p.apf_d_star) &&
+      positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
+      positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
+      non_negative(p.est_v_threshold) && non_negative(p.dead_reckon_time);
   return ok ? Status::kOk : Status::kInvalidParams;
 }
 

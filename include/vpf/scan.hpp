@@ -30,13 +30,13 @@ struct RayScan {
   static_assert(MaxRays > 0, "MaxRays must be positive");
   static constexpr int kCapacity = MaxRays;
 
-  int count = 0;                                ///< rays in use, 0..MaxRays
-  bool overflow = false;                        ///< a push_back was refused
-  bool full_circle = true;                      ///< rays cover 360 degrees
-  T range_max = T(5);                           ///< sensor range [m], > 0
-  std::array<T, MaxRays> angle{};               ///< ray angle in the robot frame [rad]
-  std::array<T, MaxRays> range{};               ///< measured range [m] (REP-117)
-  std::array<HitClass, MaxRays> hit{};          ///< class of the return
+  int count = 0;                                 ///< rays in use, 0..MaxRays
+  bool overflow = false;                         ///< a push_back was refused
+  bool full_circle = true;                       ///< rays cover 360 degrees
+  T range_max = T(5);                            ///< sensor range [m], > 0
+  std::array<T, MaxRays> angle{};                ///< ray angle in the robot frame [rad]
+  std::array<T, MaxRays> range{};                ///< measured range [m] (REP-117)
+  std::array<HitClass, MaxRays> hit{};           ///< class of the return
   std::array<std::int32_t, MaxRays> robot_id{};  ///< id of the robot hit (kRobot), else -1
 
   /// Removes every ray (keeps range_max and full_circle).

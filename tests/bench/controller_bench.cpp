@@ -27,9 +27,13 @@ void controller_step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 
-void BM_ControllerStep(benchmark::State& state) { controller_step<double, 360>(state); }
+void BM_ControllerStep(benchmark::State& state) {
+  controller_step<double, 360>(state);
+}
 
-void BM_ControllerStepFloat(benchmark::State& state) { controller_step<float, 360>(state); }
+void BM_ControllerStepFloat(benchmark::State& state) {
+  controller_step<float, 360>(state);
+}
 
 }  // namespace
 

@@ -69,7 +69,7 @@ TYPED_TEST(ControllerTyped, TurnsTowardGoalBehind) {
   scan_at(Pose2<T>{}, {}, {}, empty);
   Command<T> cmd;
   ASSERT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(0), T(5)), empty, T(0.1), cmd), Status::kOk);
-  EXPECT_NEAR(cmd.v, T(0), tol<T>());  // goal at 90 degrees: no forward component
+  EXPECT_NEAR(cmd.v, T(0), tol<T>());      // goal at 90 degrees: no forward component
   EXPECT_NEAR(cmd.omega, T(1), tol<T>());  // k_h (pi/2) / tau_h saturates at omega_max
 }
 
@@ -317,7 +317,8 @@ TEST(ControllerStatus, ReportsClusterOverflowAndKeepsClosest) {
   for (int i = 0; i < 12; ++i) {
     const double a = i * 2 * kPi<double> / 12;
     const double r = 0.6 + 0.02 * i;
-    posts.push_back({r * std::cos(a) - 0.01, r * std::sin(a), r * std::cos(a) + 0.01, r * std::sin(a)});
+    posts.push_back(
+        {r * std::cos(a) - 0.01, r * std::sin(a), r * std::cos(a) + 0.01, r * std::sin(a)});
   }
   RayScan<double, 720> s;
   scan_at(Pose2<double>{}, posts, {}, s);

@@ -12,7 +12,8 @@ namespace {
 
 TEST(Kinematics, ArcIntegrationIsExact) {
   // a quarter circle of radius 1: v = 1, omega = 1 for pi/2 seconds
-  const Pose2<double> p = integrate_unicycle(Pose2<double>{}, Command<double>{1, 1}, kPi<double> / 2);
+  const Pose2<double> p =
+      integrate_unicycle(Pose2<double>{}, Command<double>{1, 1}, kPi<double> / 2);
   EXPECT_NEAR(p.x, 1.0, 1e-12);
   EXPECT_NEAR(p.y, 1.0, 1e-12);
   EXPECT_NEAR(p.theta, kPi<double> / 2, 1e-12);
@@ -45,7 +46,8 @@ TEST(Kinematics, WheelSaturationKeepsCurvature) {
 }
 
 TEST(Kinematics, AccelerationLimits) {
-  const Command<double> c = limit_acceleration(Command<double>{0, 0}, Command<double>{1, -3}, 0.5, 2.0, 0.1);
+  const Command<double> c =
+      limit_acceleration(Command<double>{0, 0}, Command<double>{1, -3}, 0.5, 2.0, 0.1);
   EXPECT_NEAR(c.v, 0.05, 1e-12);
   EXPECT_NEAR(c.omega, -0.2, 1e-12);
 }

@@ -24,9 +24,14 @@ void* operator new(std::size_t n) {
   throw std::bad_alloc();
 }
 
-void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
 
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
 // NOLINTEND(cppcoreguidelines-no-malloc)
 
 namespace vpf {
@@ -49,11 +54,15 @@ TEST(NoAlloc, StepsAllocateNothing) {
     Command<double> c;
     (void)goal.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
     Command<float> cf;
-    (void)follower.step(Pose2<float>{4.5f, 0.3f, 0.2f}, z, FormationSlot<float>{}, scan_f, 0.1f, cf);
+    (void)follower.step(Pose2<float>{4.5f, 0.3f, 0.2f}, z, FormationSlot<float>{}, scan_f, 0.1f,
+                        cf);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   // the counter works: a vector allocates
-  { std::vector<int> v(10); (void)v; }
+  {
+    std::vector<int> v(10);
+    (void)v;
+  }
   EXPECT_GT(g_allocations.load() - before, 0);
 }
 

@@ -38,7 +38,8 @@ inline double cast(double px, double py, double a, const std::vector<Segment>& s
   for (const Segment& s : segs) {
     const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
     const double den = dx * (-ey) - dy * (-ex);
-    if (std::abs(den) < 1e-12) continue;
+    if (std::abs(den) < 1e-12)
+      continue;
     const double wx = s.x0 - px, wy = s.y0 - py;
     const double t = (wx * (-ey) - wy * (-ex)) / den;
     const double u = (dx * wy - dy * wx) / den;
@@ -52,7 +53,8 @@ inline double cast(double px, double py, double a, const std::vector<Segment>& s
     const double b = dx * ox + dy * oy;
     const double c = ox * ox + oy * oy - d.r * d.r;
     const double disc = b * b - c;
-    if (disc < 0) continue;
+    if (disc < 0)
+      continue;
     const double t = -b - std::sqrt(disc);
     if (t > 0 && t < best) {
       best = t;
@@ -74,9 +76,10 @@ void scan_at(const Pose2<T>& pose, const std::vector<Segment>& segs, const std::
     const double a = -M_PI + (k + 0.5) * 2 * M_PI / rays;
     int id;
     bool robot;
-    const double r = cast(double(pose.x), double(pose.y), double(pose.theta) + a, segs, discs,
-                          r_max, id, robot);
-    const HitClass c = std::isinf(r) ? HitClass::kNone : (robot ? HitClass::kRobot : HitClass::kStatic);
+    const double r =
+        cast(double(pose.x), double(pose.y), double(pose.theta) + a, segs, discs, r_max, id, robot);
+    const HitClass c =
+        std::isinf(r) ? HitClass::kNone : (robot ? HitClass::kRobot : HitClass::kStatic);
     (void)scan.push_back(T(a), T(r), c, id);
   }
 }
@@ -141,7 +144,8 @@ RunResult run_goal(GoalController<T, N>& ctl, Pose2<double> pose, Vec2<double> g
 inline std::vector<Segment> trap(const char* name) {
   std::vector<Segment> s = box_walls(-1, 11, -5, 5);
   const std::string n(name);
-  if (n == "wall" || n == "dish") s.push_back({6, -2, 6, 2});
+  if (n == "wall" || n == "dish")
+    s.push_back({6, -2, 6, 2});
   if (n == "dish") {
     s.push_back({5.4, 2, 6, 2});
     s.push_back({5.4, -2, 6, -2});

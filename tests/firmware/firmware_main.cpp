@@ -5,11 +5,11 @@
 #include <vpf/vpf.hpp>
 
 namespace {
-vpf::GoalController<float, 64, 8> g_goal;            // NOLINT: firmware singletons
-vpf::FollowerController<float, 64, 8> g_follower;    // NOLINT
-vpf::RayScan<float, 64> g_scan;                      // NOLINT
-volatile float g_range_register[64];                 // NOLINT: stands in for the sensor
-volatile float g_out[4];                             // NOLINT: stands in for the motor driver
+vpf::GoalController<float, 64, 8> g_goal;          // NOLINT: firmware singletons
+vpf::FollowerController<float, 64, 8> g_follower;  // NOLINT
+vpf::RayScan<float, 64> g_scan;                    // NOLINT
+volatile float g_range_register[64];               // NOLINT: stands in for the sensor
+volatile float g_out[4];                           // NOLINT: stands in for the motor driver
 }  // namespace
 
 extern "C" __attribute__((noinline)) void vpf_control_tick() {
@@ -19,7 +19,8 @@ extern "C" __attribute__((noinline)) void vpf_control_tick() {
     (void)g_scan.push_back(a, g_range_register[k], vpf::HitClass::kStatic);
   }
   vpf::Command<float> cmd;
-  (void)g_goal.step(vpf::Pose2<float>{0.f, 0.f, 0.f}, vpf::Vec2<float>(5.f, 1.f), g_scan, 0.1f, cmd);
+  (void)g_goal.step(vpf::Pose2<float>{0.f, 0.f, 0.f}, vpf::Vec2<float>(5.f, 1.f), g_scan, 0.1f,
+                    cmd);
   g_out[0] = cmd.v;
   g_out[1] = cmd.omega;
   vpf::LeaderObservation<float> z;

@@ -11,8 +11,8 @@ int main() {
     (void)scan.push_back(angle, 2.0f, vpf::HitClass::kStatic);
   }
   vpf::Command<float> cmd;
-  const vpf::Status s =
-      controller.step(vpf::Pose2<float>{0.f, 0.f, 0.f}, vpf::Vec2<float>(5.f, 0.f), scan, 0.1f, cmd);
+  const vpf::Status s = controller.step(vpf::Pose2<float>{0.f, 0.f, 0.f},
+                                        vpf::Vec2<float>(5.f, 0.f), scan, 0.1f, cmd);
   // exit status 0 only when the step produced a usable, bounded command
   return (vpf::is_usable(s) && cmd.v >= 0.f && cmd.v <= 0.4f) ? 0 : 1;
 }

@@ -100,8 +100,8 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
 /// ("keep right") tangent.
 template <class T>
 struct RobotTerm {
-  Vec2<T> velocity = Vec2<T>::Zero();  ///< I [m/s]
-  T weight = T(0);                     ///< w(rho_R; rho_RR)
+  Vec2<T> velocity = Vec2<T>::Zero();                ///< I [m/s]
+  T weight = T(0);                                   ///< w(rho_R; rho_RR)
   T clearance = std::numeric_limits<T>::infinity();  ///< rho_R [m]
 };
 
@@ -136,23 +136,23 @@ RobotTerm<T> robot_term(const Pose2<T>& pose, const RayScan<T, N>& scan,
 /// One obstacle cluster of this tick (§2.2 step 3).
 template <class T>
 struct Cluster {
-  Vec2<T> normal_sum = Vec2<T>::Zero();  ///< N_C (weighted mean normal, |N_C| <= 1)
-  Vec2<T> normal = Vec2<T>::Zero();      ///< unit N_C
-  Vec2<T> tangent = Vec2<T>::Zero();     ///< R(s pi/2) N_C
+  Vec2<T> normal_sum = Vec2<T>::Zero();              ///< N_C (weighted mean normal, |N_C| <= 1)
+  Vec2<T> normal = Vec2<T>::Zero();                  ///< unit N_C
+  Vec2<T> tangent = Vec2<T>::Zero();                 ///< R(s pi/2) N_C
   T clearance = std::numeric_limits<T>::infinity();  ///< rho_C [m]
-  std::int8_t sign = 1;                  ///< s_C
+  std::int8_t sign = 1;                              ///< s_C
   bool is_new = true;
 };
 
 /// Result of the obstacle field for one tick.
 template <class T>
 struct ObstacleTerm {
-  Vec2<T> velocity = Vec2<T>::Zero();  ///< O [m/s]
-  T weight = T(0);                     ///< w_O = max_C w(rho_C)
+  Vec2<T> velocity = Vec2<T>::Zero();                ///< O [m/s]
+  T weight = T(0);                                   ///< w_O = max_C w(rho_C)
   T clearance = std::numeric_limits<T>::infinity();  ///< rho_O: min static clearance [m]
-  int closest = -1;                    ///< index of the closest cluster, -1 when none
+  int closest = -1;                                  ///< index of the closest cluster, -1 when none
   int clusters = 0;
-  bool overflow = false;               ///< more clusters than capacity (closest kept)
+  bool overflow = false;  ///< more clusters than capacity (closest kept)
 };
 
 /// Static obstacles seen in the scan, clustered and latched across ticks (§2.2-§2.4).
@@ -180,8 +180,7 @@ class ObstacleField {
 
   /// Computes O for this tick. `g_ref` is the unit reference direction for new signs (§2.4).
   ObstacleTerm<T> update(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
-                         const Vec2<T>& g_ref, const Params<T>& p, T k_n, T k_t,
-                         T dt) noexcept {
+                         const Vec2<T>& g_ref, const Params<T>& p, T k_n, T k_t, T dt) noexcept {
     ObstacleTerm<T> out;
     const Vec2<T> p_WR = pose.position();
     // window rays: static returns with clearance below rho_OR, in angular order
@@ -191,8 +190,7 @@ class ObstacleField {
       bool has_return;
       const auto ku = static_cast<std::size_t>(k);
       in_window_[ku] = false;
-      if (scan.hit[ku] != HitClass::kStatic || !ray_range(scan, k, r, has_return) ||
-          !has_return) {
+      if (scan.hit[ku] != HitClass::kStatic || !ray_range(scan, k, r, has_return) || !has_return) {
         continue;
       }
       const T c = r - p.radius;
@@ -341,7 +339,8 @@ class ObstacleField {
     for (int i = 0; i < nw; ++i) {
       const int k = window_[static_cast<std::size_t>(i)];
       const auto ku = static_cast<std::size_t>(k);
-      RawCluster& rc = raw_[static_cast<std::size_t>(root_slot_[static_cast<std::size_t>(find(i))])];
+      RawCluster& rc =
+          raw_[static_cast<std::size_t>(root_slot_[static_cast<std::size_t>(find(i))])];
       const T c = clear_[ku];
       const T q = window_weight(c, p.rho_or) / std::max(c, p.rho_floor);
       const Vec2<T> n = -unit(pose.theta + scan.angle[ku]);
@@ -402,8 +401,7 @@ class ObstacleField {
       const int rays = rays_[su];
       // keep ray idx when it falls on one of kSamples even positions (first and last included)
       const int want = samples_n_[su];
-      if (want < kSamples &&
-          (rays <= kSamples || idx * (kSamples - 1) >= want * (rays - 1))) {
+      if (want < kSamples && (rays <= kSamples || idx * (kSamples - 1) >= want * (rays - 1))) {
         samples_[su][static_cast<std::size_t>(want)] =
             hit_[static_cast<std::size_t>(window_[static_cast<std::size_t>(i)])];
         samples_n_[su] = want + 1;
