@@ -6,6 +6,7 @@
 
 #include <vpf/config.hpp>
 #include <vpf/controller.hpp>
+#include <vpf/formation.hpp>
 #include <vpf/kinematics.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
