@@ -76,3 +76,10 @@ else()
   message(WARNING "arm-none-eabi-g++ not found: firmware.cortex_m4 will fail (run scripts/setup.sh)")
 endif()
 set_tests_properties(firmware.cortex_m4 PROPERTIES LABELS firmware)
+
+# the README's firmware example compiles exactly as printed
+add_test(NAME readme.firmware_example COMMAND ${CMAKE_COMMAND}
+  -DREADME=${PROJECT_SOURCE_DIR}/README.md -DCXX=${CMAKE_CXX_COMPILER}
+  -DINCLUDE=${PROJECT_SOURCE_DIR}/include -DEIGEN=${EIGEN3_INCLUDE_DIR}
+  -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/readme_example.cmake)
+set_tests_properties(readme.firmware_example PROPERTIES LABELS package)

@@ -27,6 +27,10 @@ namespace vpf {
 template <class T>
 constexpr T kPi = T(3.141592653589793238462643383279502884L);
 
+/// +infinity in the scalar type T: a ray with no return (REP-117).
+template <class T>
+constexpr T kInf = std::numeric_limits<T>::infinity();
+
 /// Maps an angle [rad] to (-pi, pi]. Non-finite input is returned unchanged.
 template <class T>
 T wrap(T a) noexcept {
