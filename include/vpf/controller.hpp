@@ -29,6 +29,7 @@ enum class Mode : std::uint8_t {
   kCirculate,    ///< trap escape: boundary following (§2.7)
   kDelivered,    ///< at the goal, latched stop
   kFollow,       ///< follower tracking its slot
+  kWaiting,      ///< AGV: stopped because something is within its safety distance ahead
 };
 
 /// Lower-case name of a mode for CSV.
@@ -46,6 +47,8 @@ constexpr const char* to_string(Mode m) noexcept {
       return "delivered";
     case Mode::kFollow:
       return "follow";
+    case Mode::kWaiting:
+      return "waiting";
   }
   return "unknown";
 }

@@ -4,6 +4,7 @@
 /// @file
 /// Umbrella header of the vpf core.
 
+#include <vpf/agv.hpp>
 #include <vpf/config.hpp>
 #include <vpf/controller.hpp>
 #include <vpf/formation.hpp>
