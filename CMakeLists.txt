@@ -13,6 +13,20 @@ option(VPF_BUILD_TESTS "Build the tests" ${PROJECT_IS_TOP_LEVEL})
 option(VPF_BUILD_BENCH "Build the benchmarks (registered in ctest, label bench)" ${PROJECT_IS_TOP_LEVEL})
 option(VPF_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(VPF_WERROR "Treat warnings as errors (CI)" OFF)
+set(VPF_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread")
+option(VPF_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+
+if(VPF_SANITIZE)
+  add_compile_options(-fsanitize=${VPF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${VPF_SANITIZE})
+endif()
+if(VPF_FUZZ)
+  # coverage instrumentation everywhere; the fuzz mains link -fsanitize=fuzzer themselves
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  # toml++ asserts on some malformed keys in header-only debug builds (dependencies.md §4.4);
+  # Debian's toml++ is a compiled library built with NDEBUG, so only our own TUs matter
+  add_compile_options("-DTOML_ASSERT(e)=((void)0)")
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -67,6 +67,10 @@ if(VPF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
+if(VPF_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # the core links into a real Cortex-M4F image (Debian gcc-arm-none-eabi + newlib libstdc++)
 find_program(VPF_ARM_CXX arm-none-eabi-g++)
 if(VPF_ARM_CXX)

@@ -26,7 +26,7 @@ if(n GREATER 32)
 endif()
 file(WRITE ${OUT}/readme_example.cpp "${code}")
 execute_process(COMMAND ${CXX} -std=c++17 -fno-exceptions -fno-rtti -Wall -Wextra -Wpedantic
-  -Wshadow -Wconversion -Wdouble-promotion -Werror -DEIGEN_NO_MALLOC -I${INCLUDE} -I${EIGEN}
+  -Wshadow -Wconversion -Wdouble-promotion -Werror -DEIGEN_NO_MALLOC -I${INCLUDE} -isystem ${EIGEN}
   -c ${OUT}/readme_example.cpp -o ${OUT}/readme_example.o
   RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)

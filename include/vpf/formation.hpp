@@ -170,7 +170,7 @@ class FormationManager {
       perm[static_cast<std::size_t>(k)] = k;
     }
     auto cost = [&](const std::array<int, MaxFollowers>& a, T& moved_cost) {
-      T travel = T(0);
+      T total = T(0);
       int moved = 0;
       for (int k = 0; k < n; ++k) {
         const int i = act[k];
@@ -178,13 +178,10 @@ class FormationManager {
         if (s != assigned_[static_cast<std::size_t>(i)]) {
           ++moved;
         }
-        if (positions != nullptr) {
-          travel +=
-              (slot_position(leader, slots_[static_cast<std::size_t>(s)]) - positions[i]).norm();
-        }
+        total += travel(leader, s, positions, i);
       }
       moved_cost = T(moved);
-      return travel;
+      return total;
     };
     T best_moved = std::numeric_limits<T>::infinity();
     T best_travel = std::numeric_limits<T>::infinity();
@@ -192,10 +189,10 @@ class FormationManager {
       // exhaustive over permutations of the first n slots (at most 720)
       do {
         T moved;
-        const T travel = cost(perm, moved);
-        if (moved < best_moved || (moved == best_moved && travel < best_travel)) {
+        const T total = cost(perm, moved);
+        if (moved < best_moved || (moved == best_moved && total < best_travel)) {
           best_moved = moved;
-          best_travel = travel;
+          best_travel = total;
           best_assign = perm;
         }
       } while (next_permutation(perm, n));
@@ -219,12 +216,8 @@ class FormationManager {
           if (taken[static_cast<std::size_t>(s)]) {
             continue;
           }
-          const T d =
-              positions != nullptr
-                  ? (slot_position(leader, slots_[static_cast<std::size_t>(s)]) - positions[act[k]])
-                        .norm()
-                  : T(s);
-          if (d < pick_d) {
+          const T d = travel(leader, s, positions, act[k]);
+          if (pick < 0 || d < pick_d) {
             pick_d = d;
             pick = s;
           }
@@ -242,6 +235,16 @@ class FormationManager {
       assigned_[iu] = best_assign[static_cast<std::size_t>(k)];
     }
     return changed;
+  }
+
+  // distance follower i travels to slot s; non-finite input counts as very far (never NaN,
+  // so comparisons stay meaningful)
+  T travel(const Pose2<T>& leader, int s, const Vec2<T>* positions, int i) const noexcept {
+    if (positions == nullptr) {
+      return T(0);
+    }
+    const T d = (slot_position(leader, slots_[static_cast<std::size_t>(s)]) - positions[i]).norm();
+    return std::isfinite(d) ? d : std::numeric_limits<T>::max();
   }
 
   // lexicographic next permutation of the first n entries (std::next_permutation without

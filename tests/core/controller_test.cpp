@@ -6,6 +6,7 @@
 
 #include <vpf/controller.hpp>
 
+#include "scalar_names.hpp"
 #include "test_world.hpp"
 
 namespace vpf {
@@ -20,8 +21,7 @@ using testing::trap;
 template <class T>
 class ControllerTyped : public ::testing::Test {};
 
-using Scalars = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(ControllerTyped, Scalars);
+TYPED_TEST_SUITE(ControllerTyped, testing::Scalars, testing::ScalarNames);
 
 template <class T>
 T tol() {

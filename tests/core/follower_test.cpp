@@ -7,6 +7,7 @@
 #include <vpf/controller.hpp>
 #include <vpf/kinematics.hpp>
 
+#include "scalar_names.hpp"
 #include "test_world.hpp"
 
 namespace vpf {
@@ -65,8 +66,7 @@ FormationRun run_formation(bool with_heading, double occlude_from, double occlud
 template <class T>
 class FollowerTyped : public ::testing::Test {};
 
-using Scalars = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(FollowerTyped, Scalars);
+TYPED_TEST_SUITE(FollowerTyped, testing::Scalars, testing::ScalarNames);
 
 TYPED_TEST(FollowerTyped, ConvergesToSlotFromRangeBearingOnly) {
   const FormationRun r = run_formation<TypeParam>(false, -1, -1);

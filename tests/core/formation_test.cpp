@@ -91,3 +91,30 @@ TEST(Formation, GreedyReassignmentBeyondSixFollowers) {
 
 }  // namespace
 }  // namespace vpf
+
+namespace vpf {
+namespace {
+
+// found by fuzz.follower: NaN positions made the greedy pick no slot (index -1)
+TEST(Formation, NonFinitePositionsStillGiveEveryFollowerASlot) {
+  FormationManager<double, 8> m;
+  int ids[8];
+  FormationSlot<double> slots[8];
+  Vec2<double> pos[8];
+  for (int i = 0; i < 8; ++i) {
+    ids[i] = i + 1;
+    slots[i] = FormationSlot<double>{1.0 + i, kPi<double>};
+    pos[i] = Vec2<double>(std::nan(""), 0);
+  }
+  ASSERT_EQ(m.configure(0, ids, slots, 8), Status::kOk);
+  (void)m.mark_lost(3, Pose2<double>{}, pos);
+  for (int i = 0; i < 8; ++i) {
+    if (m.active(i)) {
+      EXPECT_TRUE(std::isfinite(m.slot_of(i).range));
+      EXPECT_LT(m.slot_of(i).range, 8.0);  // one of the 7 highest-priority slots
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vpf

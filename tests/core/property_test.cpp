@@ -12,6 +12,8 @@
 
 #include <vpf/controller.hpp>
 
+#include "scalar_names.hpp"
+
 namespace vpf {
 namespace {
 
@@ -121,8 +123,7 @@ void check_command(const Command<T>& c, Status s, const Params<T>& p, long i) {
 template <class T>
 class PropertyTyped : public ::testing::Test {};
 
-using Scalars = ::testing::Types<float, double>;
-TYPED_TEST_SUITE(PropertyTyped, Scalars);
+TYPED_TEST_SUITE(PropertyTyped, testing::Scalars, testing::ScalarNames);
 
 TYPED_TEST(PropertyTyped, GoalControllerAlwaysFiniteAndBounded) {
   using T = TypeParam;

@@ -7,7 +7,7 @@ set(flags -std=c++17 -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 
   -DEIGEN_DONT_VECTORIZE -DEIGEN_MAX_STATIC_ALIGN_BYTES=0 -DEIGEN_NO_MALLOC -DNDEBUG
   -Wall -Wextra -Wdouble-promotion -Werror)
 file(MAKE_DIRECTORY ${OUT})
-execute_process(COMMAND ${CXX} ${flags} -I${INCLUDE} -I${EIGEN} -c ${SRC} -o ${OUT}/fw.o
+execute_process(COMMAND ${CXX} ${flags} -I${INCLUDE} -isystem ${EIGEN} -c ${SRC} -o ${OUT}/fw.o
   RESULT_VARIABLE rc ERROR_VARIABLE err WORKING_DIRECTORY ${OUT})
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cross compile failed:\n${err}")
