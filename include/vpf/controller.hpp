@@ -72,15 +72,16 @@ struct StepInfo {
 /// A follower's measurement of its leader (method.md §4.3), in the follower's robot frame.
 template <class T>
 struct LeaderObservation {
-  bool visible = false;       ///< false: occluded or out of range (dead reckoning)
-  T range = T(0);             ///< distance from follower centre to leader centre [m]
-  T bearing = T(0);           ///< direction of the leader in the follower frame [rad]
-  bool has_heading = false;   ///< relative heading measured ('relhead')
-  T relative_heading = T(0);  ///< theta_L - theta_F [rad]
-  bool oracle = false;        ///< debugging only: the true leader state below is used
-  Pose2<T> oracle_pose{};     ///< true leader pose (oracle only)
-  T oracle_v = T(0);          ///< true leader speed [m/s] (oracle only)
-  T oracle_omega = T(0);      ///< true leader turn rate [rad/s] (oracle only)
+  bool visible = false;        ///< false: occluded or out of range (dead reckoning)
+  T range = T(0);              ///< distance from follower centre to leader centre [m]
+  T bearing = T(0);            ///< direction of the leader in the follower frame [rad]
+  bool has_heading = false;    ///< relative heading measured ('relhead')
+  T relative_heading = T(0);   ///< theta_L - theta_F [rad]
+  std::int32_t robot_id = -1;  ///< which robot was observed (one estimate per robot)
+  bool oracle = false;         ///< debugging only: the true leader state below is used
+  Pose2<T> oracle_pose{};      ///< true leader pose (oracle only)
+  T oracle_v = T(0);           ///< true leader speed [m/s] (oracle only)
+  T oracle_omega = T(0);       ///< true leader turn rate [rad/s] (oracle only)
 };
 
 /// A follower's slot relative to its leader: separation l_d [m], bearing psi_d [rad] from the
@@ -457,13 +458,186 @@ class GoalController {
   std::int8_t last_sign_ = 1;
 };
 
+/// Estimates a leader's position, heading, speed and turn rate from what a follower measures
+/// (method.md §4.3): a least-squares line through the measured positions of the last
+/// Params::est_window seconds gives position and velocity; the heading is measured ('relhead')
+/// or the direction of that velocity above est_v_threshold, else held ('rb'); the turn rate
+/// is filtered with est_alpha. While the leader is not visible it is dead-reckoned for
+/// dead_reckon_time, then held. Bounded memory, no heap.
+template <class T>
+class LeaderEstimator {
+ public:
+  /// Measurements kept for the fit (a window of est_window/dt samples, at most this many).
+  static constexpr int kSamples = 32;
+
+  /// Forgets everything.
+  void reset() noexcept { *this = LeaderEstimator{}; }
+
+  /// The current estimate (valid once the leader was observed).
+  const LeaderEstimate<T>& estimate() const noexcept { return estimate_; }
+
+  /// True when the last update had a usable observation.
+  bool visible() const noexcept { return visible_; }
+
+  /// Advances the estimate by dt [s] with observation `z` taken from `pose_F`.
+  void update(const Pose2<T>& pose_F, const LeaderObservation<T>& z, T dt,
+              const Params<T>& p) noexcept {
+    LeaderEstimate<T>& e = estimate_;
+    clock_ += dt;
+    if (z.oracle) {
+      visible_ = false;
+      if (z.oracle_pose.finite() && all_finite(z.oracle_v, z.oracle_omega)) {
+        e.valid = true;
+        e.position = z.oracle_pose.position();
+        e.heading = z.oracle_pose.theta;
+        e.speed = z.oracle_v;
+        e.turn_rate = z.oracle_omega;
+        e.occluded_time = T(0);
+        visible_ = true;
+      }
+      return;
+    }
+    const bool usable = z.visible && pose_F.finite() && all_finite(z.range, z.bearing) &&
+                        z.range >= T(0) && (!z.has_heading || std::isfinite(z.relative_heading));
+    if (!usable) {
+      visible_ = false;
+      coast(dt, p);
+      return;
+    }
+    const Vec2<T> m = pose_F.position() + z.range * unit(pose_F.theta + z.bearing);
+    const bool first = !e.valid;
+    push_sample(m);
+    // finite differences of noisy positions (sigma 2 cm at 10 Hz) would give +-0.2 m/s of
+    // velocity noise, enough to spin the heading estimate of a leader that has stopped
+    Vec2<T> fitted = m;
+    Vec2<T> velocity = Vec2<T>::Zero();
+    T speed_sigma = T(0);
+    fit(p, fitted, velocity, speed_sigma);
+    e.valid = true;
+    T heading = e.heading;
+    if (z.has_heading) {
+      heading = wrap(pose_F.theta + z.relative_heading);
+    } else if (first) {
+      heading = pose_F.theta;  // nothing better yet: formations start aligned
+    } else if (velocity.norm() > std::max(p.est_v_threshold, T(4) * speed_sigma)) {
+      // only a velocity well above its own noise, three ticks running, says where the
+      // leader is heading, and the more so the faster it is; a stopped leader keeps the
+      // heading it had, and no estimate turns faster than omega_max
+      if (++moving_ticks_ >= 3) {
+        const T speed = velocity.norm();
+        const T floor = std::max(p.est_v_threshold, T(4) * speed_sigma);
+        const T weight = clamp((speed - floor) / speed, T(0), T(1));
+        const T turn = wrap(std::atan2(velocity.y(), velocity.x()) - e.heading) * weight;
+        heading = wrap(e.heading + clamp(turn, -p.omega_max * dt, p.omega_max * dt));
+      }
+    }
+    if (!(velocity.norm() > std::max(p.est_v_threshold, T(4) * speed_sigma))) {
+      moving_ticks_ = 0;
+    }
+    if (first) {
+      e.turn_rate = T(0);
+    } else {
+      const T a = p.est_alpha;
+      e.turn_rate = (T(1) - a) * e.turn_rate + a * wrap(heading - e.heading) / dt;
+    }
+    e.heading = heading;
+    e.position = fitted;
+    e.speed = velocity.norm();
+    e.occluded_time = T(0);
+    visible_ = true;
+  }
+
+  /// Dead-reckons over dt [s] without an observation (a gap in tracking).
+  void coast(T dt, const Params<T>& p) noexcept {
+    LeaderEstimate<T>& e = estimate_;
+    if (!e.valid || !(dt > T(0))) {
+      return;
+    }
+    const T before = e.occluded_time;
+    e.occluded_time += dt;
+    const T moving = std::max(T(0), std::min(e.occluded_time, p.dead_reckon_time) - before);
+    if (moving > T(0)) {
+      e.position += e.speed * moving * unit(e.heading);
+      e.heading = wrap(e.heading + e.turn_rate * moving);
+    }
+  }
+
+ private:
+  void push_sample(const Vec2<T>& m) noexcept {
+    const auto head = static_cast<std::size_t>(head_);
+    sample_pos_[head] = m;
+    sample_time_[head] = clock_;
+    head_ = (head_ + 1) % kSamples;
+    count_ = std::min(count_ + 1, kSamples);
+  }
+
+  // position at the newest sample and velocity of the least-squares line over the window,
+  // with the standard error of each velocity component from the fit's residuals
+  void fit(const Params<T>& p, Vec2<T>& position, Vec2<T>& velocity,
+           T& velocity_sigma) const noexcept {
+    T st = T(0);
+    T n = T(0);
+    Vec2<T> sp = Vec2<T>::Zero();
+    for (int i = 0; i < count_; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (clock_ - sample_time_[iu] <= p.est_window + T(1e-6)) {
+        st += sample_time_[iu] - clock_;
+        sp += sample_pos_[iu];
+        n += T(1);
+      }
+    }
+    if (n < T(3)) {
+      return;  // too few: raw position, no velocity
+    }
+    const T mt = st / n;
+    const Vec2<T> mp = sp / n;
+    T stt = T(0);
+    Vec2<T> stp = Vec2<T>::Zero();
+    for (int i = 0; i < count_; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (clock_ - sample_time_[iu] <= p.est_window + T(1e-6)) {
+        const T d = sample_time_[iu] - clock_ - mt;
+        stt += d * d;
+        stp += d * (sample_pos_[iu] - mp);
+      }
+    }
+    if (!(stt > T(0))) {
+      return;
+    }
+    velocity = stp / stt;
+    position = mp - velocity * mt;
+    T residual = T(0);
+    for (int i = 0; i < count_; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (clock_ - sample_time_[iu] <= p.est_window + T(1e-6)) {
+        const T d = sample_time_[iu] - clock_ - mt;
+        residual += (sample_pos_[iu] - (mp + d * velocity)).squaredNorm();
+      }
+    }
+    velocity_sigma = std::sqrt(residual / (T(2) * (n - T(2))) / stt);
+  }
+
+  LeaderEstimate<T> estimate_{};
+  bool visible_ = false;
+  int moving_ticks_ = 0;
+  T clock_ = T(0);
+  int head_ = 0;
+  int count_ = 0;
+  std::array<Vec2<T>, kSamples> sample_pos_{};
+  std::array<T, kSamples> sample_time_{};
+};
+
 /// Leader-follower controller (§4): the separation-bearing (l-psi) law on the offset point,
 /// driven by an estimate of the leader built from range/bearing measurements, plus the VP
 /// obstacle and inter-robot terms so that the formation deforms around obstacles.
-/// The follower never knows the leader's goal.
+/// The follower never knows the leader's goal. It keeps one leader estimate per robot it
+/// tracks (LeaderObservation::robot_id; two at a time: its own leader and a chain target),
+/// so switching to the robot in front while the leader is occluded and back again does not
+/// throw away what it knew about the leader.
 template <class T, int MaxRays = 360, int MaxClusters = 32>
 class FollowerController {
   static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
+  static constexpr int kTracked = 2;
 
  public:
   explicit FollowerController(const Params<T>& params = default_follower_params<T>()) noexcept {
@@ -481,18 +655,34 @@ class FollowerController {
   void reset() noexcept {
     field_.reset();
     info_ = StepInfo<T>{};
-    estimate_ = LeaderEstimate<T>{};
-    previous_measurement_ = Vec2<T>::Zero();
-    velocity_ = Vec2<T>::Zero();
-    was_visible_ = false;
+    for (int i = 0; i < kTracked; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      estimators_[iu].reset();
+      tracked_id_[iu] = std::numeric_limits<std::int32_t>::min();
+      last_used_[iu] = T(0);
+    }
+    current_ = 0;
+    clock_ = T(0);
   }
 
   const Params<T>& params() const noexcept { return params_; }
 
   const StepInfo<T>& info() const noexcept { return info_; }
 
-  /// The current estimate of the leader's state.
-  const LeaderEstimate<T>& leader_estimate() const noexcept { return estimate_; }
+  /// The estimate of the robot followed in the last step.
+  const LeaderEstimate<T>& leader_estimate() const noexcept {
+    return estimators_[static_cast<std::size_t>(current_)].estimate();
+  }
+
+  /// The estimate of robot `id` if it is tracked, else nullptr.
+  const LeaderEstimate<T>* estimate_of(std::int32_t id) const noexcept {
+    for (int i = 0; i < kTracked; ++i) {
+      if (tracked_id_[static_cast<std::size_t>(i)] == id) {
+        return &estimators_[static_cast<std::size_t>(i)].estimate();
+      }
+    }
+    return nullptr;
+  }
 
   /// One control step toward `slot` of the observed leader. A non-finite measurement counts
   /// as "not visible" (dead reckoning); a follower that never saw its leader stops
@@ -516,12 +706,11 @@ class FollowerController {
       return finish(s, Mode::kStopped);
     }
     detail::scan_clearances(scan, params_.radius, info_.clearance_static, info_.clearance_robot);
-    update_estimate(pose_W, leader, dt);
-    if (!estimate_.valid) {
+    const LeaderEstimate<T>& e = track(pose_W, leader, dt);
+    if (!e.valid) {
       return finish(Status::kLeaderUnknown, Mode::kStopped);
     }
     const Params<T>& p = params_;
-    const LeaderEstimate<T>& e = estimate_;
     // §4.1-4.2: geometry of the offset point and the linearizing law in point-velocity form
     const Vec2<T> h = unit(pose_W.theta);
     const Vec2<T> p_f = pose_W.position() + p.offset_d * h;
@@ -563,77 +752,46 @@ class FollowerController {
     info_.status = s;
     info_.mode = m;
     info_.engaged = field_.engaged();
-    info_.leader_visible = was_visible_;
+    info_.leader_visible = estimators_[static_cast<std::size_t>(current_)].visible();
     return s;
   }
 
-  // §4.3: filtered leader velocity and heading from successive position measurements;
-  // dead reckoning while occluded
-  void update_estimate(const Pose2<T>& pose, const LeaderObservation<T>& z, T dt) noexcept {
-    const Params<T>& p = params_;
-    LeaderEstimate<T>& e = estimate_;
-    if (z.oracle) {
-      if (z.oracle_pose.finite() && all_finite(z.oracle_v, z.oracle_omega)) {
-        e.valid = true;
-        e.position = z.oracle_pose.position();
-        e.heading = z.oracle_pose.theta;
-        e.speed = z.oracle_v;
-        e.turn_rate = z.oracle_omega;
-        e.occluded_time = T(0);
-        was_visible_ = true;
+  // the estimator of the observed robot: found, or the least recently used one taken over;
+  // time it was not updated counts as occlusion (dead reckoning, then hold)
+  const LeaderEstimate<T>& track(const Pose2<T>& pose, const LeaderObservation<T>& z,
+                                 T dt) noexcept {
+    clock_ += dt;
+    int slot = -1;
+    for (int i = 0; i < kTracked; ++i) {
+      if (tracked_id_[static_cast<std::size_t>(i)] == z.robot_id) {
+        slot = i;
       }
-      return;
     }
-    const bool usable = z.visible && all_finite(z.range, z.bearing) && z.range >= T(0) &&
-                        (!z.has_heading || std::isfinite(z.relative_heading));
-    if (!usable) {
-      was_visible_ = false;
-      if (!e.valid) {
-        return;
-      }
-      e.occluded_time += dt;
-      if (e.occluded_time <= p.dead_reckon_time) {
-        e.position += e.speed * dt * unit(e.heading);
-        e.heading = wrap(e.heading + e.turn_rate * dt);
-      }
-      return;
+    if (slot < 0) {
+      slot = last_used_[0] <= last_used_[1] ? 0 : 1;
+      const auto su = static_cast<std::size_t>(slot);
+      estimators_[su].reset();
+      tracked_id_[su] = z.robot_id;
+      last_used_[su] = clock_ - dt;
     }
-    const Vec2<T> m = pose.position() + z.range * unit(pose.theta + z.bearing);
-    if (!e.valid) {
-      e.valid = true;
-      e.heading = z.has_heading ? wrap(pose.theta + z.relative_heading) : pose.theta;
-      velocity_ = Vec2<T>::Zero();
-      e.turn_rate = T(0);
-    } else {
-      const T a = p.est_alpha;
-      if (was_visible_) {
-        // a velocity from a measurement and a dead-reckoned point would be a spike
-        velocity_ = (T(1) - a) * velocity_ + a * (m - previous_measurement_) / dt;
-      }
-      T heading = e.heading;
-      if (z.has_heading) {
-        heading = wrap(pose.theta + z.relative_heading);
-      } else if (velocity_.norm() > p.est_v_threshold) {
-        heading = std::atan2(velocity_.y(), velocity_.x());
-      }
-      e.turn_rate = (T(1) - a) * e.turn_rate + a * wrap(heading - e.heading) / dt;
-      e.heading = heading;
-    }
-    previous_measurement_ = m;
-    e.position = m;
-    e.speed = velocity_.norm();
-    e.occluded_time = T(0);
-    was_visible_ = true;
+    const auto su = static_cast<std::size_t>(slot);
+    estimators_[su].coast(clock_ - dt - last_used_[su], params_);
+    estimators_[su].update(pose, z, dt, params_);
+    last_used_[su] = clock_;
+    current_ = slot;
+    return estimators_[su].estimate();
   }
 
   Params<T> params_{};
   Status params_status_ = Status::kOk;
   StepInfo<T> info_{};
   detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
-  LeaderEstimate<T> estimate_{};
-  Vec2<T> previous_measurement_ = Vec2<T>::Zero();
-  Vec2<T> velocity_ = Vec2<T>::Zero();
-  bool was_visible_ = false;
+  // one estimator per tracked robot (own leader, chain target), least recently used evicted
+  std::array<LeaderEstimator<T>, kTracked> estimators_{};
+  std::array<std::int32_t, kTracked> tracked_id_{};
+  std::array<T, kTracked> last_used_{};
+  int current_ = 0;
+  T clock_ = T(0);
 };
 
 }  // namespace vpf

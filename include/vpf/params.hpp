@@ -95,6 +95,7 @@ struct Params {
   T a2 = T(0.8);                ///< bearing gain [1/s], > 0
   T est_alpha = T(0.3);         ///< leader velocity filter weight in (0, 1]
   T est_v_threshold = T(0.05);  ///< below this the rb estimator holds the heading [m/s]
+  T est_window = T(1.5);        ///< leader velocity: least-squares fit over this window [s], > 0
   T dead_reckon_time = T(3);    ///< dead-reckon an occluded leader this long, then hold [s]
   // AGV baseline (issue #8): a fixed floor trace, stop while anything is close ahead
   T agv_lookahead = T(0.5);        ///< pure-pursuit look-ahead along the route [m], > 0
@@ -148,9 +149,10 @@ template <class T>
       non_negative(p.k_c) && positive(p.circulation_timeout) && positive(p.apf_d_star) &&
       positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
       positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
-      non_negative(p.est_v_threshold) && non_negative(p.dead_reckon_time) &&
-      positive(p.agv_lookahead) && positive(p.agv_safety_distance) &&
-      positive(p.agv_safety_sector) && p.agv_safety_sector <= kPi<T>;
+      non_negative(p.est_v_threshold) && positive(p.est_window) &&
+      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
+      p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;
 }
 

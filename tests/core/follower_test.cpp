@@ -1,6 +1,7 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
+#include <cstdint>
 
 #include <gtest/gtest.h>
 
@@ -140,6 +141,87 @@ TEST(Follower, CommandIsInvariantUnderARigidMotionOfTheWholeScene) {
   ASSERT_EQ(b.step(move(f0), observe(move(f0), move(l0), true), slot, s, 0.1, cb), Status::kOk);
   EXPECT_NEAR(ca.v, cb.v, 1e-9);
   EXPECT_NEAR(ca.omega, cb.omega, 1e-9);
+}
+
+}  // namespace
+}  // namespace vpf
+
+namespace vpf {
+namespace {
+
+// a deterministic normal draw for noisy measurements (Box-Muller on a fixed LCG)
+struct Noise {
+  std::uint64_t s = 12345;
+
+  double u01() {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (static_cast<double>(s >> 11) + 0.5) * 0x1p-53;
+  }
+
+  double normal(double sigma) {
+    return sigma * std::sqrt(-2 * std::log(u01())) * std::cos(2 * kPi<double> * u01());
+  }
+};
+
+TEST(LeaderEstimator, HoldsTheHeadingOfAStoppedLeaderUnderNoise) {
+  // the leader drives +x and stops at x = 3 the way the VP law arrives (speed
+  // 0.4 (1 - exp(-rho/0.5))), then stands for 30 s; measurements: sigma 2 cm, 0.5 degree
+  LeaderEstimator<double> est;
+  const Params<double> p = default_follower_params<double>();
+  Noise n;
+  double lx = 1.2;
+  double worst = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double rho = 3.0 - lx;
+    lx += rho > 0.05 ? 0.1 * 0.4 * (1 - std::exp(-rho / 0.5)) : 0.0;
+    LeaderObservation<double> z;
+    z.visible = true;
+    z.range = lx + n.normal(0.02);
+    z.bearing = n.normal(0.0087);
+    est.update(Pose2<double>{}, z, 0.1, p);
+    if (k > 30) {
+      worst = std::max(worst, std::abs(wrap(est.estimate().heading)));
+    }
+  }
+  // finite differences would spin it round; the fit and the confidence weight keep it
+  EXPECT_LT(worst, 0.5);  // 200 noise seeds: worst 0.44 rad
+  EXPECT_LT(est.estimate().speed, 0.05);
+}
+
+TEST(LeaderEstimator, FollowerKeepsItsLeaderEstimateWhileFollowingAnotherRobot) {
+  FollowerController<double, 16> f;
+  RayScan<double, 16> s;
+  Command<double> c;
+  const FormationSlot<double> slot{1.2, kPi<double>};
+  // leader (id 0) ahead and to the left, heading +y, moving at 0.3 m/s (relative heading)
+  LeaderObservation<double> z;
+  z.robot_id = 0;
+  z.visible = true;
+  z.has_heading = true;
+  z.relative_heading = kPi<double> / 2;
+  for (int k = 0; k < 20; ++k) {
+    z.range = 1.5;
+    z.bearing = 0.5;
+    ASSERT_EQ(f.step(Pose2<double>{}, z, slot, s, 0.1, c), Status::kOk);
+  }
+  const double heading = f.leader_estimate().heading;
+  // follow robot 7 for 2 s (a chain while the leader is occluded)
+  LeaderObservation<double> y;
+  y.robot_id = 7;
+  y.visible = true;
+  y.range = 1.0;
+  y.bearing = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    ASSERT_EQ(f.step(Pose2<double>{}, y, slot, s, 0.1, c), Status::kOk);
+  }
+  ASSERT_NE(f.estimate_of(0), nullptr);
+  EXPECT_NEAR(f.estimate_of(0)->heading, heading, 1e-9);
+  EXPECT_NEAR(f.estimate_of(0)->occluded_time, 0.0, 1e-9);  // not yet advanced
+  // back to the leader, not visible at first: the gap counts as occlusion
+  z.visible = false;
+  ASSERT_EQ(f.step(Pose2<double>{}, z, slot, s, 0.1, c), Status::kOk);
+  EXPECT_NEAR(f.leader_estimate().occluded_time, 2.1, 1e-6);
+  EXPECT_NEAR(f.leader_estimate().heading, heading, 1e-9);
 }
 
 }  // namespace
