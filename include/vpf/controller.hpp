@@ -663,6 +663,8 @@ class FollowerController {
     }
     current_ = 0;
     clock_ = T(0);
+    seeking_ = false;
+    leader_still_time_ = T(0);
   }
 
   const Params<T>& params() const noexcept { return params_; }
@@ -711,6 +713,9 @@ class FollowerController {
       return finish(Status::kLeaderUnknown, Mode::kStopped);
     }
     const Params<T>& p = params_;
+    if (slot_seek(pose_W, e, slot, scan, dt, out)) {
+      return finish(info_.status, info_.mode);
+    }
     // §4.1-4.2: geometry of the offset point and the linearizing law in point-velocity form
     const Vec2<T> h = unit(pose_W.theta);
     const Vec2<T> p_f = pose_W.position() + p.offset_d * h;
@@ -756,6 +761,48 @@ class FollowerController {
     return s;
   }
 
+  // A leader that has stopped (parked at its goal, or waiting) turns the slot into a fixed
+  // point. Far from it, the follower drives there with the goal-seeking VP controller and
+  // its trap escape, so that a pocket next to a station (method.md §7: "follower trapped
+  // behind a wall", no follower escape in the paper) does not hold it; near it, the l-psi
+  // law does the final alignment. Returns true when the goal controller produced `out`.
+  bool slot_seek(const Pose2<T>& pose, const LeaderEstimate<T>& e, const FormationSlot<T>& slot,
+                 const RayScan<T, MaxRays>& scan, T dt, Command<T>& out) noexcept {
+    const Params<T>& p = params_;
+    if (!(p.slot_seek_time > T(0))) {
+      return false;
+    }
+    leader_still_time_ = e.speed < p.est_v_threshold ? leader_still_time_ + dt : T(0);
+    // the robot centre's place when the controlled point sits on the slot, heading as the leader
+    const Vec2<T> target =
+        e.position + slot.range * unit(e.heading + slot.bearing) - p.offset_d * unit(e.heading);
+    const T distance = (target - pose.position()).norm();
+    const bool was = seeking_;
+    if (leader_still_time_ < p.slot_seek_time || distance < p.slot_seek_near) {
+      seeking_ = false;
+    } else if (distance > T(2) * p.slot_seek_near) {
+      seeking_ = true;
+    }
+    if (!seeking_) {
+      return false;
+    }
+    if (!was) {
+      seek_.set_params(p);  // fresh latches and trap history for this approach
+    }
+    const Status st = seek_.step(pose, target, scan, dt, out);
+    info_ = seek_.info();
+    info_.status = st == Status::kDelivered ? Status::kOk : st;
+    info_.formation_error_l = T(0);
+    info_.formation_error_psi = T(0);
+    const Vec2<T> rel = pose.position() + p.offset_d * unit(pose.theta) - e.position;
+    if (rel.norm() > T(1e-9)) {
+      info_.formation_error_l = rel.norm() - slot.range;
+      info_.formation_error_psi =
+          wrap(slot.bearing - wrap(std::atan2(rel.y(), rel.x()) - e.heading));
+    }
+    return true;
+  }
+
   // the estimator of the observed robot: found, or the least recently used one taken over;
   // time it was not updated counts as occlusion (dead reckoning, then hold)
   const LeaderEstimate<T>& track(const Pose2<T>& pose, const LeaderObservation<T>& z,
@@ -792,6 +839,10 @@ class FollowerController {
   std::array<T, kTracked> last_used_{};
   int current_ = 0;
   T clock_ = T(0);
+  // slot seeking toward a stopped leader's slot
+  GoalController<T, MaxRays, MaxClusters> seek_{};
+  bool seeking_ = false;
+  T leader_still_time_ = T(0);
 };
 
 }  // namespace vpf

@@ -95,6 +95,9 @@ struct Params {
   T a2 = T(0.8);                ///< bearing gain [1/s], > 0
   T est_alpha = T(0.3);         ///< leader velocity filter weight in (0, 1]
   T est_v_threshold = T(0.05);  ///< below this the rb estimator holds the heading [m/s]
+  T slot_seek_time = T(2);      ///< leader still this long: seek the slot with the VP goal
+                                ///< controller and escape [s]; 0 = never (paper-faithful)
+  T slot_seek_near = T(0.3);    ///< within this of the slot the l-psi law takes over [m], > 0
   T est_window = T(1.5);        ///< leader velocity: least-squares fit over this window [s], > 0
   T dead_reckon_time = T(3);    ///< dead-reckon an occluded leader this long, then hold [s]
   // AGV baseline (issue #8): a fixed floor trace, stop while anything is close ahead
@@ -149,8 +152,8 @@ template <class T>
       non_negative(p.k_c) && positive(p.circulation_timeout) && positive(p.apf_d_star) &&
       positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
       positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
-      non_negative(p.est_v_threshold) && positive(p.est_window) &&
-      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
+      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;
