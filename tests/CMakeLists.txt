@@ -30,7 +30,7 @@ if(VPF_BUILD_SIM)
   vpf_test_area(app vpf::sim)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_roundtrip.sh $<TARGET_FILE:vpfsim>)
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)
   set_tests_properties(cluster.slurm_roundtrip PROPERTIES LABELS cluster RUN_SERIAL TRUE TIMEOUT 900)
   if(TARGET app_tests)
     add_dependencies(app_tests vpfsim)

@@ -1,0 +1,262 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// Durable file operations of vpfsim: atomic replace (temp in the same directory, fsync, rename,
+/// fsync of the directory), stale-temp clean-up, an advisory run lock, and small helpers.
+/// Header-only so that the unit tests (tests/app) can use it without the vpfsim executable.
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace vpfsim {
+
+namespace fs = std::filesystem;
+
+/// An I/O failure (disk full, permission, ...). main() maps it to exit status 1.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The marker every temporary file name contains: `<final name>.tmp.<pid>.<n>`.
+inline constexpr std::string_view kTmpMarker = ".tmp.";
+
+inline std::string errno_text(int err) {
+  return std::strerror(err);
+}
+
+/// Writes all of `data` to `fd`; throws IoError naming `what` on failure.
+inline void write_all(int fd, std::string_view data, const std::string& what) {
+  const char* p = data.data();
+  std::size_t left = data.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) {
+        continue;
+      }
+      throw IoError("cannot write " + what + ": " + errno_text(errno));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+/// fsync of a directory, so that a rename inside it is durable.
+inline void fsync_dir(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) {
+    throw IoError("cannot open directory " + dir.string() + ": " + errno_text(errno));
+  }
+  // some file systems refuse fsync on directories (EINVAL); that is not a data loss
+  if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
+    const int err = errno;
+    ::close(fd);
+    throw IoError("cannot fsync directory " + dir.string() + ": " + errno_text(err));
+  }
+  ::close(fd);
+}
+
+/// Name of a fresh temporary file beside `target` (same directory, so rename is atomic).
+inline fs::path tmp_path_for(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  return fs::path(target.string() + std::string(kTmpMarker) + std::to_string(::getpid()) + "." +
+                  std::to_string(counter++));
+}
+
+/// Replaces `target` with `data` atomically and durably: a reader sees the old file or the
+/// complete new one, never a prefix. Throws IoError (the temp file is removed).
+inline void atomic_write(const fs::path& target, std::string_view data) {
+  const fs::path tmp = tmp_path_for(target);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw IoError("cannot create " + tmp.string() + ": " + errno_text(errno));
+  }
+  try {
+    write_all(fd, data, tmp.string());
+    if (::fsync(fd) != 0) {
+      throw IoError("cannot fsync " + tmp.string() + ": " + errno_text(errno));
+    }
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError("cannot close " + tmp.string() + ": " + errno_text(err));
+  }
+  if (::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw IoError("cannot rename " + tmp.string() + " to " + target.string() + ": " +
+                  errno_text(err));
+  }
+  fsync_dir(target.has_parent_path() ? target.parent_path() : fs::path("."));
+}
+
+/// The whole file, or nullopt when it cannot be opened.
+inline std::optional<std::string> read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return std::nullopt;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) {
+    return std::nullopt;
+  }
+  return ss.str();
+}
+
+/// True when `name` is one of our temporary files.
+inline bool is_tmp_name(const std::string& name) {
+  return name.find(kTmpMarker) != std::string::npos;
+}
+
+/// Removes temporary files left in `dir` (not recursive). Returns how many were removed.
+/// With `pid` > 0 only the temporaries created by that process are removed.
+inline int remove_tmp_files(const fs::path& dir, long pid = 0) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return 0;
+  }
+  const std::string mine = std::string(kTmpMarker) + std::to_string(pid) + ".";
+  int removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (!is_tmp_name(name)) {
+      continue;
+    }
+    if (pid > 0 && name.find(mine) == std::string::npos) {
+      continue;
+    }
+    std::error_code rm_ec;
+    if (fs::remove(entry.path(), rm_ec)) {
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+/// True when `dir` does not exist or has no entries.
+inline bool is_missing_or_empty(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    return true;
+  }
+  return fs::is_directory(dir, ec) && fs::is_empty(dir, ec);
+}
+
+/// An exclusive advisory lock on `<dir>/.lock` (flock), held for the life of the object and
+/// inherited by forked workers: two vpfsim processes never write one directory.
+class DirLock {
+ public:
+  DirLock() = default;
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+  ~DirLock() {
+    if (fd_ >= 0) {
+      ::close(fd_);
+    }
+  }
+
+  /// Takes the lock, waiting up to 3 s; false (with `holder` set to the recorded pid, if any)
+  /// when another process still has it. Throws IoError when the lock file cannot be created.
+  bool acquire(const fs::path& dir, std::string& holder) {
+    const fs::path path = dir / ".lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw IoError("cannot create " + path.string() + ": " + errno_text(errno));
+    }
+    // workers of a run killed a moment ago still hold the lock until the kernel has reaped
+    // them (PR_SET_PDEATHSIG is asynchronous): give them a few seconds before refusing
+    bool locked = false;
+    for (int attempt = 0; attempt < 60 && !locked; ++attempt) {
+      locked = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+      if (!locked) {
+        ::usleep(50000);
+      }
+    }
+    if (!locked) {
+      holder = read_file(path).value_or("");
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) {
+        holder.pop_back();
+      }
+      ::close(fd_);
+      fd_ = -1;
+      return false;
+    }
+    // record who holds it (informational only)
+    if (::ftruncate(fd_, 0) == 0) {
+      const std::string pid = std::to_string(::getpid()) + "\n";
+      const ssize_t written = ::pwrite(fd_, pid.data(), pid.size(), 0);
+      (void)written;
+    }
+    return true;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
+/// Files in `dir` whose names start with `prefix` and end with `suffix`, sorted.
+inline std::vector<std::string> list_names(const fs::path& dir, const std::string& prefix,
+                                           const std::string& suffix) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return out;
+  }
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() >= prefix.size() + suffix.size() &&
+        name.compare(0, prefix.size(), prefix) == 0 &&
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+        !is_tmp_name(name)) {
+      out.push_back(name);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// Atomically points the symlink `link` at `target` (a relative path): a new link beside it,
+/// then rename over the old one. Returns false (leaving things alone) if `link` is not a symlink.
+inline bool update_symlink(const fs::path& link, const fs::path& target) {
+  std::error_code ec;
+  const auto st = fs::symlink_status(link, ec);
+  if (fs::exists(st) && !fs::is_symlink(st)) {
+    return false;
+  }
+  const fs::path tmp = tmp_path_for(link);
+  fs::create_symlink(target, tmp, ec);
+  if (ec) {
+    return false;
+  }
+  if (::rename(tmp.c_str(), link.c_str()) != 0) {
+    fs::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace vpfsim

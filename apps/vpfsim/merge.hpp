@@ -1,0 +1,259 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// `vpfsim merge DIR... --out DIR`: combines shard (or any disjoint or overlapping) run
+/// directories of one scenario into one run directory whose summary.csv, robots.csv, seeds/*.csv
+/// and trajectories/ are byte-identical to a single-machine run of all seeds. Idempotent: merging
+/// again (also into an input directory) rewrites the same bytes. Refuses (writing nothing) when
+/// the inputs disagree on the scenario, controller or trajectories, when a seed of the campaign
+/// has no complete record anywhere, or when two inputs hold different records for one seed.
+
+#include <chrono>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "fsutil.hpp"
+#include "json.hpp"
+#include "records.hpp"
+#include "runner.hpp"
+#include "seeds.hpp"
+
+namespace vpfsim {
+
+/// A merge that cannot produce a complete result (exit status 1).
+class MergeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads DIR/manifest.json; throws UsageError when it is missing or not ours.
+inline Json read_manifest(const fs::path& dir) {
+  const fs::path path = dir / "manifest.json";
+  const auto text = read_file(path);
+  if (!text) {
+    throw UsageError(dir.string() + " is not a vpfsim run directory (no manifest.json)");
+  }
+  auto m = Json::parse(*text);
+  if (!m || !m->is_object() ||
+      m->get_string("format") != std::optional<std::string>("vpfsim-run") ||
+      m->get("identity") == nullptr) {
+    throw UsageError(path.string() + " is not a vpfsim manifest");
+  }
+  return *m;
+}
+
+inline std::vector<std::uint64_t> seeds_from_text(const std::string& compact) {
+  return compact.empty() ? std::vector<std::uint64_t>{} : parse_seed_spec(compact);
+}
+
+/// The plan fields a manifest records (for the merged manifest).
+inline RunPlan plan_from_manifest(const Json& m) {
+  RunPlan p;
+  const Json* sc = m.get("scenario");
+  if (sc != nullptr) {
+    p.scenario_name = sc->get_string("name").value_or("");
+    p.scenario_arg = sc->get_string("argument").value_or("");
+    p.scenario_source = sc->get_string("source").value_or("");
+    p.hash = sc->get_string("hash").value_or("");
+    p.canonical = sc->get_string("canonical").value_or("");
+  }
+  p.controller = m.get_string("controller").value_or("");
+  if (const Json* ov = m.get("overrides"); ov != nullptr && ov->is_array()) {
+    for (std::size_t i = 0; i < ov->size(); ++i) {
+      p.overrides.emplace_back(ov->at(i).get_string("key").value_or(""),
+                               ov->at(i).get_string("value").value_or(""));
+    }
+  }
+  if (const Json* s = m.get("seeds"); s != nullptr) {
+    p.seeds_spec = s->get_string("spec").value_or("");
+    p.all_seeds = seeds_from_text(s->get_string("all").value_or(""));
+  }
+  p.trajectories = m.get_bool("trajectories").value_or(true);
+  p.vpf_version = m.get_string("vpf_version").value_or("unknown");
+  if (const Json* d = m.get("dependencies"); d != nullptr) {
+    p.dependencies = *d;
+  }
+  return p;
+}
+
+struct MergeResult {
+  RunReport report;
+  RunPlan plan;
+};
+
+/// Merges `inputs` into `out`. Throws UsageError (exit 2) or MergeError (exit 1).
+inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::path& out,
+                              const std::vector<std::string>& argv, const std::string& version) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string started = utc_now();
+  if (inputs.empty()) {
+    throw UsageError("merge: no input directories");
+  }
+  // the inputs must be runs of one scenario with the same options
+  std::vector<Json> manifests;
+  manifests.reserve(inputs.size());
+  for (const auto& d : inputs) {
+    manifests.push_back(read_manifest(d));
+  }
+  RunPlan plan = plan_from_manifest(manifests.front());
+  std::set<std::uint64_t> expected;
+  std::string spec = plan.seeds_spec;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const Json* id = manifests[i].get("identity");
+    const Json* id0 = manifests[0].get("identity");
+    for (const char* key : {"scenario_hash", "controller", "trajectories"}) {
+      const Json* a = id->get(key);
+      const Json* b = id0->get(key);
+      const bool same = a != nullptr && b != nullptr && a->type() == b->type() &&
+                        a->text() == b->text() && a->as_bool() == b->as_bool();
+      if (!same) {
+        throw UsageError("merge: " + inputs[i].string() + " and " + inputs[0].string() +
+                         " differ in " + key + "; only runs of one configuration can be merged");
+      }
+    }
+    const Json* s = manifests[i].get("seeds");
+    const auto all = seeds_from_text(s != nullptr ? s->get_string("all").value_or("") : "");
+    expected.insert(all.begin(), all.end());
+    if (s != nullptr && s->get_string("spec").value_or("") != spec) {
+      spec.clear();
+    }
+  }
+  plan.all_seeds.assign(expected.begin(), expected.end());
+  plan.seeds = plan.all_seeds;
+  plan.seeds_spec = spec.empty() ? format_seed_list(plan.all_seeds) : spec;
+  plan.shard.reset();
+  plan.out = out;
+  plan.argv = argv;
+
+  // find one complete record (and trajectory) per seed
+  struct Source {
+    fs::path dir;
+    std::string text;
+  };
+
+  std::map<std::uint64_t, Source> found;
+  for (const auto& d : inputs) {
+    const RunPaths p(d);
+    for (const auto& name : list_names(p.seeds, "seed_", ".csv")) {
+      const auto seed = parse_seed_file_name(name, ".csv");
+      if (!seed || expected.count(*seed) == 0) {
+        continue;
+      }
+      auto text = read_file(p.seeds / name);
+      const auto rec = text ? parse_record(*text) : std::nullopt;
+      if (!rec || rec->seed != *seed || rec->hash != plan.hash) {
+        continue;
+      }
+      std::error_code ec;
+      if (plan.trajectories && !rec->crashed() && !fs::exists(p.trajectory(*seed), ec)) {
+        continue;
+      }
+      const auto it = found.find(*seed);
+      if (it != found.end()) {
+        if (it->second.text != *text) {
+          throw MergeError("merge: seed " + std::to_string(*seed) + " has different records in " +
+                           it->second.dir.string() + " and " + d.string());
+        }
+        continue;
+      }
+      found.emplace(*seed, Source{d, std::move(*text)});
+    }
+  }
+  std::vector<std::uint64_t> missing;
+  for (const std::uint64_t s : expected) {
+    if (found.count(s) == 0) {
+      missing.push_back(s);
+    }
+  }
+  if (!missing.empty()) {
+    throw MergeError("merge: " + std::to_string(missing.size()) + " of " +
+                     std::to_string(expected.size()) +
+                     " seeds have no complete result in the inputs: " + format_seed_list(missing) +
+                     " (re-run those shards with --resume, then merge again); nothing written");
+  }
+
+  // the output directory must be empty, unrelated, or a run of the same configuration
+  const RunPaths op(out);
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    throw UsageError("merge: --out " + out.string() + " exists and is not a directory");
+  }
+  if (fs::exists(out / "manifest.json", ec)) {
+    const Json om = read_manifest(out);
+    const Json* id = om.get("identity");
+    if (id->get_string("scenario_hash") != std::optional<std::string>(plan.hash) ||
+        id->get_string("controller") != std::optional<std::string>(plan.controller)) {
+      throw UsageError("merge: --out " + out.string() + " holds a run of another configuration");
+    }
+  } else if (fs::exists(out / "summary.csv", ec) || fs::exists(op.seeds, ec) ||
+             fs::exists(op.trajectories, ec)) {
+    throw UsageError("merge: --out " + out.string() +
+                     " holds vpfsim outputs without a manifest; refusing to mix them");
+  }
+
+  fs::create_directories(out);
+  DirLock lock;
+  std::string holder;
+  if (!lock.acquire(out, holder)) {
+    throw UsageError(out.string() + " is in use by another vpfsim" +
+                     (holder.empty() ? std::string() : " (pid " + holder + ")"));
+  }
+  remove_tmp_files(out);
+  remove_tmp_files(op.seeds);
+  remove_tmp_files(op.trajectories);
+  fs::create_directories(op.seeds);
+  if (plan.trajectories) {
+    fs::create_directories(op.trajectories);
+  }
+  const auto copy_if_different = [&](const fs::path& from, const fs::path& to) {
+    std::error_code e2;
+    if (fs::exists(to, e2) && fs::equivalent(from, to, e2)) {
+      return;
+    }
+    const auto data = read_file(from);
+    if (!data) {
+      throw IoError("cannot read " + from.string());
+    }
+    if (read_file(to) == data) {
+      return;
+    }
+    atomic_write(to, *data);
+  };
+
+  MergeResult result;
+  for (const auto& [seed, src] : found) {
+    const RunPaths ip(src.dir);
+    if (plan.trajectories && fs::exists(ip.trajectory(seed), ec)) {
+      copy_if_different(ip.trajectory(seed), op.trajectory(seed));
+    }
+    if (fs::exists(ip.meta(seed), ec)) {
+      copy_if_different(ip.meta(seed), op.meta(seed));
+    }
+    copy_if_different(ip.record(seed), op.record(seed));
+    auto rec = parse_record(src.text);
+    result.report.crashed += rec->crashed() ? 1 : 0;
+    result.report.records.push_back(std::move(*rec));
+  }
+  atomic_write(out / "summary.csv", assemble_summary(result.report.records));
+  atomic_write(out / "robots.csv", assemble_robots(result.report.records));
+  result.report.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json extra = Json::object();
+  Json from = Json::array();
+  for (const auto& d : inputs) {
+    from.push(Json::string(fs::absolute(d, ec).string()));
+  }
+  extra.set("merged_from", from);
+  extra.set("merged_by_vpf_version", Json::string(version));
+  atomic_write(
+      out / "manifest.json",
+      make_manifest(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
+                    result.report.wall_s, seed_entries(op, result.report.records), extra));
+  result.plan = plan;
+  return result;
+}
+
+}  // namespace vpfsim

@@ -1,0 +1,262 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// The deterministic output files of vpfsim and the per-seed record that marks a seed done.
+///
+/// seeds/seed_NNNNNN.csv (the record, written atomically and last for its seed):
+///   line 1   `# vpfsim seed record v1 scenario_hash=<hash>`
+///   line 2   the summary.csv header, line 3 this seed's summary row
+///   line 4   the robots.csv header, then one row per robot (as many as the `robots` column)
+///   last     `# end`
+/// summary.csv and robots.csv are the headers plus these rows concatenated in seed order, so
+/// they are byte-identical however the seeds were scheduled, sharded, resumed or merged.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <vpf/sim/run.hpp>
+
+#include "csv.hpp"
+#include "seeds.hpp"
+
+namespace vpfsim {
+
+inline constexpr std::string_view kSummaryHeader =
+    "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,robots,"
+    "robots_succeeded,robots_stuck,robots_collided,robots_timed_out,circulation_episodes,"
+    "crash_reason";
+inline constexpr std::size_t kSummaryColumns = 14;
+
+inline constexpr std::string_view kRobotsHeader =
+    "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
+    "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
+    "formation_max_psi_rad,circulation_episodes,pallets_delivered";
+inline constexpr std::size_t kRobotsColumns = 16;
+
+inline constexpr std::string_view kTrajectoryHeader =
+    "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
+    "formation_error_m,formation_error_rad,target";
+
+inline constexpr std::string_view kRecordMagic = "# vpfsim seed record v1 scenario_hash=";
+inline constexpr std::string_view kRecordEnd = "# end";
+
+/// FNV-1a 64 of `text` as `fnv1a64:<16 hex digits>`.
+inline std::string fnv1a64(std::string_view text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string out = "fnv1a64:";
+  for (int shift = 60; shift >= 0; shift -= 4) {
+    out += hex[(h >> shift) & 15U];
+  }
+  return out;
+}
+
+/// Name and role of a robot, known before a run (for the rows of a crashed seed).
+struct RobotLabel {
+  std::string name;
+  std::string role;  ///< single|leader|follower
+};
+
+/// The summary row of a finished seed.
+inline std::string summary_row(const vpf::sim::SeedResult& r) {
+  int succeeded = 0, stuck = 0, collided = 0, timed_out = 0, circulations = 0;
+  for (const auto& rb : r.robots) {
+    succeeded += rb.outcome == "success" ? 1 : 0;
+    stuck += rb.outcome == "stuck" ? 1 : 0;
+    collided += rb.outcome == "collision" ? 1 : 0;
+    timed_out += rb.outcome == "timeout" ? 1 : 0;
+    circulations += rb.circulation_episodes;
+  }
+  CsvRow row;
+  row.integer(r.seed)
+      .str(r.outcome)
+      .num(r.time_s)
+      .integer(r.collisions)
+      .num(r.min_clearance_m)
+      .num(r.path_length_m)
+      .integer(r.pallets_delivered)
+      .integer(r.robots.size())
+      .integer(succeeded)
+      .integer(stuck)
+      .integer(collided)
+      .integer(timed_out)
+      .integer(circulations)
+      .empty();
+  return row.line();
+}
+
+/// The robots.csv row of one robot of a finished seed.
+inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb) {
+  CsvRow row;
+  row.integer(seed)
+      .integer(rb.robot)
+      .str(rb.name)
+      .str(rb.role)
+      .str(rb.outcome)
+      .num(rb.time_s)
+      .num(rb.path_length_m)
+      .num(rb.min_clearance_static_m)
+      .num(rb.min_clearance_robot_m)
+      .integer(rb.collisions)
+      .num(rb.formation_rms_l_m)
+      .num(rb.formation_max_l_m)
+      .num(rb.formation_rms_psi_rad)
+      .num(rb.formation_max_psi_rad)
+      .integer(rb.circulation_episodes)
+      .integer(rb.pallets_delivered);
+  return row.line();
+}
+
+/// The record of a finished seed.
+inline std::string make_record(const std::string& hash, const vpf::sim::SeedResult& r) {
+  std::string out;
+  out.append(kRecordMagic).append(hash).append("\n");
+  out.append(kSummaryHeader).append("\n").append(summary_row(r)).append("\n");
+  out.append(kRobotsHeader).append("\n");
+  for (const auto& rb : r.robots) {
+    out.append(robot_row(r.seed, rb)).append("\n");
+  }
+  out.append(kRecordEnd).append("\n");
+  return out;
+}
+
+/// The record of a seed whose worker died (`reason`: SIGSEGV, exit_1, ...): outcome `crashed`,
+/// metrics empty, one `crashed` row per robot.
+inline std::string make_crash_record(const std::string& hash, std::uint64_t seed,
+                                     const std::vector<RobotLabel>& robots,
+                                     const std::string& reason) {
+  CsvRow s;
+  s.integer(seed).str("crashed").empty().empty().empty().empty().empty().integer(robots.size());
+  s.empty().empty().empty().empty().empty().str(reason);
+  std::string out;
+  out.append(kRecordMagic).append(hash).append("\n");
+  out.append(kSummaryHeader).append("\n").append(s.line()).append("\n");
+  out.append(kRobotsHeader).append("\n");
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    CsvRow row;
+    row.integer(seed).integer(i).str(robots[i].name).str(robots[i].role).str("crashed");
+    for (std::size_t k = 5; k < kRobotsColumns; ++k) {
+      row.empty();
+    }
+    out.append(row.line()).append("\n");
+  }
+  out.append(kRecordEnd).append("\n");
+  return out;
+}
+
+/// A record read back: the text of its rows and the fields the end-of-run table needs.
+struct SeedRecord {
+  std::uint64_t seed = 0;
+  std::string hash;
+  std::string summary_line;
+  std::vector<std::string> robot_lines;
+  std::string outcome;
+  std::optional<double> time_s;
+  std::optional<int> collisions;
+  std::optional<double> min_clearance_m;
+  std::string crash_reason;
+
+  [[nodiscard]] bool crashed() const { return outcome == "crashed"; }
+};
+
+/// Parses a record; nullopt unless it is complete and consistent (magic line, both headers
+/// exactly as this vpfsim writes them, the seed, as many robot rows as announced, the end line).
+inline std::optional<SeedRecord> parse_record(std::string_view text) {
+  bool terminated = false;
+  const auto lines = split_lines(text, &terminated);
+  if (!terminated || lines.size() < 5) {
+    return std::nullopt;
+  }
+  SeedRecord rec;
+  if (lines[0].substr(0, kRecordMagic.size()) != kRecordMagic) {
+    return std::nullopt;
+  }
+  rec.hash = std::string(lines[0].substr(kRecordMagic.size()));
+  if (rec.hash.empty() || lines[1] != kSummaryHeader || lines[3] != kRobotsHeader ||
+      lines.back() != kRecordEnd) {
+    return std::nullopt;
+  }
+  const auto fields = split_csv_line(lines[2]);
+  if (!fields || fields->size() != kSummaryColumns) {
+    return std::nullopt;
+  }
+  const auto seed = parse_u64((*fields)[0]);
+  const auto robots = parse_u64((*fields)[7]);
+  if (!seed || !robots || (*fields)[1].empty() || *robots != lines.size() - 5) {
+    return std::nullopt;
+  }
+  rec.seed = *seed;
+  rec.summary_line = std::string(lines[2]);
+  rec.outcome = (*fields)[1];
+  rec.time_s = parse_double((*fields)[2]);
+  rec.collisions = parse_int((*fields)[3]);
+  rec.min_clearance_m = parse_double((*fields)[4]);
+  rec.crash_reason = (*fields)[13];
+  for (std::size_t i = 4; i + 1 < lines.size(); ++i) {
+    const auto rf = split_csv_line(lines[i]);
+    if (!rf || rf->size() != kRobotsColumns || parse_u64((*rf)[0]) != rec.seed) {
+      return std::nullopt;
+    }
+    rec.robot_lines.emplace_back(lines[i]);
+  }
+  return rec;
+}
+
+/// summary.csv from records sorted by seed.
+inline std::string assemble_summary(const std::vector<SeedRecord>& records) {
+  std::string out(kSummaryHeader);
+  out += '\n';
+  for (const auto& r : records) {
+    out.append(r.summary_line).append("\n");
+  }
+  return out;
+}
+
+/// robots.csv from records sorted by seed.
+inline std::string assemble_robots(const std::vector<SeedRecord>& records) {
+  std::string out(kRobotsHeader);
+  out += '\n';
+  for (const auto& r : records) {
+    for (const auto& l : r.robot_lines) {
+      out.append(l).append("\n");
+    }
+  }
+  return out;
+}
+
+/// trajectories/seed_NNNNNN.csv: one row per (tick, robot), in the order the run recorded them.
+/// `target` (an extension of the columns, last so readers by name or position keep
+/// working) is the robot a follower follows that tick, -1 for other robots.
+inline std::string trajectory_csv(const std::vector<vpf::sim::TrajectorySample>& samples) {
+  std::string out(kTrajectoryHeader);
+  out += '\n';
+  out.reserve(samples.size() * 120 + out.size());
+  for (const auto& s : samples) {
+    CsvRow row;
+    row.num(s.time_s)
+        .integer(s.robot)
+        .num(s.x_m)
+        .num(s.y_m)
+        .num(s.theta_rad)
+        .num(s.v_mps)
+        .num(s.omega_radps)
+        .str(s.mode)
+        .str(s.status)
+        .num(s.clearance_m)
+        .num(s.formation_error_m)
+        .num(s.formation_error_rad)
+        .integer(s.target);
+    out.append(row.line()).append("\n");
+  }
+  return out;
+}
+
+}  // namespace vpfsim

@@ -1,0 +1,752 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// The batch runner: a pool of forked worker processes (one seed per child, J at a time),
+/// durable per-seed outputs, resume, and the final summary/robots/manifest files.
+///
+/// Why processes: Box2D 2.4 has mutable globals and a dependency may abort; a child that dies
+/// costs only its seed, which the parent records as `crashed` with the signal. Children die
+/// with the parent (PR_SET_PDEATHSIG + a getppid check), so nothing keeps writing after a
+/// `kill -9`. Outputs depend only on the seed: never on --jobs, the shard or the schedule.
+///
+/// Test hooks (environment, for tests/app only): VPFSIM_TEST_CRASH_SEED=N[,M...] makes the
+/// worker of those seeds raise SIGSEGV before running; VPFSIM_TEST_SEED_DELAY_MS=D makes every
+/// worker sleep D ms after its trajectory and before its record (to kill runs mid-way).
+
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <vpf/sim/run.hpp>
+
+#include "fsutil.hpp"
+#include "json.hpp"
+#include "records.hpp"
+#include "seeds.hpp"
+
+#include <sys/prctl.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace vpfsim {
+
+/// Runs one seed (the real one calls vpf::sim::run_seed; tests may pass a fake).
+using SeedFn = std::function<vpf::sim::SeedResult(std::uint64_t seed, bool record_trajectory)>;
+
+/// Everything a run needs, validated before anything is written.
+struct RunPlan {
+  std::string scenario_arg;  ///< --scenario as given
+  std::string scenario_name;
+  std::string scenario_source;  ///< file it came from
+  std::string canonical;        ///< canonical TOML after overrides
+  std::string hash;             ///< fnv1a64 of canonical
+  std::string controller;       ///< --controller as given ("" = the scenario's own)
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::string seeds_spec;                ///< --seeds as given, or the scenario's default range
+  std::vector<std::uint64_t> all_seeds;  ///< the whole campaign
+  std::optional<Shard> shard;
+  std::vector<std::uint64_t> seeds;  ///< this invocation's part of all_seeds
+  std::vector<RobotLabel> robots;
+  bool trajectories = true;
+  int jobs = 1;
+  bool quiet = false;
+  bool progress = false;
+  fs::path out;
+  bool resume = false;
+  bool overwrite = false;
+  std::vector<std::string> argv;
+  Json dependencies = Json::object();
+  std::string vpf_version = "unknown";
+};
+
+/// What a run did, for the end-of-run table.
+struct RunReport {
+  std::vector<SeedRecord> records;  ///< plan.seeds, in seed order
+  int crashed = 0;
+  int resumed = 0;  ///< seeds skipped because a previous run finished them
+  int ran = 0;
+  double wall_s = 0;
+  bool interrupted = false;
+  int signal = 0;
+};
+
+inline std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+inline std::string host_name() {
+  char buf[256] = {0};
+  if (::gethostname(buf, sizeof buf - 1) != 0) {
+    return "unknown";
+  }
+  return buf;
+}
+
+/// "SIGSEGV" for SIGSEGV.
+inline std::string signal_name(int sig) {
+  const char* abbrev = ::sigabbrev_np(sig);
+  return abbrev != nullptr ? std::string("SIG") + abbrev : "signal_" + std::to_string(sig);
+}
+
+struct RunPaths {
+  fs::path dir, seeds, trajectories;
+
+  explicit RunPaths(const fs::path& d)
+      : dir(d), seeds(d / "seeds"), trajectories(d / "trajectories") {}
+
+  [[nodiscard]] fs::path record(std::uint64_t s) const { return seeds / (seed_stem(s) + ".csv"); }
+
+  [[nodiscard]] fs::path meta(std::uint64_t s) const { return seeds / (seed_stem(s) + ".json"); }
+
+  [[nodiscard]] fs::path trajectory(std::uint64_t s) const {
+    return trajectories / (seed_stem(s) + ".csv");
+  }
+};
+
+/// The identity of a run that --resume and merge compare.
+inline Json identity_json(const RunPlan& plan) {
+  Json j = Json::object();
+  j.set("scenario_hash", Json::string(plan.hash));
+  j.set("controller", Json::string(plan.controller));
+  j.set("trajectories", Json::boolean(plan.trajectories));
+  j.set("all_seeds", Json::string(format_seed_list(plan.all_seeds)));
+  j.set("shard", plan.shard ? Json::string(format_int(plan.shard->index) + "/" +
+                                           format_int(plan.shard->count))
+                            : Json::null());
+  return j;
+}
+
+/// manifest.json. `seed_entries` holds per-seed status and wall time (may be empty while running).
+inline std::string make_manifest(const RunPlan& plan, const std::string& status,
+                                 const std::string& started, const std::string& finished,
+                                 double wall_s, const Json& seed_entries, const Json& extra) {
+  Json m = Json::object();
+  m.set("format", Json::string("vpfsim-run"));
+  m.set("format_version", Json::integer(1));
+  m.set("status", Json::string(status));
+  m.set("vpf_version", Json::string(plan.vpf_version));
+  m.set("dependencies", plan.dependencies);
+  Json sc = Json::object();
+  sc.set("name", Json::string(plan.scenario_name));
+  sc.set("argument", Json::string(plan.scenario_arg));
+  sc.set("source", Json::string(plan.scenario_source));
+  sc.set("hash", Json::string(plan.hash));
+  sc.set("canonical", Json::string(plan.canonical));
+  m.set("scenario", sc);
+  m.set("controller", Json::string(plan.controller));
+  Json ov = Json::array();
+  for (const auto& [k, v] : plan.overrides) {
+    Json o = Json::object();
+    o.set("key", Json::string(k));
+    o.set("value", Json::string(v));
+    ov.push(o);
+  }
+  m.set("overrides", ov);
+  Json seeds = Json::object();
+  seeds.set("spec", Json::string(plan.seeds_spec));
+  seeds.set("all", Json::string(format_seed_list(plan.all_seeds)));
+  seeds.set("all_count", Json::integer(plan.all_seeds.size()));
+  seeds.set("shard", plan.shard ? Json::string(format_int(plan.shard->index) + "/" +
+                                               format_int(plan.shard->count))
+                                : Json::null());
+  seeds.set("run", Json::string(format_seed_list(plan.seeds)));
+  seeds.set("run_count", Json::integer(plan.seeds.size()));
+  m.set("seeds", seeds);
+  m.set("trajectories", Json::boolean(plan.trajectories));
+  m.set("identity", identity_json(plan));
+  Json inv = Json::object();
+  Json argv = Json::array();
+  for (const auto& a : plan.argv) {
+    argv.push(Json::string(a));
+  }
+  inv.set("argv", argv);
+  inv.set("host", Json::string(host_name()));
+  std::error_code ec;
+  inv.set("cwd", Json::string(fs::current_path(ec).string()));
+  inv.set("out_dir", Json::string(fs::absolute(plan.out, ec).string()));
+  inv.set("jobs", Json::integer(plan.jobs));
+  inv.set("pid", Json::integer(static_cast<long>(::getpid())));
+  m.set("invocation", inv);
+  m.set("started_utc", Json::string(started));
+  m.set("finished_utc", finished.empty() ? Json::null() : Json::string(finished));
+  m.set("wall_s", finished.empty() ? Json::null() : Json::number(wall_s));
+  for (std::size_t i = 0; i < extra.size(); ++i) {
+    m.set(extra.key_at(i), extra.at(i));
+  }
+  m.set("seed_status", seed_entries);
+  return m.dump();
+}
+
+/// Reads and validates the record of `seed` in `paths`; nullopt if missing or not complete.
+inline std::optional<SeedRecord> load_record(const RunPaths& paths, std::uint64_t seed) {
+  const auto text = read_file(paths.record(seed));
+  if (!text) {
+    return std::nullopt;
+  }
+  auto rec = parse_record(*text);
+  if (!rec || rec->seed != seed) {
+    return std::nullopt;
+  }
+  return rec;
+}
+
+/// Per-seed status entries of manifest.json, from the seeds' metadata files.
+inline Json seed_entries(const RunPaths& paths, const std::vector<SeedRecord>& records) {
+  Json arr = Json::array();
+  for (const auto& r : records) {
+    Json e = Json::object();
+    e.set("seed", Json::integer(r.seed));
+    e.set("outcome", Json::string(r.outcome));
+    if (r.crashed()) {
+      e.set("crash_reason", Json::string(r.crash_reason));
+    }
+    const auto meta_text = read_file(paths.meta(r.seed));
+    const auto meta = meta_text ? Json::parse(*meta_text) : std::nullopt;
+    if (meta && meta->is_object()) {
+      const Json* w = meta->get("wall_s");
+      e.set("wall_s", w != nullptr ? *w : Json::null());
+      const Json* h = meta->get("host");
+      e.set("host", h != nullptr ? *h : Json::null());
+      const Json* f = meta->get("finished_utc");
+      e.set("finished_utc", f != nullptr ? *f : Json::null());
+    } else {
+      e.set("wall_s", Json::null());
+    }
+    arr.push(e);
+  }
+  return arr;
+}
+
+/// Checks that an existing DIR may be resumed with `plan`; throws UsageError otherwise. Reads
+/// only. An absent or empty DIR is fine (a fresh start).
+inline void check_resumable(const RunPlan& plan) {
+  const RunPaths paths(plan.out);
+  if (is_missing_or_empty(plan.out)) {
+    return;
+  }
+  const fs::path manifest = plan.out / "manifest.json";
+  std::error_code ec;
+  if (fs::exists(manifest, ec)) {
+    const auto text = read_file(manifest);
+    const auto m = text ? Json::parse(*text) : std::nullopt;
+    const Json* id = m ? m->get("identity") : nullptr;
+    if (id == nullptr || !id->is_object()) {
+      throw UsageError("--resume: " + manifest.string() +
+                       " is not a vpfsim manifest (unreadable or wrong format)");
+    }
+    const Json want = identity_json(plan);
+    const auto diff = [&](const char* key, const std::string& what) {
+      const Json* a = id->get(key);
+      const Json* b = want.get(key);
+      const std::string av = a == nullptr                     ? "?"
+                             : a->is_bool()                   ? (a->as_bool() ? "true" : "false")
+                             : a->type() == Json::Type::kNull ? "none"
+                                                              : a->text();
+      const std::string bv = b->is_bool()                     ? (b->as_bool() ? "true" : "false")
+                             : b->type() == Json::Type::kNull ? "none"
+                                                              : b->text();
+      if (av != bv) {
+        throw UsageError("--resume: " + what + " differs from the run in " + plan.out.string() +
+                         " (there: " + (av.empty() ? "scenario's own" : av) +
+                         ", now: " + (bv.empty() ? "scenario's own" : bv) +
+                         "); use the same options or a new --out");
+      }
+    };
+    diff("scenario_hash", "the scenario (after --set overrides; canonical-text hash)");
+    diff("controller", "--controller");
+    diff("trajectories", "--no-trajectories");
+    diff("all_seeds", "--seeds");
+    diff("shard", "--shard");
+    return;
+  }
+  // killed before the manifest existed: the records carry the scenario hash
+  bool ours = fs::exists(paths.seeds, ec) || fs::exists(plan.out / ".lock", ec);
+  for (const auto& name : list_names(paths.seeds, "seed_", ".csv")) {
+    const auto text = read_file(paths.seeds / name);
+    const auto rec = text ? parse_record(*text) : std::nullopt;
+    if (rec && rec->hash != plan.hash) {
+      throw UsageError("--resume: the records in " + paths.seeds.string() +
+                       " were made with another scenario (hash " + rec->hash + ", now " +
+                       plan.hash + "); use the same options or a new --out");
+    }
+  }
+  if (!ours) {
+    throw UsageError("--resume: " + plan.out.string() +
+                     " is not empty and does not look like a vpfsim output directory");
+  }
+}
+
+/// Progress bar on stderr (only used when stderr is a terminal and not --quiet).
+class Progress {
+ public:
+  Progress(bool enabled, std::size_t total, std::size_t already)
+      : enabled_(enabled)
+      , total_(total)
+      , done_(already)
+      , already_(already)
+      , start_(std::chrono::steady_clock::now()) {
+    draw();
+  }
+
+  void advance(int crashed_so_far) {
+    ++done_;
+    crashed_ = crashed_so_far;
+    draw();
+  }
+
+  void finish() {
+    if (enabled_) {
+      std::fputs("\r\033[K", stderr);
+      std::fflush(stderr);
+    }
+  }
+
+ private:
+  void draw() {
+    if (!enabled_) {
+      return;
+    }
+    const double el =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const int width = 30;
+    const double frac =
+        total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
+    const int fill = static_cast<int>(frac * width);
+    std::string bar(static_cast<std::size_t>(fill), '#');
+    bar.resize(static_cast<std::size_t>(width), '.');
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "\r\033[K[%s] %zu/%zu seeds  %.0f s", bar.c_str(), done_, total_,
+                  el);
+    std::string line = buf;
+    const std::size_t ran = done_ - already_;
+    if (ran > 0 && done_ < total_) {
+      const double eta = el / static_cast<double>(ran) * static_cast<double>(total_ - done_);
+      std::snprintf(buf, sizeof buf, ", ETA %.0f s", eta);
+      line += buf;
+    }
+    if (crashed_ > 0) {
+      line += "  " + std::to_string(crashed_) + " crashed";
+    }
+    std::fputs(line.c_str(), stderr);
+    std::fflush(stderr);
+  }
+
+  bool enabled_;
+  std::size_t total_, done_, already_;
+  int crashed_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
+
+namespace detail {
+
+// set by the SIGINT/TERM/HUP handler: a signal handler can only talk through a global
+inline volatile std::sig_atomic_t g_stop_signal =
+    0;  // NOLINT(cppcoreguidelines-avoid-non-const-global-variables)
+
+/// Worker exit statuses: an exception escaped run_seed (the seed is `crashed`, reason
+/// `exception`), or the worker could not write its files (the run stops with exit status 1).
+inline constexpr int kWorkerExceptionExit = 70;
+inline constexpr int kWorkerIoExit = 71;
+
+inline void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+inline bool env_seed_listed(const char* var, std::uint64_t seed) {
+  const char* v = std::getenv(var);
+  if (v == nullptr || *v == '\0') {
+    return false;
+  }
+  try {
+    const auto seeds = parse_seed_spec(v);
+    return std::binary_search(seeds.begin(), seeds.end(), seed);
+  } catch (const UsageError&) {
+    return false;
+  }
+}
+
+/// The body of a worker process. Never returns.
+[[noreturn]] inline void worker_main(const RunPlan& plan, const SeedFn& fn, std::uint64_t seed,
+                                     pid_t parent) {
+  // die with the parent, even if it already died between fork and prctl
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) {
+    ::_exit(99);
+  }
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  std::signal(SIGHUP, SIG_DFL);
+  // stdout belongs to the parent's table; anything a dependency prints goes to stderr
+  ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  const RunPaths paths(plan.out);
+  try {
+    if (env_seed_listed("VPFSIM_TEST_CRASH_SEED", seed)) {
+      std::signal(SIGSEGV, SIG_DFL);
+      std::raise(SIGSEGV);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    vpf::sim::SeedResult r = fn(seed, plan.trajectories);
+    r.seed = seed;
+    if (plan.trajectories) {
+      atomic_write(paths.trajectory(seed), trajectory_csv(r.trajectory));
+    }
+    if (const char* d = std::getenv("VPFSIM_TEST_SEED_DELAY_MS"); d != nullptr) {
+      if (const auto ms = parse_u64(d)) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(*ms));
+      }
+    }
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    Json meta = Json::object();
+    meta.set("seed", Json::integer(seed));
+    meta.set("outcome", Json::string(r.outcome));
+    meta.set("wall_s", Json::number(wall));
+    meta.set("host", Json::string(host_name()));
+    meta.set("pid", Json::integer(static_cast<long>(::getpid())));
+    meta.set("finished_utc", Json::string(utc_now()));
+    atomic_write(paths.meta(seed), meta.dump());
+    // the record last: its presence means the seed is done
+    atomic_write(paths.record(seed), make_record(plan.hash, r));
+  } catch (const IoError& e) {
+    // not the seed's fault (disk full, permissions): the parent stops the whole run
+    std::fprintf(stderr, "vpfsim: seed %llu: error: %s\n", static_cast<unsigned long long>(seed),
+                 e.what());
+    std::fflush(stderr);
+    ::_exit(kWorkerIoExit);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vpfsim: seed %llu: error: %s\n", static_cast<unsigned long long>(seed),
+                 e.what());
+    std::fflush(stderr);
+    ::_exit(kWorkerExceptionExit);
+  } catch (...) {
+    std::fprintf(stderr, "vpfsim: seed %llu: error: unknown exception\n",
+                 static_cast<unsigned long long>(seed));
+    ::_exit(kWorkerExceptionExit);
+  }
+  std::fflush(stderr);
+  ::_exit(0);
+}
+
+}  // namespace detail
+
+/// Prepares DIR (creates it, locks it, cleans stale temporaries; --overwrite removes our old
+/// outputs) and writes the `running` manifest. Throws UsageError if another vpfsim holds DIR.
+inline void prepare_dir(const RunPlan& plan, DirLock& lock, const std::string& started) {
+  const RunPaths paths(plan.out);
+  fs::create_directories(plan.out);
+  std::string holder;
+  if (!lock.acquire(plan.out, holder)) {
+    throw UsageError(plan.out.string() + " is in use by another vpfsim" +
+                     (holder.empty() ? std::string() : " (pid " + holder + ")"));
+  }
+  if (plan.overwrite) {
+    for (const char* name : {"summary.csv", "robots.csv", "manifest.json"}) {
+      fs::remove(plan.out / name);
+    }
+    fs::remove_all(paths.seeds);
+    fs::remove_all(paths.trajectories);
+  }
+  remove_tmp_files(plan.out);
+  remove_tmp_files(paths.seeds);
+  remove_tmp_files(paths.trajectories);
+  fs::create_directories(paths.seeds);
+  if (plan.trajectories) {
+    fs::create_directories(paths.trajectories);
+  }
+  atomic_write(plan.out / "manifest.json",
+               make_manifest(plan, "running", started, "", 0, Json::array(), Json::object()));
+}
+
+namespace detail {
+
+/// Installs the stop handlers (SIGINT, SIGTERM, SIGHUP) for its lifetime. No SA_RESTART, so a
+/// blocking waitpid returns EINTR and the pool notices at once.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction sa {};
+
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;
+    g_stop_signal = 0;
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+    sigaction(SIGHUP, &sa, &old_hup_);
+  }
+
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGHUP, &old_hup_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {};
+
+  struct sigaction old_term_ {};
+
+  struct sigaction old_hup_ {};
+};
+
+/// A running worker.
+struct Running {
+  std::uint64_t seed = 0;
+  std::chrono::steady_clock::time_point start;
+};
+
+/// The live workers. The destructor kills and reaps whatever is left, also when an exception
+/// leaves execute(), and removes their temporary files.
+class Workers {
+ public:
+  explicit Workers(const RunPaths& paths) : paths_(paths) {}
+
+  Workers(const Workers&) = delete;
+  Workers& operator=(const Workers&) = delete;
+
+  ~Workers() { kill_all(); }
+
+  void add(pid_t pid, std::uint64_t seed) {
+    running_.emplace(pid, Running{seed, std::chrono::steady_clock::now()});
+  }
+
+  [[nodiscard]] std::size_t size() const { return running_.size(); }
+
+  [[nodiscard]] bool empty() const { return running_.empty(); }
+
+  /// Removes and returns the worker `pid` (nullopt if it is not one of ours).
+  std::optional<Running> take(pid_t pid) {
+    const auto it = running_.find(pid);
+    if (it == running_.end()) {
+      return std::nullopt;
+    }
+    const Running r = it->second;
+    running_.erase(it);
+    return r;
+  }
+
+  void forget_tmp_files(pid_t pid) const {
+    remove_tmp_files(paths_.seeds, pid);
+    remove_tmp_files(paths_.trajectories, pid);
+  }
+
+  void kill_all() {
+    for (const auto& [pid, r] : running_) {
+      ::kill(pid, SIGKILL);
+    }
+    for (const auto& [pid, r] : running_) {
+      int st = 0;
+      ::waitpid(pid, &st, 0);
+      forget_tmp_files(pid);
+    }
+    running_.clear();
+  }
+
+ private:
+  const RunPaths& paths_;
+  std::map<pid_t, Running> running_;
+};
+
+/// The seeds of the plan still to run. A seed is done when it has a complete record of this
+/// scenario that is not `crashed` (and its trajectory, when trajectories are on); anything else
+/// of it is removed so that it is redone from scratch.
+inline std::vector<std::uint64_t> pending_seeds(const RunPlan& plan, const RunPaths& paths,
+                                                RunReport& report) {
+  std::vector<std::uint64_t> pending;
+  for (const std::uint64_t s : plan.seeds) {
+    const auto rec = load_record(paths, s);
+    std::error_code ec;
+    const bool traj_ok = !plan.trajectories || fs::exists(paths.trajectory(s), ec);
+    if (rec && rec->hash == plan.hash && !rec->crashed() && traj_ok) {
+      ++report.resumed;
+      continue;
+    }
+    fs::remove(paths.record(s), ec);
+    fs::remove(paths.meta(s), ec);
+    fs::remove(paths.trajectory(s), ec);
+    pending.push_back(s);
+  }
+  return pending;
+}
+
+/// Writes the `crashed` record (and metadata) of a worker that died.
+inline void record_crash(const RunPlan& plan, const RunPaths& paths, pid_t pid, const Running& r,
+                         const std::string& reason) {
+  std::error_code ec;
+  fs::remove(paths.trajectory(r.seed), ec);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count();
+  Json meta = Json::object();
+  meta.set("seed", Json::integer(r.seed));
+  meta.set("outcome", Json::string("crashed"));
+  meta.set("crash_reason", Json::string(reason));
+  meta.set("wall_s", Json::number(wall));
+  meta.set("host", Json::string(host_name()));
+  meta.set("pid", Json::integer(static_cast<long>(pid)));
+  meta.set("finished_utc", Json::string(utc_now()));
+  atomic_write(paths.meta(r.seed), meta.dump());
+  atomic_write(paths.record(r.seed), make_crash_record(plan.hash, r.seed, plan.robots, reason));
+  if (plan.progress) {
+    std::fputs("\r\033[K", stderr);
+  }
+  std::fprintf(stderr, "vpfsim: seed %llu crashed (%s); the other seeds are unaffected\n",
+               static_cast<unsigned long long>(r.seed), reason.c_str());
+}
+
+/// Why a finished worker did not leave a complete record: "" when it did, else the crash
+/// reason (SIGSEGV, exception, exit_N, no_record).
+inline std::string crash_reason(const RunPaths& paths, std::uint64_t seed, int status) {
+  if (WIFSIGNALED(status)) {
+    return signal_name(WTERMSIG(status));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+    return WEXITSTATUS(status) == kWorkerExceptionExit
+               ? "exception"
+               : "exit_" + std::to_string(WEXITSTATUS(status));
+  }
+  return load_record(paths, seed) ? std::string() : std::string("no_record");
+}
+
+/// Runs `pending` with at most plan.jobs workers until done, a stop signal, or a worker that
+/// could not write (then returns its message).
+inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPaths& paths,
+                            const std::vector<std::uint64_t>& pending, Workers& workers,
+                            Progress& progress, RunReport& report) {
+  const pid_t self = ::getpid();
+  const std::size_t jobs = static_cast<std::size_t>(std::max(1, plan.jobs));
+  std::size_t next = 0;
+  while ((next < pending.size() || !workers.empty()) && g_stop_signal == 0) {
+    // keep J workers busy
+    while (next < pending.size() && workers.size() < jobs && g_stop_signal == 0) {
+      std::fflush(stdout);
+      std::fflush(stderr);
+      const pid_t pid = ::fork();
+      if (pid < 0) {
+        if (workers.empty()) {
+          throw IoError(std::string("fork failed: ") + std::strerror(errno));
+        }
+        break;  // retry after a worker has finished
+      }
+      if (pid == 0) {
+        worker_main(plan, fn, pending[next], self);
+      }
+      workers.add(pid, pending[next++]);
+    }
+    int st = 0;
+    const pid_t pid = ::waitpid(-1, &st, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        continue;
+      }
+      break;  // ECHILD: nothing left
+    }
+    const auto r = workers.take(pid);
+    if (!r) {
+      continue;  // not one of ours
+    }
+    workers.forget_tmp_files(pid);
+    if (g_stop_signal != 0) {
+      continue;  // its death may be the interrupt itself: not a crash
+    }
+    ++report.ran;
+    if (WIFEXITED(st) && WEXITSTATUS(st) == kWorkerIoExit) {
+      return "seed " + std::to_string(r->seed) + " could not write its outputs in " +
+             plan.out.string() + " (see above); the run stopped, continue it with --resume";
+    }
+    if (const std::string why = crash_reason(paths, r->seed, st); !why.empty()) {
+      record_crash(plan, paths, pid, *r, why);
+      ++report.crashed;
+    }
+    progress.advance(report.crashed);
+  }
+  return "";
+}
+
+}  // namespace detail
+
+/// Runs the plan's seeds that are not done yet and writes the final files. `fn` runs in forked
+/// children only. Throws IoError when outputs cannot be written (the directory stays resumable).
+inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string started = utc_now();
+  const RunPaths paths(plan.out);
+  DirLock lock;
+  prepare_dir(plan, lock, started);
+
+  RunReport report;
+  const std::vector<std::uint64_t> pending = detail::pending_seeds(plan, paths, report);
+  {
+    // stop cleanly on ^C / TERM / HUP: kill the workers, keep what is done
+    const detail::StopSignals stop_signals;
+    Progress progress(plan.progress, plan.seeds.size(), static_cast<std::size_t>(report.resumed));
+    detail::Workers workers(paths);
+    const std::string io_failure =
+        detail::run_pool(plan, fn, paths, pending, workers, progress, report);
+    workers.kill_all();
+    progress.finish();
+    report.signal = detail::g_stop_signal;
+    report.interrupted = report.signal != 0 || !io_failure.empty();
+    if (!io_failure.empty()) {
+      try {
+        atomic_write(plan.out / "manifest.json", make_manifest(plan, "failed", started, utc_now(),
+                                                               0, Json::array(), Json::object()));
+      } catch (const IoError&) {
+        // the disk that failed the worker may fail this too; the old manifest stays
+      }
+      throw IoError(io_failure);
+    }
+  }
+
+  // collect the records in seed order and write the assembled files
+  for (const std::uint64_t s : plan.seeds) {
+    auto rec = load_record(paths, s);
+    if (rec) {
+      report.records.push_back(std::move(*rec));
+    } else if (!report.interrupted) {
+      throw IoError("seed " + std::to_string(s) + " has no complete record in " +
+                    paths.seeds.string());
+    }
+  }
+  report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Json extra = Json::object();
+  Json counts = Json::object();
+  counts.set("seeds", Json::integer(plan.seeds.size()));
+  counts.set("done", Json::integer(report.records.size()));
+  counts.set("resumed", Json::integer(report.resumed));
+  counts.set("crashed", Json::integer(report.crashed));
+  extra.set("counts", counts);
+  const Json entries = seed_entries(paths, report.records);
+  if (report.interrupted) {
+    atomic_write(plan.out / "manifest.json", make_manifest(plan, "interrupted", started, utc_now(),
+                                                           report.wall_s, entries, extra));
+    return report;
+  }
+  atomic_write(plan.out / "summary.csv", assemble_summary(report.records));
+  atomic_write(plan.out / "robots.csv", assemble_robots(report.records));
+  atomic_write(plan.out / "manifest.json",
+               make_manifest(plan, report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
+                             report.wall_s, entries, extra));
+  return report;
+}
+
+}  // namespace vpfsim

@@ -1,0 +1,609 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// End-to-end tests of the vpfsim executable on the real simulator (narrow_passage, a few seeds,
+// short t_max): determinism across --jobs, kill -9 and --resume, crash isolation, bad usage,
+// shards and merge, the Slurm defaults, and the default output directory.
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace vpf {
+namespace {
+
+namespace fs = std::filesystem;
+
+#ifndef VPFSIM_EXE
+#error "VPFSIM_EXE must be defined by the build"
+#endif
+
+using Env = std::vector<std::pair<std::string, std::string>>;
+
+// a short narrow_passage: a few seconds of simulated time per seed
+const std::vector<std::string> kShort = {"--scenario", "narrow_passage", "--set",
+                                         "termination.t_max=25"};
+
+std::vector<std::string> cat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return in ? ss.str() : std::string("<missing ") + p.string() + ">";
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("vpfsim_e2e_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path logs_dir() {
+  return fs::temp_directory_path() / ("vpfsim_e2e_logs_" + std::to_string(::getpid()));
+}
+
+/// Removes the captured stdout/stderr files at the end of the test program.
+class LogsCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override { fs::remove_all(logs_dir()); }
+};
+
+// gtest owns the environment object
+const ::testing::Environment* const kLogsCleanup = ::testing::AddGlobalTestEnvironment(
+    new LogsCleanup);  // NOLINT(cppcoreguidelines-owning-memory)
+
+struct Proc {
+  pid_t pid = -1;
+  fs::path out, err;
+};
+
+/// Starts vpfsim with `args` in `cwd`, stdout/stderr to files in `cwd`'s parent scratch dir.
+Proc spawn(const std::vector<std::string>& args, const fs::path& cwd, const Env& env = {},
+           rlim_t fsize_limit = RLIM_INFINITY) {
+  const std::string tag = "p";
+  static int counter = 0;
+  Proc p;
+  const fs::path logs = logs_dir();
+  fs::create_directories(logs);
+  p.out = logs / (tag + std::to_string(counter) + ".out");
+  p.err = logs / (tag + std::to_string(counter++) + ".err");
+  p.pid = ::fork();
+  if (p.pid == 0) {
+    if (::chdir(cwd.c_str()) != 0) {
+      ::_exit(126);
+    }
+    const int o = ::open(p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = ::open(p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    // a clean environment for the Slurm defaults, then the test's additions
+    for (const char* v : {"SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_MIN", "SLURM_ARRAY_TASK_MAX",
+                          "SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_STEP", "SLURM_CPUS_PER_TASK",
+                          "VPFSIM_TEST_CRASH_SEED", "VPFSIM_TEST_SEED_DELAY_MS"}) {
+      ::unsetenv(v);
+    }
+    for (const auto& [k, v] : env) {
+      ::setenv(k.c_str(), v.c_str(), 1);
+    }
+    if (fsize_limit != RLIM_INFINITY) {
+      struct rlimit rl {};
+
+      rl.rlim_cur = rl.rlim_max = fsize_limit;
+      ::setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    std::vector<char*> argv;
+    std::string exe = VPFSIM_EXE;
+    argv.push_back(exe.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) {
+      argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return p;
+}
+
+struct Result {
+  int status = -1;  ///< exit status, or 128 + signal
+  std::string out, err;
+};
+
+Result wait_for(const Proc& p) {
+  int st = 0;
+  ::waitpid(p.pid, &st, 0);
+  Result r;
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  r.out = slurp(p.out);
+  r.err = slurp(p.err);
+  return r;
+}
+
+Result run(const std::vector<std::string>& args, const fs::path& cwd, const Env& env = {}) {
+  return wait_for(spawn(args, cwd, env));
+}
+
+/// Every deterministic output file of a run directory, by relative path.
+std::map<std::string, std::string> outputs(const fs::path& d) {
+  std::map<std::string, std::string> out;
+  if (!fs::exists(d)) {
+    return out;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(d)) {
+    const std::string rel = fs::relative(e.path(), d).string();
+    if (e.is_regular_file() && rel != "manifest.json" && rel != ".lock" &&
+        e.path().extension() != ".json") {
+      out[rel] = slurp(e.path());
+    }
+  }
+  return out;
+}
+
+::testing::AssertionResult same_outputs(const fs::path& a, const fs::path& b) {
+  const auto x = outputs(a);
+  const auto y = outputs(b);
+  if (x.empty()) {
+    return ::testing::AssertionFailure() << a << " has no outputs";
+  }
+  for (const auto& [k, v] : x) {
+    const auto it = y.find(k);
+    if (it == y.end()) {
+      return ::testing::AssertionFailure() << k << " missing in " << b;
+    }
+    if (it->second != v) {
+      return ::testing::AssertionFailure() << k << " differs between " << a << " and " << b;
+    }
+  }
+  for (const auto& [k, v] : y) {
+    if (x.count(k) == 0) {
+      return ::testing::AssertionFailure() << k << " only in " << b;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+int count_files(const fs::path& d, const std::string& suffix) {
+  int n = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(d, ec)) {
+    const std::string name = e.path().filename().string();
+    n += name.size() >= suffix.size() &&
+                 name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+                 name.find(".tmp.") == std::string::npos
+             ? 1
+             : 0;
+  }
+  return n;
+}
+
+int count_tmp(const fs::path& d) {
+  int n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(d)) {
+    n += e.path().filename().string().find(".tmp.") != std::string::npos ? 1 : 0;
+  }
+  return n;
+}
+
+std::vector<std::string> lines_of(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);) {
+    out.push_back(l);
+  }
+  return out;
+}
+
+class VpfsimE2E : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fresh_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
+
+  void TearDown() override {
+    if (!HasFailure()) {
+      fs::remove_all(dir_);
+    }
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(VpfsimE2E, HelpVersionAndList) {
+  const Result h = run({"--help"}, dir_);
+  EXPECT_EQ(h.status, 0);
+  for (const char* s : {"--scenario", "--seeds", "--jobs", "--out", "--controller", "--set",
+                        "--resume", "--overwrite", "--no-trajectories", "--shard", "--quiet",
+                        "merge", "slurm", "list", "Exit status"}) {
+    EXPECT_NE(h.out.find(s), std::string::npos) << s;
+  }
+  const Result v = run({"--version"}, dir_);
+  EXPECT_EQ(v.status, 0);
+  EXPECT_EQ(v.out.rfind("vpfsim ", 0), 0U) << v.out;
+  const Result l = run({"list"}, dir_);
+  EXPECT_EQ(l.status, 0);
+  EXPECT_NE(l.out.find("narrow_passage "), std::string::npos) << l.out;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(VpfsimE2E, DeterministicAcrossJobs) {
+  const auto args = cat(kShort, {"--seeds", "0:4", "--quiet"});
+  const Result a = run(cat(args, {"--jobs", "1", "--out", "j1"}), dir_);
+  const Result b = run(cat(args, {"--jobs", "2", "--out", "j2"}), dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_TRUE(a.out.empty()) << "--quiet printed: " << a.out;
+  EXPECT_TRUE(same_outputs(dir_ / "j1", dir_ / "j2"));
+  const auto summary = lines_of(slurp(dir_ / "j1" / "summary.csv"));
+  ASSERT_EQ(summary.size(), 5U);
+  EXPECT_EQ(summary[0].rfind("seed,outcome,time_s,collisions,min_clearance_m,", 0), 0U);
+  for (std::size_t i = 1; i < summary.size(); ++i) {
+    EXPECT_EQ(summary[i].rfind(std::to_string(i - 1) + ",", 0), 0U) << summary[i];
+  }
+  EXPECT_EQ(count_files(dir_ / "j1" / "trajectories", ".csv"), 4);
+  EXPECT_EQ(lines_of(slurp(dir_ / "j1" / "trajectories" / "seed_000003.csv"))[0],
+            "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
+            "formation_error_m,formation_error_rad,target");
+  const std::string manifest = slurp(dir_ / "j1" / "manifest.json");
+  for (const char* key : {"\"canonical\"", "\"hash\": \"fnv1a64:", "\"vpf_version\"", "\"box2d\"",
+                          "\"started_utc\"", "\"finished_utc\"", "\"seed_status\"", "\"wall_s\"",
+                          "\"host\"", "\"status\": \"complete\"", "termination.t_max"}) {
+    EXPECT_NE(manifest.find(key), std::string::npos) << key;
+  }
+}
+
+TEST_F(VpfsimE2E, KillNineThenResumeIsByteIdentical) {
+  const auto args = cat(kShort, {"--seeds", "0:8", "--jobs", "2", "--quiet"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  // slow the workers down so that the kill lands mid-run, with records half written
+  const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
+  const fs::path seeds = dir_ / "run" / "seeds";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count_files(seeds, ".csv") < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(::kill(p.pid, SIGKILL), 0);
+  EXPECT_EQ(wait_for(p).status, 128 + SIGKILL);
+  // no orphan keeps writing after the kill
+  const int done = count_files(seeds, ".csv");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  EXPECT_EQ(count_files(seeds, ".csv"), done);
+  EXPECT_LT(done, 8);
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "summary.csv"));
+  // without --resume the directory is refused; with it the run completes
+  EXPECT_EQ(run(cat(args, {"--out", "run"}), dir_).status, 2);
+  const Result r = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);
+  // resuming a complete run does nothing and changes nothing
+  EXPECT_EQ(run(cat(args, {"--out", "run", "--resume"}), dir_).status, 0);
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
+TEST_F(VpfsimE2E, SigtermStopsTheWorkersAndTellsHowToResume) {
+  const auto args = cat(kShort, {"--seeds", "0:8", "--jobs", "2", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref", "--quiet"}), dir_).status, 0);
+  const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
+  const fs::path seeds = dir_ / "run" / "seeds";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count_files(seeds, ".csv") < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(::kill(p.pid, SIGTERM), 0);  // only the parent: it must stop its workers itself
+  const Result r = wait_for(p);
+  EXPECT_EQ(r.status, 128 + SIGTERM) << r.err;
+  EXPECT_NE(r.err.find("interrupted by SIGTERM"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("continue with: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("\"status\": \"interrupted\""),
+            std::string::npos);
+  const int done = count_files(seeds, ".csv");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  EXPECT_EQ(count_files(seeds, ".csv"), done);  // the workers are gone
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "summary.csv"));
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);
+  const Result again = run(cat(args, {"--out", "run", "--resume", "--quiet"}), dir_);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
+TEST_F(VpfsimE2E, RepeatedKillsAtRandomMomentsThenResume) {
+  const auto args = cat(kShort, {"--seeds", "0:10", "--jobs", "2", "--quiet"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  std::mt19937 rng(20261212);
+  std::uniform_int_distribution<int> delay_ms(5, 600);
+  for (int round = 0; round < 6; ++round) {
+    const Proc p = spawn(cat(args, {"--out", "run", "--resume"}), dir_);
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    ::kill(p.pid, SIGKILL);
+    const Result r = wait_for(p);
+    EXPECT_TRUE(r.status == 128 + SIGKILL || r.status == 0) << r.status << r.err;
+    // whatever is there is either complete or absent: never a summary of a partial run
+    if (fs::exists(dir_ / "run" / "summary.csv")) {
+      EXPECT_EQ(slurp(dir_ / "run" / "summary.csv"), slurp(dir_ / "ref" / "summary.csv"));
+    }
+  }
+  const Result r = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);
+}
+
+TEST_F(VpfsimE2E, TwoRunsNeverShareADirectory) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories", "--out", "run"});
+  ASSERT_EQ(run(args, dir_).status, 0);
+  const auto before = outputs(dir_ / "run");
+  // another vpfsim holds the directory (its lock)
+  const int fd = ::open((dir_ / "run" / ".lock").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  const Result r = run(cat(args, {"--resume"}), dir_);
+  ::close(fd);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("in use by another vpfsim"), std::string::npos) << r.err;
+  EXPECT_EQ(outputs(dir_ / "run"), before);
+}
+
+TEST_F(VpfsimE2E, OverwriteReplacesTheOldRun) {
+  const auto args = cat(kShort, {"--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--seeds", "0:4", "--out", "run"}), dir_).status, 0);
+  ASSERT_EQ(run(cat(args, {"--seeds", "2:4", "--out", "ref"}), dir_).status, 0);
+  const Result r = run(cat(args, {"--seeds", "2:4", "--out", "run", "--overwrite"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));  // no leftovers of seeds 0 and 1
+}
+
+TEST_F(VpfsimE2E, ResumeBeforeAnySummaryOrManifestExisted) {
+  const auto args = cat(kShort, {"--seeds", "0:3", "--quiet"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  // what a kill right after the first seed leaves: one record, stale temporaries, no manifest
+  const fs::path d = dir_ / "run";
+  fs::create_directories(d / "seeds");
+  fs::create_directories(d / "trajectories");
+  fs::copy_file(dir_ / "ref" / "seeds" / "seed_000001.csv", d / "seeds" / "seed_000001.csv");
+  fs::copy_file(dir_ / "ref" / "trajectories" / "seed_000001.csv",
+                d / "trajectories" / "seed_000001.csv");
+  std::ofstream(d / "trajectories" / "seed_000002.csv.tmp.4242.0") << "time_s,robot\n0,";
+  std::ofstream(d / "seeds" / "seed_000000.csv.tmp.4242.1") << "# vpfsim seed record v1";
+  std::ofstream(d / "trajectories" / "seed_000000.csv") << "truncated";  // no record: redone
+  const Result r = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", d));
+  EXPECT_EQ(count_tmp(d), 0);
+}
+
+TEST_F(VpfsimE2E, DiskFullFailsCleanlyAndResumes) {
+  const auto args = cat(kShort, {"--seeds", "0:4", "--jobs", "2", "--quiet"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  // files may not exceed 30 kB: the manifest fits, the trajectories do not (a full disk)
+  const Result r = wait_for(spawn(cat(args, {"--out", "run"}), dir_, {}, 30000));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("vpfsim: error: seed "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "summary.csv"));
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);  // no partial file left behind
+  const Result again = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
+TEST_F(VpfsimE2E, ResumeRefusesAnotherConfiguration) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "run"}), dir_).status, 0);
+  const auto before = outputs(dir_ / "run");
+  const std::string manifest = slurp(dir_ / "run" / "manifest.json");
+  for (const auto& extra : std::vector<std::vector<std::string>>{{"--set", "controller.k_t=0.3"},
+                                                                 {"--controller", "apf"},
+                                                                 {"--seeds", "0:3"},
+                                                                 {"--shard", "0/2"}}) {
+    auto a = cat(kShort, {"--quiet", "--no-trajectories", "--out", "run", "--resume"});
+    if (extra[0] != "--seeds") {
+      a = cat(a, {"--seeds", "0:2"});
+    }
+    const Result r = run(cat(a, extra), dir_);
+    EXPECT_EQ(r.status, 2) << extra[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("vpfsim: error: --resume"), std::string::npos) << r.err;
+  }
+  // trajectories on where the run had them off
+  const Result t = run(cat(kShort, {"--seeds", "0:2", "--out", "run", "--resume"}), dir_);
+  EXPECT_EQ(t.status, 2) << t.err;
+  EXPECT_EQ(outputs(dir_ / "run"), before);
+  EXPECT_EQ(slurp(dir_ / "run" / "manifest.json"), manifest);
+}
+
+TEST_F(VpfsimE2E, CrashingSeedCostsOnlyThatSeed) {
+  const auto args = cat(kShort, {"--seeds", "0:4", "--jobs", "2"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref", "--quiet"}), dir_).status, 0);
+  const Result r = run(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_CRASH_SEED", "2"}});
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("seed 2 crashed (SIGSEGV)"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("crashed 1"), std::string::npos) << r.out;  // the table says so
+  const auto ref = lines_of(slurp(dir_ / "ref" / "summary.csv"));
+  const auto got = lines_of(slurp(dir_ / "run" / "summary.csv"));
+  ASSERT_EQ(got.size(), 5U);
+  for (const std::size_t i : {0U, 1U, 2U, 4U}) {
+    EXPECT_EQ(got[i], ref[i]);  // header and the other seeds untouched
+  }
+  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV");
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "trajectories" / "seed_000002.csv"));
+  const std::string robots = slurp(dir_ / "run" / "robots.csv");
+  EXPECT_NE(robots.find("\n2,0,"), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("\"crash_reason\": \"SIGSEGV\""),
+            std::string::npos);
+  // --resume retries the crashed seed; without the hook it now completes like the reference
+  const Result again = run(cat(args, {"--out", "run", "--resume", "--quiet"}), dir_);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
+TEST_F(VpfsimE2E, BadUsageExitsTwoAndWritesNothing) {
+  // a scenario file with a syntax error and one with an unknown key
+  const fs::path bad = dir_ / "bad.toml";
+  std::ofstream(bad) << "name = \"x\"\n[run\n";
+  const fs::path existing = dir_ / "existing";
+  fs::create_directories(existing);
+  std::ofstream(existing / "keep.txt") << "mine";
+  const std::vector<std::vector<std::string>> cases = {
+      {},
+      {"--scenario"},
+      {"--scenario", "no_such_scenario"},
+      {"--scenario", bad.string()},
+      {"--scenario", "narrow_passage", "--bogus"},
+      {"--scenario", "narrow_passage", "--seeds", "5:5"},
+      {"--scenario", "narrow_passage", "--seeds", "x"},
+      {"--scenario", "narrow_passage", "--jobs", "0x"},
+      {"--scenario", "narrow_passage", "--controller", "nope"},
+      {"--scenario", "narrow_passage", "--set", "termination.t_maxx=3"},
+      {"--scenario", "narrow_passage", "--set", "termination.t_max=-1"},
+      {"--scenario", "narrow_passage", "--set", "novalue"},
+      {"--scenario", "narrow_passage", "--shard", "3/3"},
+      {"--scenario", "narrow_passage", "--out", "existing"},
+      {"--scenario", "narrow_passage", "--out", "existing", "--overwrite"},
+      {"--scenario", "narrow_passage", "--out", "existing", "--resume"},
+      {"--scenario", "narrow_passage", "--out", "x", "--resume", "--overwrite"},
+      {"--scenario", "narrow_passage", "--resume"},
+      {"--scenario", "narrow_passage", "--overwrite"},
+      {"merge", "--out", "m"},
+      {"merge", "existing", "--out", "m"},
+      {"slurm", "--scenario", "narrow_passage"},
+      {"slurm", "--scenario", "narrow_passage", "--seeds", "0:5000", "--tasks", "1001"},
+      {"list", "--scenario", "narrow_passage"},
+  };
+  for (const auto& c : cases) {
+    std::string joined;
+    for (const auto& a : c) {
+      joined += a + " ";
+    }
+    const Result r = run(c, dir_);
+    EXPECT_EQ(r.status, 2) << joined << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("vpfsim: error: ", 0), 0U) << joined << "\n" << r.err;
+    std::vector<std::string> entries;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      entries.push_back(e.path().filename().string());
+    }
+    std::sort(entries.begin(), entries.end());
+    EXPECT_EQ(entries, (std::vector<std::string>{"bad.toml", "existing"})) << joined;
+    EXPECT_EQ(slurp(existing / "keep.txt"), "mine");
+    EXPECT_EQ(std::distance(fs::directory_iterator(existing), fs::directory_iterator()), 1);
+  }
+  // the scenario error names the file and the position
+  const Result r = run({"--scenario", bad.string()}, dir_);
+  EXPECT_NE(r.err.find("bad.toml:2:"), std::string::npos) << r.err;
+}
+
+TEST_F(VpfsimE2E, ShardsAndMergeEqualTheSingleRun) {
+  const auto args = cat(kShort, {"--seeds", "0:5", "--quiet"});
+  ASSERT_EQ(run(cat(args, {"--out", "whole"}), dir_).status, 0);
+  for (int k = 0; k < 3; ++k) {
+    const Result r = run(
+        cat(args, {"--shard", std::to_string(k) + "/3", "--out", "shards/" + std::to_string(k)}),
+        dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(count_files(dir_ / "shards" / "1" / "seeds", ".csv"), 2);  // seeds 1 and 4
+  // an incomplete set of shards is refused and writes nothing
+  const Result partial = run({"merge", "shards/0", "shards/2", "--out", "partial"}, dir_);
+  EXPECT_EQ(partial.status, 1) << partial.err;
+  EXPECT_NE(partial.err.find("1,4"), std::string::npos) << partial.err;
+  EXPECT_FALSE(fs::exists(dir_ / "partial"));
+  const Result m = run({"merge", "shards/0", "shards/1", "shards/2", "--out", "merged"}, dir_);
+  ASSERT_EQ(m.status, 0) << m.err;
+  EXPECT_NE(m.out.find("seeds          5"), std::string::npos) << m.out;
+  EXPECT_TRUE(same_outputs(dir_ / "whole", dir_ / "merged"));
+  // idempotent, whatever the order
+  ASSERT_EQ(
+      run({"merge", "shards/2", "shards/0", "shards/1", "--out", "merged", "-q"}, dir_).status, 0);
+  EXPECT_TRUE(same_outputs(dir_ / "whole", dir_ / "merged"));
+  // a shard of another configuration is refused
+  ASSERT_EQ(
+      run(cat(kShort, {"--seeds", "0:5", "--quiet", "--controller", "apf", "--out", "apf"}), dir_)
+          .status,
+      0);
+  EXPECT_EQ(run({"merge", "shards/0", "apf", "--out", "mixed"}, dir_).status, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "mixed"));
+}
+
+TEST_F(VpfsimE2E, SlurmArrayEnvironmentPicksTheShard) {
+  const auto args = cat(kShort, {"--seeds", "0:6", "--quiet", "--no-trajectories"});
+  const Env task = {{"SLURM_ARRAY_TASK_ID", "11"},
+                    {"SLURM_ARRAY_TASK_MIN", "10"},
+                    {"SLURM_ARRAY_TASK_MAX", "12"},
+                    {"SLURM_ARRAY_TASK_COUNT", "3"}};
+  ASSERT_EQ(run(cat(args, {"--out", "t"}), dir_, task).status, 0);
+  const auto summary = lines_of(slurp(dir_ / "t" / "summary.csv"));
+  ASSERT_EQ(summary.size(), 3U);  // seeds 1 and 4
+  EXPECT_EQ(summary[1].rfind("1,", 0), 0U);
+  EXPECT_EQ(summary[2].rfind("4,", 0), 0U);
+  EXPECT_NE(slurp(dir_ / "t" / "manifest.json").find("\"shard\": \"1/3\""), std::string::npos);
+  // a stepped array (--array=10-14:2) is refused
+  const Env stepped = {{"SLURM_ARRAY_TASK_ID", "12"},
+                       {"SLURM_ARRAY_TASK_MIN", "10"},
+                       {"SLURM_ARRAY_TASK_MAX", "14"},
+                       {"SLURM_ARRAY_TASK_COUNT", "3"},
+                       {"SLURM_ARRAY_TASK_STEP", "2"}};
+  const Result r = run(cat(args, {"--out", "s"}), dir_, stepped);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("stepped or sparse"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));
+}
+
+TEST_F(VpfsimE2E, SlurmScriptIsValidBash) {
+  const Result r = run({"slurm", "--scenario", "narrow_passage", "--seeds", "0:40", "--tasks", "4",
+                        "--out", "campaign", "--no-trajectories"},
+                       dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("#SBATCH --array=0-3\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("afterok"), std::string::npos);
+  EXPECT_NE(r.out.find((dir_ / "campaign").string()), std::string::npos);  // absolute
+  EXPECT_FALSE(fs::exists(dir_ / "campaign"));  // printing writes nothing
+  std::ofstream(dir_ / "submit.sh") << r.out;
+  const std::string check = "bash -n '" + (dir_ / "submit.sh").string() + "'";
+  EXPECT_EQ(std::system(check.c_str()), 0);
+}
+
+TEST_F(VpfsimE2E, DefaultOutputDirectoryAndLatestLink) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--no-trajectories"});
+  const Result a = run(args, dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  for (const char* s : {"seeds ", "success rate", "outcomes", "time (success)", "min clearance",
+                        "collisions", "wall time", "runs/narrow_passage/"}) {
+    EXPECT_NE(a.out.find(s), std::string::npos) << s << "\n" << a.out;
+  }
+  const fs::path latest = dir_ / "runs" / "narrow_passage" / "latest";
+  ASSERT_TRUE(fs::is_symlink(latest));
+  const fs::path first = fs::read_symlink(latest);
+  EXPECT_TRUE(first.is_relative());
+  EXPECT_TRUE(fs::exists(latest / "summary.csv"));
+  const Result b = run(args, dir_);  // a second run gets its own directory
+  ASSERT_EQ(b.status, 0) << b.err;
+  const fs::path second = fs::read_symlink(latest);
+  EXPECT_NE(first, second);
+  EXPECT_EQ(slurp(dir_ / "runs" / "narrow_passage" / first / "summary.csv"),
+            slurp(latest / "summary.csv"));
+}
+
+}  // namespace
+}  // namespace vpf
