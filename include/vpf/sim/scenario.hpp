@@ -19,6 +19,9 @@ namespace vpf::sim {
 using Vec2d = vpf::Vec2<double>;
 using Pose2d = vpf::Pose2<double>;
 
+/// Most rays a laser of a scenario may have (the loader rejects more).
+inline constexpr int kMaxRays = 1024;
+
 /// A static or scripted shape. Invariants: finite numbers; box half sizes > 0; circle radius > 0;
 /// polygon convex, counter-clockwise, 3..8 vertices, no repeated or collinear vertex;
 /// segment of length > 0.
