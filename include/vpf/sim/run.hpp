@@ -43,6 +43,12 @@ Scenario load_scenario(const std::string& name_or_path,
                        const std::vector<std::pair<std::string, std::string>>& overrides = {},
                        const std::string& controller = "");
 
+/// Like load_scenario, for scenario text already in memory; `file` names it in messages and
+/// its stem is the scenario name (fuzzing, tests, scenarios embedded in a run directory).
+Scenario load_scenario_text(const std::string& text, const std::string& file,
+                            const std::vector<std::pair<std::string, std::string>>& overrides = {},
+                            const std::string& controller = "");
+
 /// What a run records per control tick and robot (trajectories/seed_NNNNNN.csv).
 struct TrajectorySample {
   double time_s = 0;
@@ -54,6 +60,8 @@ struct TrajectorySample {
   double clearance_m = 0;             ///< nearest body-to-anything clearance this tick
   double formation_error_m = 0;       ///< l - l_d for followers, 0 otherwise
   double formation_error_rad = 0;     ///< wrap(psi_d - psi) for followers, 0 otherwise
+  int target = -1;  ///< follower: robot it follows this tick (its leader, or the robot ahead
+                    ///< while the leader is occluded); -1 for other robots
 };
 
 /// Metrics of one robot over one seed (robots.csv; method.md §5.3, issue #5).

@@ -1,0 +1,753 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+/// @file
+/// run_seed() and Simulation: the control loop of method.md §1 and the mission bookkeeping of
+/// issue #5.
+///
+/// One tick: scripted world events due now are applied; every robot senses the same world
+/// snapshot and computes its command (robots do not move between sensing and control, so
+/// sensing and control are interleaved per robot over one scan buffer without changing the
+/// semantics); then all robots are integrated for T_c in `substeps` exact-arc sub-steps with
+/// the clearance / collision check after every sub-step.
+///
+/// Outcome rules (per robot):
+/// - success: a leader or single robot is delivered (its controller reports kDelivered; for
+///   controller "agv" the end of its route);
+///   a follower, after its leader succeeded, is in formation (|l - l_d| < 0.15 m,
+///   |psi_d - psi| < 0.2 rad, |v| < 0.03 m/s, true geometry) or parked (moved < 0.05 m for
+///   park_time) within 0.5 m of its slot. A robot without a goal and without a leader
+///   succeeds at once.
+/// - collision: its clearance to static geometry or another robot became negative (checked
+///   after every sub-step) while it was not yet done; it is frozen at that sub-step and stays
+///   an obstacle for the others. Every contact onset counts in `collisions`, also for robots
+///   already done (a robot-robot contact counts once for each robot).
+/// - stuck: not done, not circulating, and it stayed within stuck_distance of one point for
+///   stuck_time (default 20 s: longer than the 8 s trap window plus the time the escape mode
+///   needs to start moving); it is stopped.
+/// - timeout: none of the above by t_max. In `paper` termination the run ends when the first
+///   goal-seeking robot is delivered: followers then succeed if within 0.5 m of their slot,
+///   every other robot that is not done gets "timeout".
+///
+/// Formation manager (issue #5):
+/// - Slots: one vpf::FormationManager per leader holds its direct followers' (l_d, psi_d)
+///   slots in scenario order. When a follower is lost (stuck or collided) it gives up its slot
+///   and the manager re-assigns the remaining followers (highest-priority slots first, fewest
+///   moves; see formation.hpp for why).
+/// - Occlusion: a follower that has not seen its own leader (line of sight and leader-sensor
+///   range) for kRetargetTicks consecutive ticks re-targets by the core's chain rule
+///   (vpf::chain_target): among the members of its group (same root leader) that it sees and
+///   that are closer to the leader than itself, the nearest one; it then holds the column
+///   slot (l_d = 1.0 m, psi_d = pi, directly behind that robot). The leader position used is
+///   the follower's own estimate, or the true one if it never saw its leader (the manager
+///   knows the group's initial layout). It returns to its leader and slot once the leader
+///   has been visible for kRetargetTicks consecutive ticks. The hysteresis keeps a flickering
+///   line of sight from resetting the follower controller every tick (it is reset on every
+///   change of target, because its leader estimate belongs to one robot). Without a
+///   candidate the follower keeps its leader and dead-reckons (it is told "not visible").
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include <vpf/agv.hpp>
+#include <vpf/controller.hpp>
+#include <vpf/formation.hpp>
+#include <vpf/kinematics.hpp>
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "clearance.hpp"
+#include "mission.hpp"
+#include "rng.hpp"
+#include "sensor.hpp"
+#include "world.hpp"
+
+namespace vpf::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kRetargetTicks = 3;
+constexpr double kFormL = 0.15, kFormPsi = 0.2, kFormV = 0.03;
+constexpr double kParkDistance = 0.05, kSlotTolerance = 0.5;
+constexpr int kMaxGroup = 16;  // followers per leader the formation manager handles
+
+using GoalCtl = vpf::GoalController<double, kMaxRays>;
+using FollowCtl = vpf::FollowerController<double, kMaxRays>;
+using Manager = vpf::FormationManager<double, kMaxGroup>;
+using AgvCtl = vpf::AgvController<double, kMaxRays, 64>;
+
+struct Anchor {
+  Vec2d p{0, 0};
+  double t = 0;
+
+  void reset(const Vec2d& q, double time) {
+    p = q;
+    t = time;
+  }
+
+  /// Updates with the current position; returns how long it has stayed within `dist`.
+  double still_for(const Vec2d& q, double time, double dist) {
+    if ((q - p).norm() >= dist) {
+      reset(q, time);
+    }
+    return time - t;
+  }
+};
+
+struct Bot {
+  const RobotSpec* spec = nullptr;
+  int leader = -1;  ///< own leader (followers)
+  int root = -1;    ///< root leader of the group (itself for non-followers)
+  vpf::Params<double> params;
+  std::unique_ptr<GoalCtl> goal_ctl;
+  std::unique_ptr<FollowCtl> follow_ctl;
+  std::unique_ptr<AgvCtl> agv_ctl;  ///< controller "agv": the route follower (issue #8)
+  Rng laser_rng{0, 0, Purpose::kLaser};
+  Rng leader_rng{0, 0, Purpose::kLeader};
+  vpf::Command<double> cmd{};
+  vpf::Command<double> prev_cmd{};
+  vpf::Mode mode = vpf::Mode::kStopped;
+  vpf::Status status = vpf::Status::kOk;
+  // state of the mission
+  bool done = false;
+  std::string outcome;
+  double done_time = 0;
+  int target = -1;           ///< robot currently followed
+  Manager* group = nullptr;  ///< formation manager of its leader's group (nullptr: own slot)
+  int group_index = -1;      ///< index in that manager
+  int occluded_ticks = 0, visible_ticks = 0;
+  Anchor stuck_anchor, park_anchor;
+  bool in_contact = false;
+  // metrics
+  double path = 0;
+  double min_cs = kInf, min_cr = kInf;
+  double last_clearance = kInf;
+  int collisions = 0;
+  double sum_l2 = 0, max_l = 0, sum_psi2 = 0, max_psi = 0;
+  int form_samples = 0;
+  int circ_episodes = 0;
+  double err_l = 0, err_psi = 0;  ///< true formation error this tick (followers)
+};
+
+const char* role_name(RobotSpec::Role r) {
+  switch (r) {
+    case RobotSpec::Role::kLeader:
+      return "leader";
+    case RobotSpec::Role::kFollower:
+      return "follower";
+    case RobotSpec::Role::kSingle:
+      return "single";
+  }
+  return "single";
+}
+
+/// The slot a follower holds now: the manager's assignment, or its scenario slot.
+vpf::FormationSlot<double> own_slot(const Bot& b) {
+  if (b.group != nullptr) {
+    return b.group->slot_of(b.group_index);
+  }
+  vpf::FormationSlot<double> s;
+  s.range = b.spec->slot_range;
+  s.bearing = b.spec->slot_bearing;
+  return s;
+}
+
+/// True formation geometry of follower f w.r.t. robot l and slot (range, bearing).
+void formation_error(const Pose2d& pf, const Pose2d& pl, double d, double l_d, double psi_d,
+                     double& err_l, double& err_psi, double& slot_dist) {
+  const Vec2d pfp = pf.position() + d * vpf::unit(pf.theta);
+  const Vec2d r = pfp - pl.position();
+  const double l = r.norm();
+  const double psi = vpf::wrap(std::atan2(r.y(), r.x()) - pl.theta);
+  err_l = l - l_d;
+  err_psi = vpf::wrap(psi_d - psi);
+  const Vec2d slot = pl.position() + l_d * vpf::unit(pl.theta + psi_d);
+  slot_dist = (pfp - slot).norm();
+}
+
+}  // namespace
+
+/// State of one running seed (see Simulation).
+struct Simulation::Impl {
+  const Scenario& scenario;
+  const std::uint64_t seed;
+  const RunOptions options;
+  const std::size_t n;
+  const double tc;
+  int substeps = 1;
+  double h = 0;
+  long max_ticks = 0;
+  std::vector<Pose2d> starts;
+  std::unique_ptr<World> world;
+  std::vector<Bot> bots;
+  std::vector<std::unique_ptr<Manager>> managers;
+  std::vector<Vec2d> centres;
+  std::vector<double> radii;
+  RobotIndex robot_index;
+  std::size_t next_event = 0;
+  std::vector<const WorldEvent*> pending;
+  Scan scan;
+  std::vector<TrajectorySample> trajectory;
+  double t = 0;
+  long tick = 0;
+  bool finished = false;
+  bool paper_stop = false;
+  bool goal_delivered_now = false;
+
+  Impl(const Scenario& s, std::uint64_t sd, const RunOptions& o)
+      : scenario(s), seed(sd), options(o), n(s.robots.size()), tc(s.control_period) {
+    if (!(std::isfinite(tc) && tc > 0)) {
+      throw std::invalid_argument("run_seed: control_period must be finite and > 0");
+    }
+    choose_substeps();
+    max_ticks = static_cast<long>(std::ceil(scenario.termination.t_max / tc - 1e-9));
+    build_world();
+    build_robots();
+    build_groups();
+    radii.resize(n);
+    centres.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      radii[i] = world->robot_radius(static_cast<int>(i));
+    }
+    check_clearance(0.0);
+  }
+
+  /// The scenario's sub-steps, raised if needed so that no robot moves more than r/4 per
+  /// sub-step (then no collision with a thin wall can be missed; clearance_test proves it).
+  void choose_substeps() {
+    substeps = std::max(scenario.substeps, 1);
+    for (const auto& r : scenario.robots) {
+      const double vmax = std::max(std::abs(r.params.v_max), std::abs(r.params.v_min));
+      const double need = std::ceil(vmax * tc / (0.25 * r.params.radius) - 1e-9);
+      if (std::isfinite(need) && need > substeps && need < 1e4) {
+        substeps = static_cast<int>(need);
+      }
+    }
+    h = tc / static_cast<double>(substeps);
+  }
+
+  /// Per-seed set-up: starts, clutter, world.
+  void build_world() {
+    starts = randomized_starts(scenario, seed);
+    const std::vector<Obstacle> clutter = generate_clutter(scenario, starts, seed);
+    Scenario placed = scenario;  // copy with this seed's starts (World reads spec.start)
+    for (std::size_t i = 0; i < n; ++i) {
+      placed.robots[i].start = starts[i];
+    }
+    world = std::make_unique<World>(placed, clutter);
+  }
+
+  /// Robots, their controllers and random streams.
+  void build_robots() {
+    bots.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Bot& b = bots[i];
+      b.spec = &scenario.robots[i];
+      b.params = resolve_params(*b.spec, tc);
+      const std::uint64_t key = robot_key(b.spec->name.c_str());
+      b.laser_rng = Rng(seed, key, Purpose::kLaser);
+      b.leader_rng = Rng(seed, key, Purpose::kLeader);
+      if (b.spec->role == RobotSpec::Role::kFollower) {
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j != i && scenario.robots[j].name == b.spec->leader) {
+            b.leader = static_cast<int>(j);
+            break;
+          }
+        }
+        b.follow_ctl = std::make_unique<FollowCtl>(b.params);
+      } else if (b.spec->controller == "agv") {
+        // the floor trace, or start -> goal when the scenario gives none
+        std::vector<Vec2d> route = b.spec->route;
+        if (route.size() < 2 && b.spec->has_goal) {
+          route = {starts[i].position(), b.spec->goal};
+        }
+        b.agv_ctl = std::make_unique<AgvCtl>(b.params);
+        // an invalid route makes every step a stop (kInvalidParams): reported as data
+        (void)b.agv_ctl->set_route(route.data(), static_cast<int>(route.size()));
+      } else {
+        b.goal_ctl = std::make_unique<GoalCtl>(b.params);
+      }
+      b.target = b.leader;
+      b.stuck_anchor.reset(starts[i].position(), 0);
+      b.park_anchor.reset(starts[i].position(), 0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      // root leader of each group (bounded walk; a follower without a valid leader is its own)
+      int k = static_cast<int>(i);
+      for (std::size_t hop = 0; hop <= n; ++hop) {
+        const int up = bots[static_cast<std::size_t>(k)].leader;
+        if (up < 0) {
+          break;
+        }
+        k = up;
+      }
+      bots[i].root = k;
+    }
+    for (auto& b : bots) {
+      const bool no_task = b.spec->role == RobotSpec::Role::kFollower
+                               ? b.leader < 0
+                               : !b.spec->has_goal && b.agv_ctl == nullptr;
+      if (no_task) {
+        b.done = true;
+        b.outcome = "success";
+        b.mode = vpf::Mode::kDelivered;
+        b.status = vpf::Status::kDelivered;
+      }
+    }
+  }
+
+  /// One formation manager per leader with its direct followers, slots in scenario order.
+  void build_groups() {
+    managers.resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      std::vector<int> ids;
+      std::vector<vpf::FormationSlot<double>> slots;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (bots[i].leader == static_cast<int>(j)) {
+          ids.push_back(static_cast<int>(i));
+          vpf::FormationSlot<double> sl;
+          sl.range = scenario.robots[i].slot_range;
+          sl.bearing = scenario.robots[i].slot_bearing;
+          slots.push_back(sl);
+        }
+      }
+      if (ids.empty() || ids.size() > static_cast<std::size_t>(kMaxGroup)) {
+        continue;
+      }
+      auto m = std::make_unique<Manager>();
+      if (m->configure(static_cast<int>(j), ids.data(), slots.data(),
+                       static_cast<int>(ids.size())) != vpf::Status::kOk) {
+        continue;
+      }
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        Bot& f = bots[static_cast<std::size_t>(ids[k])];
+        f.group = m.get();
+        f.group_index = static_cast<int>(k);
+      }
+      managers[j] = std::move(m);
+    }
+  }
+
+  /// A follower that is lost (stuck, collided) frees its slot: the others are re-assigned.
+  void lose(Bot& b) {
+    if (b.group == nullptr || !b.group->active(b.group_index)) {
+      return;
+    }
+    std::vector<Vec2d> pos(static_cast<std::size_t>(b.group->follower_count()));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (bots[i].group == b.group) {
+        pos[static_cast<std::size_t>(bots[i].group_index)] =
+            world->robot_pose(static_cast<int>(i)).position();
+      }
+    }
+    b.group->mark_lost(b.group_index, world->robot_pose(b.leader), pos.data());
+  }
+
+  void finish_robot(Bot& b, const char* outcome, double time) {
+    b.done = true;
+    b.outcome = outcome;
+    b.done_time = time;
+    b.cmd = {};
+  }
+
+  /// Clearance of every robot in the current world; a contact ends the robot where it is.
+  void check_clearance(double time) {
+    for (std::size_t i = 0; i < n; ++i) {
+      centres[i] = world->robot_pose(static_cast<int>(i)).position();
+    }
+    robot_index.build(centres, radii);
+    for (std::size_t i = 0; i < n; ++i) {
+      Bot& b = bots[i];
+      const double cs = world->nearest_static(centres[i], radii[i]).clearance;
+      const double cr = robot_index.nearest(static_cast<int>(i)).clearance;
+      b.min_cs = std::min(b.min_cs, cs);
+      b.min_cr = std::min(b.min_cr, cr);
+      b.last_clearance = std::min(cs, cr);
+      const bool contact = cs < 0 || cr < 0;
+      if (contact && !b.in_contact) {
+        ++b.collisions;
+      }
+      b.in_contact = contact;
+      if (contact && !b.done) {
+        finish_robot(b, "collision", time);
+        b.mode = vpf::Mode::kStopped;
+        lose(b);
+      }
+    }
+  }
+
+  /// World events due now (robots learn of them only through their sensors).
+  void apply_events() {
+    const auto& events = scenario.events;
+    while (next_event < events.size() && events[next_event].time_s <= t + 1e-9) {
+      pending.push_back(&events[next_event]);
+      ++next_event;
+    }
+    for (auto it = pending.begin(); it != pending.end();) {
+      const bool applied = apply_event(*world, **it, kAppearMargin);
+      it = applied ? pending.erase(it) : it + 1;
+    }
+    world->sync();
+  }
+
+  void control_goal_seeker(Bot& b, const Pose2d& pose) {
+    vpf::Status st = vpf::Status::kOk;
+    if (b.agv_ctl) {
+      st = b.agv_ctl->step(pose, scan, tc, b.cmd);
+      b.mode = b.agv_ctl->info().mode;
+    } else {
+      st = b.goal_ctl->step(pose, b.spec->goal, scan, tc, b.cmd);
+      const auto& info = b.goal_ctl->info();
+      if (info.mode == vpf::Mode::kCirculate && b.mode != vpf::Mode::kCirculate) {
+        ++b.circ_episodes;
+      }
+      b.circ_episodes = std::max(b.circ_episodes, info.circulation_episodes);
+      b.mode = info.mode;
+    }
+    b.status = st;
+    if (st == vpf::Status::kDelivered) {
+      finish_robot(b, "success", t);
+      goal_delivered_now = true;
+    }
+  }
+
+  bool sees(int from, int to, const LeaderSensorSpec& ls) const {
+    const Vec2d d = world->robot_pose(to).position() - world->robot_pose(from).position();
+    return d.norm() <= ls.max_range && (!ls.line_of_sight || line_of_sight(*world, from, to));
+  }
+
+  /// Formation manager for follower i: its own leader, or the chain target (see the top).
+  void choose_target(Bot& b, int i, const Pose2d& pose, bool leader_seen) {
+    const auto& ls = b.spec->leader_sensor;
+    int target = b.target;
+    if (b.target == b.leader && b.occluded_ticks >= kRetargetTicks) {
+      std::vector<vpf::ChainCandidate<double>> cands;
+      for (std::size_t j = 0; j < n; ++j) {
+        const int jj = static_cast<int>(j);
+        if (jj == i || bots[j].root != b.root || jj == b.leader) {
+          continue;
+        }
+        vpf::ChainCandidate<double> c;
+        c.id = jj;
+        c.position = world->robot_pose(jj).position();
+        c.visible = sees(i, jj, ls);
+        cands.push_back(c);
+      }
+      const auto& est = b.follow_ctl->leader_estimate();
+      const Vec2d leader_at =
+          est.valid ? Vec2d(est.position) : world->robot_pose(b.leader).position();
+      const int pick = vpf::chain_target(pose.position(), leader_at, cands.data(),
+                                         static_cast<int>(cands.size()));
+      if (pick >= 0) {
+        target = cands[static_cast<std::size_t>(pick)].id;
+      }
+    } else if (b.target != b.leader && leader_seen && b.visible_ticks >= kRetargetTicks) {
+      target = b.leader;
+    }
+    // no reset on a change of target: the follower keeps one estimate per robot it tracks,
+    // so what it knew of its own leader survives following the robot in front
+    b.target = target;
+  }
+
+  void control_follower(Bot& b, int i, const Pose2d& pose) {
+    const auto& ls = b.spec->leader_sensor;
+    const bool leader_seen =
+        ls.estimator == LeaderSensorSpec::Estimator::kOracle || sees(i, b.leader, ls);
+    if (leader_seen) {
+      b.occluded_ticks = 0;
+      ++b.visible_ticks;
+    } else {
+      b.visible_ticks = 0;
+      ++b.occluded_ticks;
+    }
+    choose_target(b, i, pose, leader_seen);
+    const vpf::FormationSlot<double> slot =
+        b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
+    const Bot& tb = bots[static_cast<std::size_t>(b.target)];
+    vpf::LeaderObservation<double> z =
+        observe_leader(*world, i, b.target, ls, &b.leader_rng, tb.prev_cmd.v, tb.prev_cmd.omega);
+    // while waiting to re-target, the own leader is reported occluded
+    if (b.target == b.leader && !leader_seen) {
+      z.visible = false;
+    }
+    z.robot_id = b.target;
+    b.status = b.follow_ctl->step(pose, z, slot, scan, tc, b.cmd);
+    b.mode = b.follow_ctl->info().mode;
+  }
+
+  /// Sense and control (the world does not change until integration).
+  void sense_and_control() {
+    goal_delivered_now = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      Bot& b = bots[i];
+      const int ii = static_cast<int>(i);
+      const Pose2d pose = world->robot_pose(ii);
+      b.cmd = {};
+      if (b.done) {
+        continue;
+      }
+      scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, scan);
+      if (b.follow_ctl) {
+        control_follower(b, ii, pose);
+      } else {
+        control_goal_seeker(b, pose);
+      }
+      if (!vpf::is_usable(b.status) || !std::isfinite(b.cmd.v) || !std::isfinite(b.cmd.omega)) {
+        b.cmd = {};
+      }
+    }
+  }
+
+  /// Follower termination (§4.5) and formation metrics, from the true geometry.
+  void follower_bookkeeping() {
+    const Termination& term = scenario.termination;
+    for (std::size_t i = 0; i < n; ++i) {
+      Bot& b = bots[i];
+      if (b.leader < 0) {
+        continue;
+      }
+      const Pose2d pf = world->robot_pose(static_cast<int>(i));
+      const Pose2d pl = world->robot_pose(b.leader);
+      double slot_dist = 0;
+      const vpf::FormationSlot<double> os = own_slot(b);
+      formation_error(pf, pl, b.params.offset_d, os.range, os.bearing, b.err_l, b.err_psi,
+                      slot_dist);
+      if (b.done) {
+        continue;
+      }
+      b.sum_l2 += b.err_l * b.err_l;
+      b.sum_psi2 += b.err_psi * b.err_psi;
+      b.max_l = std::max(b.max_l, std::abs(b.err_l));
+      b.max_psi = std::max(b.max_psi, std::abs(b.err_psi));
+      ++b.form_samples;
+      const Bot& lb = bots[static_cast<std::size_t>(b.leader)];
+      const bool leader_ok = lb.done && lb.outcome == "success";
+      const double parked = b.park_anchor.still_for(pf.position(), t, kParkDistance);
+      const bool in_formation = std::abs(b.err_l) < kFormL && std::abs(b.err_psi) < kFormPsi &&
+                                std::abs(b.cmd.v) < kFormV;
+      if (leader_ok && (in_formation || (parked >= term.park_time && slot_dist < kSlotTolerance))) {
+        finish_robot(b, "success", t);
+        b.mode = vpf::Mode::kDelivered;
+      }
+    }
+  }
+
+  /// Trajectory: the state at the start of the tick with the command computed from it.
+  void record() {
+    if (!options.record_trajectory) {
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Bot& b = bots[i];
+      const Pose2d p = world->robot_pose(static_cast<int>(i));
+      TrajectorySample s;
+      s.time_s = t;
+      s.robot = static_cast<int>(i);
+      s.x_m = p.x;
+      s.y_m = p.y;
+      s.theta_rad = p.theta;
+      s.v_mps = b.cmd.v;
+      s.omega_radps = b.cmd.omega;
+      s.mode = b.done && b.outcome != "success" ? std::string("done") : vpf::to_string(b.mode);
+      s.status = vpf::to_string(b.status);
+      s.clearance_m = b.last_clearance;
+      s.formation_error_m = b.leader >= 0 ? b.err_l : 0.0;
+      s.formation_error_rad = b.leader >= 0 ? b.err_psi : 0.0;
+      s.target = b.leader >= 0 ? b.target : -1;
+      trajectory.push_back(std::move(s));
+    }
+  }
+
+  /// Integrates all robots for T_c in sub-steps, clearance after every sub-step.
+  void integrate() {
+    for (int s = 0; s < substeps; ++s) {
+      for (std::size_t i = 0; i < n; ++i) {
+        Bot& b = bots[i];
+        if (b.done) {
+          continue;
+        }
+        const int ii = static_cast<int>(i);
+        const Pose2d p0 = world->robot_pose(ii);
+        const Pose2d p1 = vpf::integrate_unicycle(p0, b.cmd, h);
+        if (world->set_robot_pose(ii, p1)) {
+          b.path += (p1.position() - p0.position()).norm();
+        }
+      }
+      check_clearance(t + static_cast<double>(s + 1) * h);
+    }
+    for (auto& b : bots) {
+      b.prev_cmd = b.cmd;
+    }
+  }
+
+  /// Stuck: still, not done, not circulating, for stuck_time.
+  void check_stuck() {
+    const Termination& term = scenario.termination;
+    const double t_end = t + tc;
+    for (std::size_t i = 0; i < n; ++i) {
+      Bot& b = bots[i];
+      if (b.done) {
+        continue;
+      }
+      const Vec2d p = world->robot_pose(static_cast<int>(i)).position();
+      if (b.mode == vpf::Mode::kCirculate) {
+        b.stuck_anchor.reset(p, t_end);
+        continue;
+      }
+      if (b.stuck_anchor.still_for(p, t_end, term.stuck_distance) >= term.stuck_time) {
+        finish_robot(b, "stuck", t_end);
+        lose(b);
+      }
+    }
+  }
+
+  bool step() {
+    if (finished) {
+      return false;
+    }
+    if (tick >= max_ticks) {
+      t = static_cast<double>(max_ticks) * tc;
+      finished = true;
+      return false;
+    }
+    t = static_cast<double>(tick) * tc;
+    apply_events();
+    sense_and_control();
+    follower_bookkeeping();
+    record();
+    // paper termination: stop everything when the first goal-seeking robot is delivered
+    if (scenario.termination.mode == Termination::Mode::kPaper && goal_delivered_now) {
+      paper_stop = true;
+      finished = true;
+      return false;
+    }
+    const bool all_done = std::all_of(bots.begin(), bots.end(), [](const Bot& b) {
+      return b.done;
+    });
+    if (all_done) {
+      finished = true;
+      return false;
+    }
+    integrate();
+    check_stuck();
+    ++tick;
+    return true;
+  }
+
+  RobotResult robot_result(std::size_t i) const {
+    const Bot& b = bots[i];
+    RobotResult r;
+    r.robot = static_cast<int>(i);
+    r.name = b.spec->name;
+    r.role = role_name(b.spec->role);
+    r.outcome = b.outcome;
+    r.time_s = b.done_time;
+    if (!b.done) {
+      r.time_s = t;
+      r.outcome = "timeout";
+      if (paper_stop && b.leader >= 0) {
+        // paper mode: a follower within 0.5 m of its slot when the run stops succeeded
+        double el = 0, ep = 0, sd = 0;
+        const vpf::FormationSlot<double> os = own_slot(b);
+        formation_error(world->robot_pose(static_cast<int>(i)), world->robot_pose(b.leader),
+                        b.params.offset_d, os.range, os.bearing, el, ep, sd);
+        if (sd < kSlotTolerance) {
+          r.outcome = "success";
+        }
+      }
+    }
+    r.path_length_m = b.path;
+    r.min_clearance_static_m = b.min_cs;
+    r.min_clearance_robot_m = b.min_cr;
+    r.collisions = b.collisions;
+    if (b.form_samples > 0) {
+      const double k = static_cast<double>(b.form_samples);
+      r.formation_rms_l_m = std::sqrt(b.sum_l2 / k);
+      r.formation_rms_psi_rad = std::sqrt(b.sum_psi2 / k);
+      r.formation_max_l_m = b.max_l;
+      r.formation_max_psi_rad = b.max_psi;
+    }
+    r.circulation_episodes = b.circ_episodes;
+    const bool has_task = b.spec->has_goal || b.leader >= 0 || b.agv_ctl != nullptr;
+    r.pallets_delivered = r.outcome == "success" && b.spec->carries_pallet && has_task ? 1 : 0;
+    return r;
+  }
+
+  SeedResult result(bool take_trajectory) {
+    SeedResult out;
+    out.seed = seed;
+    out.time_s = t;
+    out.min_clearance_m = kInf;
+    bool all_success = true;  // vacuously true without robots
+    for (std::size_t i = 0; i < n; ++i) {
+      RobotResult r = robot_result(i);
+      all_success = all_success && r.outcome == "success";
+      out.collisions += r.collisions;
+      out.min_clearance_m =
+          std::min({out.min_clearance_m, r.min_clearance_static_m, r.min_clearance_robot_m});
+      out.path_length_m += r.path_length_m;
+      out.pallets_delivered += r.pallets_delivered;
+      out.robots.push_back(std::move(r));
+    }
+    out.outcome = "success";
+    if (!all_success) {
+      // the run's outcome names the worst failure class among the robots
+      out.outcome = "failure";
+      for (const char* o : {"timeout", "stuck", "collision"}) {
+        for (const auto& r : out.robots) {
+          if (r.outcome == o) {
+            out.outcome = o;
+          }
+        }
+      }
+    }
+    if (take_trajectory) {
+      out.trajectory = std::move(trajectory);
+      trajectory.clear();
+    } else {
+      out.trajectory = trajectory;
+    }
+    return out;
+  }
+};
+
+Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, const RunOptions& options)
+    : impl_(std::make_unique<Impl>(scenario, seed, options)) {}
+
+Simulation::~Simulation() = default;
+
+bool Simulation::step() {
+  return impl_->step();
+}
+
+bool Simulation::finished() const {
+  return impl_->finished;
+}
+
+double Simulation::time() const {
+  return impl_->t;
+}
+
+const World& Simulation::world() const {
+  return *impl_->world;
+}
+
+SeedResult Simulation::result() const {
+  return impl_->result(false);
+}
+
+SeedResult Simulation::take_result() {
+  return impl_->result(true);
+}
+
+SeedResult run_seed(const Scenario& scenario, std::uint64_t seed, const RunOptions& options) {
+  Simulation sim(scenario, seed, options);
+  while (sim.step()) {
+  }
+  return sim.take_result();
+}
+
+}  // namespace vpf::sim

@@ -1,0 +1,207 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#include "mission.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include <vpf/sim/run.hpp>
+
+namespace vpf::sim {
+namespace {
+
+constexpr double kPiD = 3.141592653589793;
+
+Shape box(double cx, double cy, double hx, double hy) {
+  Shape s;
+  s.kind = Shape::Kind::kBox;
+  s.center = Vec2d(cx, cy);
+  s.half_extents = Vec2d(hx, hy);
+  return s;
+}
+
+Shape segment(Vec2d a, Vec2d b) {
+  Shape s;
+  s.kind = Shape::Kind::kSegment;
+  s.points = {a, b};
+  return s;
+}
+
+/// The clutter arena of method.md §8b: [-1, 11] x [-5, 5], start (1, y0), goal (9, 0).
+Scenario clutter_arena() {
+  Scenario s;
+  s.world_min = Vec2d(-1, -5);
+  s.world_max = Vec2d(11, 5);
+  RobotSpec r;
+  r.name = "R0";
+  r.start = Pose2d{1, 0.1, 0};
+  r.has_goal = true;
+  r.goal = Vec2d(9, 0);
+  s.robots.push_back(r);
+  s.clutter.enabled = true;
+  s.clutter.area_min = Vec2d(-1, -5);
+  s.clutter.area_max = Vec2d(11, 5);
+  s.clutter.route_inflation = 0.3;
+  return s;
+}
+
+TEST(MissionTest, ControllerNamesSetTheirSwitches) {
+  RobotSpec r;
+  r.controller = "vpf";
+  r.params.escape = false;
+  EXPECT_TRUE(resolve_params(r, 0.1).escape);
+  r.controller = "vpf-reactive";
+  EXPECT_FALSE(resolve_params(r, 0.1).escape);
+  r.controller = "vpf-paper";
+  EXPECT_EQ(resolve_params(r, 0.1).omega_mode, vpf::OmegaMode::kPaperSum);
+  EXPECT_FALSE(resolve_params(r, 0.1).escape);
+  r.controller = "vpf-kt0";
+  EXPECT_EQ(resolve_params(r, 0.1).k_t, 0.0);
+  EXPECT_GT(r.params.k_t, 0.0);
+  r.controller = "apf";
+  EXPECT_EQ(resolve_params(r, 0.2).method, vpf::Method::kApf);
+  EXPECT_EQ(resolve_params(r, 0.2).control_period, 0.2);
+}
+
+TEST(MissionTest, StartJitterStaysInItsBoundsAndTrapsDrawY) {
+  Scenario s;
+  s.world_min = Vec2d(-10, -10);
+  s.world_max = Vec2d(10, 10);
+  RobotSpec r;
+  r.name = "a";
+  r.start = Pose2d{0, 0, 0.5};
+  s.robots.push_back(r);
+  r.name = "b";
+  r.start = Pose2d{3, 0, 0};
+  s.robots.push_back(r);
+  double max_dx = 0, max_dth = 0;
+  for (std::uint64_t seed = 0; seed < 200; ++seed) {
+    const auto p = randomized_starts(s, seed);
+    ASSERT_EQ(p.size(), 2u);
+    EXPECT_LE(std::abs(p[0].x), 0.1);
+    EXPECT_LE(std::abs(p[0].y), 0.1);
+    EXPECT_LE(std::abs(p[0].theta - 0.5), 0.0873);
+    max_dx = std::max(max_dx, std::abs(p[0].x));
+    max_dth = std::max(max_dth, std::abs(p[0].theta - 0.5));
+  }
+  EXPECT_GT(max_dx, 0.09);  // the jitter is really applied
+  EXPECT_GT(max_dth, 0.08);
+  // robot b's draws do not depend on robot a (own stream): remove a, b stays the same
+  Scenario only_b = s;
+  only_b.robots.erase(only_b.robots.begin());
+  EXPECT_EQ(randomized_starts(only_b, 5)[0].x, randomized_starts(s, 5)[1].x);
+  s.randomization.start_y_range = true;
+  s.randomization.y_lo = 0;
+  s.randomization.y_hi = 0.1;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const auto p = randomized_starts(s, seed);
+    EXPECT_GE(p[0].y, 0.0);
+    EXPECT_LT(p[0].y, 0.1);
+  }
+}
+
+TEST(MissionTest, JitterNeverPlacesARobotInsideAnObstacle) {
+  Scenario s;
+  s.world_min = Vec2d(-10, -10);
+  s.world_max = Vec2d(10, 10);
+  s.obstacles.push_back({"w", box(0.3, 0, 0.02, 2)});  // 0.03 m from the nominal body
+  RobotSpec r;
+  r.name = "a";
+  r.start = Pose2d{0, 0, 0};
+  s.robots.push_back(r);
+  const StaticGeom g = make_geom(s.obstacles[0].shape);
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const auto p = randomized_starts(s, seed);
+    EXPECT_GE(disc_clearance(g, p[0].position(), 0.25), 0.0) << seed;
+  }
+}
+
+TEST(MissionTest, RouteCheckSeesGapsWiderThanTheInflatedRobot) {
+  std::vector<StaticGeom> g;
+  // a wall across the room at x = 5 with a gap of width w at y in [4.5, 4.5 + w]
+  auto wall_with_gap = [&](double w) {
+    g.clear();
+    for (const auto& s :
+         {segment(Vec2d(0, 0), Vec2d(10, 0)), segment(Vec2d(10, 0), Vec2d(10, 10)),
+          segment(Vec2d(10, 10), Vec2d(0, 10)), segment(Vec2d(0, 10), Vec2d(0, 0)),
+          segment(Vec2d(5, 0), Vec2d(5, 4.5)), segment(Vec2d(5, 4.5 + w), Vec2d(5, 10))}) {
+      g.push_back(make_geom(s));
+    }
+  };
+  const std::vector<std::pair<Vec2d, Vec2d>> pair = {{Vec2d(2, 2), Vec2d(8, 8)}};
+  wall_with_gap(0.8);  // 0.8 > 2 * 0.3 + cell
+  EXPECT_TRUE(route_exists(g, Vec2d(0, 0), Vec2d(10, 10), pair, 0.3));
+  wall_with_gap(0.5);  // 0.5 < 2 * 0.3
+  EXPECT_FALSE(route_exists(g, Vec2d(0, 0), Vec2d(10, 10), pair, 0.3));
+  EXPECT_TRUE(route_exists(g, Vec2d(0, 0), Vec2d(10, 10), pair, 0.2));
+  // same side of the wall: always joined
+  EXPECT_TRUE(route_exists(g, Vec2d(0, 0), Vec2d(10, 10), {{Vec2d(2, 2), Vec2d(3, 8)}}, 0.3));
+}
+
+TEST(MissionTest, ClutterMeetsDensityKeepsClearAndLeavesARoute) {
+  const Scenario s = clutter_arena();
+  const auto starts = randomized_starts(s, 0);
+  const double area = 12.0 * 10.0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const auto clutter = generate_clutter(s, starts, seed);
+    ASSERT_FALSE(clutter.empty());
+    double covered = 0;
+    std::vector<StaticGeom> all;
+    for (const auto& o : clutter) {
+      const StaticGeom g = make_geom(o.shape);
+      covered += o.shape.kind == Shape::Kind::kBox
+                     ? 4 * o.shape.half_extents.x() * o.shape.half_extents.y()
+                     : kPiD * o.shape.radius * o.shape.radius;
+      if (o.shape.kind == Shape::Kind::kBox) {
+        EXPECT_GE(o.shape.half_extents.minCoeff(), 0.2);
+        EXPECT_LE(o.shape.half_extents.maxCoeff(), 0.5);
+      } else {
+        ASSERT_EQ(o.shape.kind, Shape::Kind::kCircle);
+        EXPECT_GE(o.shape.radius, 0.15);
+        EXPECT_LE(o.shape.radius, 0.4);
+      }
+      EXPECT_GE(disc_clearance(g, starts[0].position(), 0.25), s.clutter.keep_clear);
+      EXPECT_GE(disc_clearance(g, Vec2d(9, 0), 0.25), s.clutter.keep_clear);
+      EXPECT_GE(g.aabb_min.x(), -1.0 - 1e-9);
+      EXPECT_LE(g.aabb_max.y(), 5.0 + 1e-9);
+      all.push_back(g);
+    }
+    EXPECT_GE(covered, 0.12 * area);
+    EXPECT_LT(covered, 0.12 * area + 1.0);  // one obstacle at most past the target
+    for (const auto& seg :
+         {segment(Vec2d(-1, -5), Vec2d(11, -5)), segment(Vec2d(11, -5), Vec2d(11, 5)),
+          segment(Vec2d(11, 5), Vec2d(-1, 5)), segment(Vec2d(-1, 5), Vec2d(-1, -5))}) {
+      all.push_back(make_geom(seg));
+    }
+    EXPECT_TRUE(
+        route_exists(all, Vec2d(-1, -5), Vec2d(11, 5), {{starts[0].position(), Vec2d(9, 0)}}, 0.3));
+    // deterministic per seed, different across seeds
+    const auto again = generate_clutter(s, starts, seed);
+    ASSERT_EQ(again.size(), clutter.size());
+    EXPECT_EQ(again.front().shape.center, clutter.front().shape.center);
+    EXPECT_NE(generate_clutter(s, starts, seed + 100).front().shape.center,
+              clutter.front().shape.center);
+  }
+}
+
+TEST(MissionTest, ClutterWithoutAnyRouteFailsLoudly) {
+  Scenario s = clutter_arena();
+  s.obstacles.push_back({"barrier", box(5, 0, 0.1, 5)});  // splits the arena
+  s.clutter.density = 0.01;
+  s.clutter.max_attempts = 3;
+  EXPECT_THROW(generate_clutter(s, randomized_starts(s, 0), 0), std::runtime_error);
+}
+
+TEST(MissionTest, ClutteredRunIsCollisionFreeAndNeverOverlapsAtStart) {
+  Scenario s = clutter_arena();
+  s.termination.t_max = 5;
+  const SeedResult r = run_seed(s, 4);
+  ASSERT_EQ(r.robots.size(), 1u);
+  EXPECT_GT(r.robots[0].min_clearance_static_m, 0.0);
+  EXPECT_EQ(r.collisions, 0);
+}
+
+}  // namespace
+}  // namespace vpf::sim

@@ -1,0 +1,440 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#include <cmath>
+#include <cstring>
+#include <iomanip>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "mission.hpp"
+
+namespace vpf::sim {
+namespace {
+
+constexpr double kPiD = 3.141592653589793;
+
+RobotSpec single(const std::string& name, double x, double y, double th, double gx, double gy) {
+  RobotSpec r;
+  r.name = name;
+  r.role = RobotSpec::Role::kSingle;
+  r.start = Pose2d{x, y, th};
+  r.has_goal = true;
+  r.goal = Vec2d(gx, gy);
+  return r;
+}
+
+RobotSpec follower(const std::string& name, const std::string& leader, double x, double y,
+                   double th, double l_d, double psi_d) {
+  RobotSpec r;
+  r.name = name;
+  r.role = RobotSpec::Role::kFollower;
+  r.start = Pose2d{x, y, th};
+  r.leader = leader;
+  r.slot_range = l_d;
+  r.slot_bearing = psi_d;
+  r.params = vpf::default_follower_params<double>();
+  return r;
+}
+
+Scenario base(double w = 12, double h = 9) {
+  Scenario s;
+  s.name = "test";
+  s.world_min = Vec2d(0, 0);
+  s.world_max = Vec2d(w, h);
+  s.randomization.start_xy = 0;
+  s.randomization.start_theta = 0;
+  s.termination.t_max = 60;
+  return s;
+}
+
+Shape box(double cx, double cy, double hx, double hy) {
+  Shape s;
+  s.kind = Shape::Kind::kBox;
+  s.center = Vec2d(cx, cy);
+  s.half_extents = Vec2d(hx, hy);
+  return s;
+}
+
+::testing::AssertionResult same(const SeedResult& a, const SeedResult& b) {
+  auto fail = [](const std::string& what) {
+    return ::testing::AssertionFailure() << what;
+  };
+  // bitwise equality of doubles (NaN-safe)
+  auto eq = [](double x, double y) {
+    return std::memcmp(&x, &y, sizeof x) == 0;
+  };
+  if (a.seed != b.seed || a.outcome != b.outcome || !eq(a.time_s, b.time_s) ||
+      a.collisions != b.collisions || !eq(a.min_clearance_m, b.min_clearance_m) ||
+      !eq(a.path_length_m, b.path_length_m) || a.pallets_delivered != b.pallets_delivered) {
+    return fail("seed summary differs");
+  }
+  if (a.robots.size() != b.robots.size() || a.trajectory.size() != b.trajectory.size()) {
+    return fail("sizes differ");
+  }
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    const auto& x = a.robots[i];
+    const auto& y = b.robots[i];
+    if (x.robot != y.robot || x.name != y.name || x.role != y.role || x.outcome != y.outcome ||
+        !eq(x.time_s, y.time_s) || !eq(x.path_length_m, y.path_length_m) ||
+        !eq(x.min_clearance_static_m, y.min_clearance_static_m) ||
+        !eq(x.min_clearance_robot_m, y.min_clearance_robot_m) || x.collisions != y.collisions ||
+        !eq(x.formation_rms_l_m, y.formation_rms_l_m) ||
+        !eq(x.formation_max_l_m, y.formation_max_l_m) ||
+        !eq(x.formation_rms_psi_rad, y.formation_rms_psi_rad) ||
+        !eq(x.formation_max_psi_rad, y.formation_max_psi_rad) ||
+        x.circulation_episodes != y.circulation_episodes ||
+        x.pallets_delivered != y.pallets_delivered) {
+      return fail("robot ") << i << " differs";
+    }
+  }
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    const auto& x = a.trajectory[k];
+    const auto& y = b.trajectory[k];
+    if (!eq(x.time_s, y.time_s) || x.robot != y.robot || !eq(x.x_m, y.x_m) || !eq(x.y_m, y.y_m) ||
+        !eq(x.theta_rad, y.theta_rad) || !eq(x.v_mps, y.v_mps) ||
+        !eq(x.omega_radps, y.omega_radps) || x.mode != y.mode || x.status != y.status ||
+        !eq(x.clearance_m, y.clearance_m) || !eq(x.formation_error_m, y.formation_error_m) ||
+        !eq(x.formation_error_rad, y.formation_error_rad) || x.target != y.target) {
+      return fail("trajectory sample ") << k << " differs";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+Scenario busy() {
+  Scenario s = base();
+  s.randomization.start_xy = 0.1;
+  s.randomization.start_theta = 0.087;
+  s.stations.push_back({"A", box(10.2, 7.9, 1.0, 0.5), {Vec2d(10.2, 6.8)}});
+  s.obstacles.push_back({"S1", box(4.25, 3.3, 0.75, 0.7)});
+  RobotSpec l = single("R0", 7.0, 4.5, kPiD, 1.8, 2.2);
+  l.role = RobotSpec::Role::kLeader;
+  l.sensor.noise_sigma = 0.02;
+  s.robots.push_back(l);
+  RobotSpec f = follower("R1", "R0", 8.2, 4.5, kPiD, 1.0, kPiD);
+  f.sensor.noise_sigma = 0.02;
+  f.sensor.dropout = 0.01;
+  s.robots.push_back(f);
+  s.robots.push_back(single("R2", 7.8, 3.4, 0.5, 10.2, 6.8));
+  s.clutter.enabled = true;
+  s.clutter.area_min = Vec2d(5.5, 6.0);
+  s.clutter.area_max = Vec2d(8.5, 8.8);
+  s.clutter.density = 0.08;
+  WorldEvent e;
+  e.time_s = 2.0;
+  e.kind = WorldEvent::Kind::kAppear;
+  e.obstacle = "crate";
+  e.shape = box(3.0, 6.5, 0.3, 0.3);
+  s.events.push_back(e);
+  s.termination.t_max = 30;
+  return s;
+}
+
+TEST(RunTest, SameScenarioAndSeedGiveIdenticalResults) {
+  const Scenario s = busy();
+  const SeedResult a = run_seed(s, 17);
+  const SeedResult b = run_seed(s, 17);
+  EXPECT_TRUE(same(a, b));
+  ASSERT_FALSE(a.trajectory.empty());
+  const SeedResult c = run_seed(s, 18);
+  EXPECT_FALSE(same(a, c));  // a different seed draws different jitter/noise/clutter
+}
+
+TEST(RunTest, SteppingASimulationGivesTheSameResultAsRunSeed) {
+  const Scenario s = busy();
+  Simulation sim(s, 5);
+  long ticks = 0;
+  while (sim.step()) {
+    ++ticks;
+    EXPECT_NEAR(sim.time(), static_cast<double>(ticks - 1) * s.control_period, 1e-9);
+  }
+  EXPECT_TRUE(sim.finished());
+  EXPECT_FALSE(sim.step());
+  EXPECT_GT(ticks, 10);
+  EXPECT_EQ(sim.world().robot_count(), 3);
+  EXPECT_TRUE(same(sim.result(), run_seed(s, 5)));
+  const SeedResult taken = sim.take_result();
+  EXPECT_FALSE(taken.trajectory.empty());
+  EXPECT_TRUE(sim.result().trajectory.empty());
+}
+
+TEST(RunTest, TrajectoryHasOneSamplePerTickAndRobot) {
+  const Scenario s = busy();
+  const SeedResult a = run_seed(s, 3);
+  ASSERT_EQ(a.robots.size(), 3u);
+  ASSERT_EQ(a.trajectory.size() % 3, 0u);
+  const std::size_t ticks = a.trajectory.size() / 3;
+  EXPECT_NEAR(static_cast<double>(ticks - 1) * s.control_period, a.trajectory.back().time_s, 1e-9);
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_EQ(a.trajectory[k].robot, static_cast<int>(k % 3));
+  }
+  EXPECT_EQ(a.trajectory[1].target, 0);   // the follower follows R0
+  EXPECT_EQ(a.trajectory[0].target, -1);  // a leader follows nobody
+  RunOptions off;
+  off.record_trajectory = false;
+  const SeedResult b = run_seed(s, 3, off);
+  EXPECT_TRUE(b.trajectory.empty());
+  EXPECT_EQ(a.outcome, b.outcome);
+  EXPECT_EQ(a.time_s, b.time_s);
+}
+
+TEST(RunTest, SingleRobotInOpenSpaceIsDelivered) {
+  Scenario s = base();
+  s.robots.push_back(single("R0", 2, 2, 0, 8, 6));
+  const SeedResult r = run_seed(s, 1);
+  ASSERT_EQ(r.robots.size(), 1u);
+  EXPECT_EQ(r.robots[0].outcome, "success");
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.pallets_delivered, 1);
+  EXPECT_EQ(r.collisions, 0);
+  const double straight = std::hypot(6.0, 4.0);
+  EXPECT_GT(r.robots[0].path_length_m, straight - 0.06);
+  EXPECT_LT(r.robots[0].path_length_m, 1.5 * straight);
+  EXPECT_LT(r.robots[0].time_s, s.termination.t_max);
+  EXPECT_GT(r.robots[0].time_s, straight / 0.4);  // never faster than v_max
+  const auto& last = r.trajectory.back();
+  EXPECT_LT(std::hypot(last.x_m - 8, last.y_m - 6), 0.06);
+  EXPECT_GT(r.robots[0].min_clearance_static_m, 1.5);
+  EXPECT_EQ(r.robots[0].min_clearance_robot_m, std::numeric_limits<double>::infinity());
+}
+
+TEST(RunTest, AgvFollowsItsRouteAndWaitsBehindABlockage) {
+  Scenario s = base();
+  RobotSpec a = single("agv", 1, 2, 0, 0, 0);
+  a.has_goal = false;
+  a.controller = "agv";
+  a.route = {Vec2d(1, 2), Vec2d(6, 2), Vec2d(6, 6)};
+  s.robots.push_back(a);
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[0].outcome, "success");
+  EXPECT_GT(r.robots[0].path_length_m, 8.5);
+  EXPECT_EQ(r.pallets_delivered, 1);
+  // a box on the trace: the AGV never leaves its route, it waits and ends stuck
+  s.obstacles.push_back({"block", box(6, 4, 0.6, 0.3)});
+  s.termination.stuck_time = 5;
+  const SeedResult b = run_seed(s, 0);
+  EXPECT_EQ(b.robots[0].outcome, "stuck");
+  EXPECT_EQ(b.collisions, 0);
+}
+
+TEST(RunTest, EventsChangeTheWorldAndAnAppearingBoxNeverSpawnsOnARobot) {
+  Scenario s = base();
+  s.robots.push_back(single("A", 2, 3, 0, 10, 3));
+  WorldEvent e;
+  e.time_s = 1.0;
+  e.kind = WorldEvent::Kind::kAppear;
+  e.obstacle = "crate";
+  e.shape = box(6, 4.6, 0.5, 0.5);  // 0.85 m of body clearance above the path
+  s.events.push_back(e);
+  const SeedResult with_box = run_seed(s, 0);
+  EXPECT_NEAR(with_box.robots[0].min_clearance_static_m, 0.85, 0.05);
+  s.events.clear();
+  const SeedResult without = run_seed(s, 0);
+  EXPECT_NEAR(without.robots[0].min_clearance_static_m, 1.75, 1e-6);  // walls only
+  // a box scripted on the robot's start at t = 0 waits until the robot has left it
+  e.time_s = 0;
+  e.shape = box(2, 3, 0.3, 0.3);
+  s.events.push_back(e);
+  const SeedResult behind = run_seed(s, 0);
+  EXPECT_EQ(behind.collisions, 0);
+  EXPECT_EQ(behind.robots[0].outcome, "success");
+  EXPECT_GE(behind.robots[0].min_clearance_static_m, 0.0);
+  EXPECT_LT(behind.robots[0].min_clearance_static_m, 0.15);  // it did appear, right behind
+}
+
+TEST(RunTest, FastBlindRobotHitsAThinWallInsteadOfTunnelling) {
+  Scenario s = base(40, 9);
+  s.substeps = 1;  // too few: run_seed raises them to keep every sub-step within r/4
+  s.control_period = 0.1;
+  s.obstacles.push_back({"thin", Shape{}});
+  s.obstacles.back().shape.kind = Shape::Kind::kSegment;
+  s.obstacles.back().shape.points = {Vec2d(20, 2), Vec2d(20, 7)};
+  RobotSpec r = single("fast", 2, 4.5, 0, 38, 4.5);
+  r.params.v_max = 5.0;       // 0.5 m per control period, twice the body diameter
+  r.sensor.range_max = 0.01;  // blind: it never sees the wall
+  s.robots.push_back(r);
+  const SeedResult out = run_seed(s, 0);
+  EXPECT_EQ(out.robots[0].outcome, "collision");
+  EXPECT_LT(out.robots[0].min_clearance_static_m, 0.0);
+  EXPECT_GE(out.robots[0].min_clearance_static_m, -0.25 / 4 - 1e-9);    // caught within r/4
+  EXPECT_LT(out.trajectory.back().x_m, 20.0 - 0.25 + 0.25 / 4 + 1e-9);  // stopped at contact
+}
+
+TEST(RunTest, ThousandRobotsWith360RayLasersStepWithoutError) {
+  Scenario s = base(110, 110);
+  s.termination.t_max = 0.3;
+  for (int i = 0; i < 1000; ++i) {
+    const double x = 3 + 3 * (i % 32), y = 3 + 3 * (i / 32);
+    RobotSpec r = single("r" + std::to_string(i), x, y, 0.1 * i, 107 - x, 107 - y);
+    r.sensor.noise_sigma = 0.02;
+    s.robots.push_back(r);
+  }
+  const SeedResult out = run_seed(s, 0);
+  ASSERT_EQ(out.robots.size(), 1000u);
+  EXPECT_EQ(out.trajectory.size(), 3000u);
+  EXPECT_EQ(out.collisions, 0);
+  EXPECT_EQ(out.outcome, "timeout");
+  for (const auto& p : out.trajectory) {
+    ASSERT_TRUE(std::isfinite(p.x_m) && std::isfinite(p.v_mps)) << p.robot;
+    ASSERT_EQ(p.status, "ok") << p.robot;
+  }
+  EXPECT_GT(out.path_length_m, 1000 * 0.02);  // they all started moving
+}
+
+TEST(RunTest, OverlappingRobotsCollideAndAreStopped) {
+  Scenario s = base();
+  s.robots.push_back(single("A", 5, 4, 0, 10, 4));
+  s.robots.push_back(single("B", 5.3, 4, 0, 10, 6));
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[0].outcome, "collision");
+  EXPECT_EQ(r.robots[1].outcome, "collision");
+  EXPECT_EQ(r.outcome, "collision");
+  EXPECT_GE(r.collisions, 2);
+  EXPECT_NEAR(r.robots[0].min_clearance_robot_m, -0.2, 1e-9);  // penetration depth
+  EXPECT_EQ(r.robots[0].path_length_m, 0.0);
+  EXPECT_EQ(r.robots[0].time_s, 0.0);
+}
+
+TEST(RunTest, RobotInsideAWallCollides) {
+  Scenario s = base();
+  s.obstacles.push_back({"wall", box(5, 4, 0.5, 2)});
+  s.robots.push_back(single("A", 4.6, 4, 0, 1, 1));
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[0].outcome, "collision");
+  EXPECT_NEAR(r.robots[0].min_clearance_static_m, -0.1 - 0.25, 1e-9);  // 0.1 inside the box
+}
+
+TEST(RunTest, FarGoalTimesOut) {
+  Scenario s = base();
+  s.termination.t_max = 2.0;
+  s.robots.push_back(single("A", 1, 1, 0, 11, 8));
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[0].outcome, "timeout");
+  EXPECT_EQ(r.outcome, "timeout");
+  EXPECT_NEAR(r.time_s, 2.0, 1e-9);
+  EXPECT_EQ(r.trajectory.size(), 20u);
+}
+
+TEST(RunTest, PaperTerminationStopsAllAtTheFirstDelivery) {
+  Scenario s = base();
+  s.termination.mode = Termination::Mode::kPaper;
+  s.robots.push_back(single("near", 1, 1, 0, 2, 1));
+  s.robots.push_back(single("far", 1, 7, 0, 11, 7));
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[0].outcome, "success");
+  EXPECT_EQ(r.robots[1].outcome, "timeout");
+  EXPECT_LT(r.time_s, 15.0);
+  EXPECT_EQ(r.time_s, r.robots[0].time_s);
+  s.termination.mode = Termination::Mode::kAll;
+  const SeedResult all = run_seed(s, 0);
+  EXPECT_EQ(all.outcome, "success");
+  EXPECT_GT(all.time_s, r.time_s + 10);
+}
+
+TEST(RunTest, FollowerInItsSlotBehindADeliveredLeaderSucceeds) {
+  Scenario s = base();
+  RobotSpec l = single("L", 6, 4, 0, 6, 4);  // starts on its goal
+  l.role = RobotSpec::Role::kLeader;
+  s.robots.push_back(l);
+  // controlled point (d = 0.2 ahead) exactly on the slot l_d = 1, psi_d = pi
+  s.robots.push_back(follower("F", "L", 6 - 1.0 - 0.2, 4, 0, 1.0, kPiD));
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[0].outcome, "success");
+  EXPECT_EQ(r.robots[1].outcome, "success");
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_EQ(r.pallets_delivered, 2);
+  EXPECT_LT(r.robots[1].formation_max_l_m, 0.15);
+}
+
+TEST(RunTest, FollowerThatCannotSeeItsLeaderEndsStuck) {
+  Scenario s = base();
+  RobotSpec l = single("L", 6, 4, 0, 6, 4);
+  l.role = RobotSpec::Role::kLeader;
+  s.robots.push_back(l);
+  RobotSpec f = follower("F", "L", 2, 7, 0, 1.0, kPiD);
+  f.leader_sensor.max_range = 0.5;  // never visible
+  s.robots.push_back(f);
+  s.termination.stuck_time = 5;
+  s.termination.t_max = 60;
+  const SeedResult r = run_seed(s, 0);
+  EXPECT_EQ(r.robots[1].outcome, "stuck");
+  EXPECT_EQ(r.outcome, "stuck");
+  EXPECT_LT(r.time_s, 60.0);
+}
+
+TEST(RunTest, ALostFollowerFreesItsSlotForTheOthers) {
+  Scenario s = base();
+  RobotSpec l = single("L", 6, 4.5, 0, 6, 4.5);  // delivered at once
+  l.role = RobotSpec::Role::kLeader;
+  s.robots.push_back(l);
+  RobotSpec f1 = follower("F1", "L", 1, 8, 0, 1.2, 2.53);  // slot 0 (first priority)
+  f1.leader_sensor.max_range = 0.5;                        // never sees L: stuck, then lost
+  s.robots.push_back(f1);
+  s.robots.push_back(
+      follower("F2", "L", 6 - 1.2 * 0.8179 - 0.2, 4.5 + 1.2 * 0.5735, 0, 1.2, -2.53));
+  s.termination.stuck_time = 3;
+  s.termination.t_max = 12;
+  const SeedResult r = run_seed(s, 0);
+  ASSERT_EQ(r.robots[1].outcome, "stuck");
+  const double lost_at = r.robots[1].time_s;
+  // F2's reported formation error is against slot 1 before F1 is lost and slot 0 after
+  const Pose2d pl{6, 4.5, 0};
+  int before = 0, after = 0;
+  for (const auto& p : r.trajectory) {
+    if (p.robot != 2 || std::abs(p.time_s - lost_at) < 0.15) {
+      continue;
+    }
+    const Vec2d pf =
+        Vec2d(p.x_m, p.y_m) + 0.2 * Vec2d(std::cos(p.theta_rad), std::sin(p.theta_rad));
+    const double psi = std::atan2(pf.y() - pl.y, pf.x() - pl.x);
+    const double psi_d = p.time_s < lost_at ? -2.53 : 2.53;
+    EXPECT_NEAR(p.formation_error_rad, vpf::wrap(psi_d - psi), 1e-9) << p.time_s;
+    (p.time_s < lost_at ? before : after) += 1;
+  }
+  EXPECT_GT(before, 10);
+  EXPECT_GT(after, 10);
+}
+
+TEST(RunTest, OccludedFollowerRetargetsTheRobotAheadAndReturns) {
+  Scenario s = base(25, 10);
+  RobotSpec l = single("L", 6, 5, 0, 22, 5);
+  l.role = RobotSpec::Role::kLeader;
+  s.robots.push_back(l);
+  s.robots.push_back(follower("F1", "L", 4.8, 6.0, 0, 1.56, 2.45));
+  s.robots.push_back(follower("F2", "L", 3.8, 5, 0, 2.0, kPiD));
+  // a post between F2 and L; F1 stays visible from F2 and is ahead of it
+  s.obstacles.push_back({"post", box(5.0, 5.0, 0.15, 0.15)});
+  WorldEvent gone;
+  gone.time_s = 1.0;
+  gone.kind = WorldEvent::Kind::kDisappear;
+  gone.obstacle = "post";
+  s.events.push_back(gone);
+  s.termination.t_max = 2.0;
+  const SeedResult r = run_seed(s, 0);
+  auto target_at = [&](double t) {
+    for (const auto& p : r.trajectory) {
+      if (p.robot == 2 && std::abs(p.time_s - t) < 1e-6) {
+        return p.target;
+      }
+    }
+    return -99;
+  };
+  EXPECT_EQ(target_at(0.0), 0);
+  EXPECT_EQ(target_at(0.1), 0);  // hysteresis: a short occlusion is dead-reckoned
+  EXPECT_EQ(target_at(0.3), 1);  // then the robot ahead (F1) is followed
+  EXPECT_EQ(target_at(0.9), 1);
+  EXPECT_EQ(target_at(1.5), 0);  // the leader is visible again: back to its own slot
+  for (const auto& p : r.trajectory) {
+    if (p.robot == 1) {
+      EXPECT_EQ(p.target, 0);  // F1 always sees L
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vpf::sim
