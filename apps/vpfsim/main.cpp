@@ -16,6 +16,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "compare.hpp"
 #include "deps.hpp"
 #include "fsutil.hpp"
 #include "merge.hpp"
@@ -444,6 +445,122 @@ int slurm_command(const RunArgs& a, const SlurmArgs& s, const std::vector<std::s
   return kExitOk;
 }
 
+/// `vpfsim compare`: every (scenario, controller) pair over the same seeds, each an ordinary
+/// resumable run in DIR/runs/<scenario>/<controller>/, then compare.csv, compare.md and
+/// compare_success.svg from their summaries.
+struct CompareArgs {
+  std::string scenarios =
+      "wall,dish,u_trap,clutter,narrow_passage,transfer_1,transfer_2,"
+      "transfer_3,dynamic_obstacle";
+  std::string controllers = "vpf,vpf-reactive,vpf-paper,vpf-kt0,apf";
+  std::string seeds = "0:100";
+  std::vector<std::string> sets;
+  int jobs = 0;
+  std::string out;
+  bool quiet = false;
+};
+
+std::vector<std::string> split_list(const std::string& s, const char* what) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t comma = s.find(',', start);
+    const std::string item =
+        s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) {
+      throw vpfsim::UsageError(std::string(what) + ": empty item in '" + s + "'");
+    }
+    if (std::find(out.begin(), out.end(), item) != out.end()) {
+      throw vpfsim::UsageError(std::string(what) + ": '" + item + "' listed twice");
+    }
+    out.push_back(item);
+    if (comma == std::string::npos) {
+      break;
+    }
+    start = comma + 1;
+  }
+  return out;
+}
+
+int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) {
+  if (c.out.empty()) {
+    throw vpfsim::UsageError("compare needs --out DIR");
+  }
+  const auto scenarios = split_list(c.scenarios, "--scenarios");
+  const auto controllers = split_list(c.controllers, "--controllers");
+  const auto known = vpf::sim::controller_names();
+  for (const auto& ctl : controllers) {
+    if (std::find(known.begin(), known.end(), ctl) == known.end()) {
+      throw vpfsim::UsageError("--controllers: unknown controller '" + ctl + "'");
+    }
+  }
+  // every scenario must load (with the overrides) before anything runs or is written
+  for (const auto& sc : scenarios) {
+    std::vector<std::pair<std::string, std::string>> overrides;
+    for (const auto& kv : c.sets) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw vpfsim::UsageError("--set " + kv + ": expected KEY=VALUE");
+      }
+      overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    (void)vpf::sim::load_scenario(sc, overrides, controllers.front());
+  }
+  (void)vpfsim::parse_seed_spec(c.seeds);
+  const path out(c.out);
+  std::vector<vpfsim::PairStats> pairs;
+  int worst = kExitOk;
+  for (const auto& sc : scenarios) {
+    for (const auto& ctl : controllers) {
+      const path dir = out / "runs" / sc / ctl;
+      RunArgs ra;
+      ra.scenario = sc;
+      ra.seeds = c.seeds;
+      ra.controller = ctl;
+      ra.sets = c.sets;
+      ra.no_trajectories = true;
+      MainOptions mo;
+      mo.jobs = c.jobs;
+      mo.out = dir.string();
+      mo.quiet = true;
+      mo.resume = !vpfsim::is_missing_or_empty(dir);
+      if (!c.quiet) {
+        std::cerr << "vpfsim compare: " << sc << " / " << ctl << (mo.resume ? " (resume)" : "")
+                  << "\n";
+      }
+      std::vector<std::string> pair_argv = {argv.empty() ? "vpfsim" : argv[0],
+                                            "--scenario",
+                                            sc,
+                                            "--seeds",
+                                            c.seeds,
+                                            "--controller",
+                                            ctl,
+                                            "--no-trajectories",
+                                            "--out",
+                                            dir.string()};
+      const int rc = run_command(ra, mo, pair_argv);
+      worst = std::max(worst, rc);
+      const auto summary = vpfsim::read_file(dir / "summary.csv");
+      const auto robots = vpfsim::read_file(dir / "robots.csv");
+      if (!summary || !robots) {
+        throw vpfsim::IoError("compare: " + dir.string() + " has no summary.csv/robots.csv");
+      }
+      pairs.push_back(vpfsim::pair_stats(sc, ctl, *summary, *robots));
+    }
+  }
+  const std::string note = "Seeds " + c.seeds + " for every pair" +
+                           (c.sets.empty() ? std::string() : ", with --set overrides") +
+                           ". Produced by: " + shell_words(argv);
+  vpfsim::atomic_write(out / "compare.csv", vpfsim::compare_csv(pairs));
+  vpfsim::atomic_write(out / "compare.md", vpfsim::compare_md(pairs, note));
+  vpfsim::atomic_write(out / "compare_success.svg", vpfsim::compare_svg(pairs));
+  if (!c.quiet) {
+    std::cout << vpfsim::compare_md(pairs, note) << "files: " << (out / "compare.csv").string()
+              << ", compare.md, compare_success.svg\n";
+  }
+  return worst;
+}
+
 constexpr const char* kFooter =
     R"(Outputs (in DIR; default runs/<scenario>/<UTC timestamp>/, runs/<scenario>/latest -> it):
   summary.csv     one row per seed, sorted by seed (outcome success only when every robot succeeded)
@@ -541,6 +658,27 @@ int vpfsim_main(int argc, char** argv) {
   slurm->add_option("--max-running", sargs.max_running, "At most M array tasks at once (%M)")
       ->type_name("M");
 
+  CompareArgs cargs;
+  CLI::App* compare = app.add_subcommand(
+      "compare",
+      "Run every (scenario, controller) pair over the same seeds and write compare.csv, "
+      "compare.md and compare_success.svg (resumable: re-running continues)");
+  compare->add_option("--scenarios", cargs.scenarios, "Comma-separated scenarios")
+      ->type_name("A,B,...")
+      ->capture_default_str();
+  compare->add_option("--controllers", cargs.controllers, "Comma-separated controllers")
+      ->type_name("C,...")
+      ->capture_default_str();
+  compare->add_option("--seeds", cargs.seeds, "Seeds of every pair")
+      ->type_name("SPEC")
+      ->capture_default_str();
+  compare->add_option("--set", cargs.sets, "Override a scenario key in every pair")
+      ->type_name("KEY=VALUE");
+  compare->add_option("--jobs,-j", cargs.jobs, "Seeds in parallel (default: the cores)")
+      ->type_name("J");
+  compare->add_option("--out,-o", cargs.out, "Output directory")->required()->type_name("DIR");
+  compare->add_flag("--quiet,-q", cargs.quiet, "No progress lines and no table");
+
   // the long explanation only under the top-level --help (set after the subcommands, which
   // would otherwise inherit it)
   app.footer(kFooter);
@@ -567,13 +705,17 @@ int vpfsim_main(int argc, char** argv) {
                                 !run.controller.empty() || !run.sets.empty() ||
                                 run.no_trajectories || mo.jobs != 0 || !mo.out.empty() ||
                                 mo.resume || mo.overwrite || !mo.shard.empty() || mo.quiet;
-    if ((list->parsed() || merge->parsed() || slurm->parsed()) && run_opts_given) {
+    if ((list->parsed() || merge->parsed() || slurm->parsed() || compare->parsed()) &&
+        run_opts_given) {
       throw vpfsim::UsageError(
           "run options go without a subcommand (vpfsim --scenario ...); "
           "see vpfsim <subcommand> --help");
     }
     if (list->parsed()) {
       return list_command();
+    }
+    if (compare->parsed()) {
+      return compare_command(cargs, args);
     }
     if (merge->parsed()) {
       return merge_command(merge_dirs, merge_out, merge_quiet, args);
