@@ -24,22 +24,36 @@ struct Reading {
   int robot = -1;
 };
 
-/// Casts one ray of robot `robot` in robot-frame direction `alpha_R` from the sensor mount,
-/// with noise; returns the reading in the robot-centre polar frame (REP-117).
-Reading read_ray(const World& world, int robot, const SensorSpec& spec, double alpha_R, Rng* noise,
-                 bool apply_range_noise) {
-  const Pose2d& pose = world.robot_pose(robot);
-  const double jitter =
+/// The random part of one ray, drawn in a fixed order (jitter, range noise, dropout) so that
+/// the stream does not depend on how the ray is cast.
+struct RayNoise {
+  double jitter = 0;
+  double eps = 0;
+  bool drop = false;
+};
+
+RayNoise draw_noise(const SensorSpec& spec, Rng* noise, bool apply_range_noise) {
+  RayNoise n;
+  n.jitter =
       (noise != nullptr && spec.angle_jitter > 0) ? noise->normal(0.0, spec.angle_jitter) : 0.0;
-  const double eps = (noise != nullptr && spec.noise_sigma > 0 && apply_range_noise)
-                         ? noise->normal(0.0, spec.noise_sigma)
-                         : 0.0;
-  const bool drop =
-      noise != nullptr && spec.dropout > 0 && apply_range_noise && noise->u01() < spec.dropout;
-  const Vec2d mount_W =
-      pose.position() + vpf::rotate(Vec2d(spec.mount.x, spec.mount.y), pose.theta);
-  const double dir_angle = pose.theta + alpha_R + jitter;
-  const RayHit h = world.cast(mount_W, vpf::unit(dir_angle), spec.range_max, robot);
+  n.eps = (noise != nullptr && spec.noise_sigma > 0 && apply_range_noise)
+              ? noise->normal(0.0, spec.noise_sigma)
+              : 0.0;
+  n.drop = noise != nullptr && spec.dropout > 0 && apply_range_noise && noise->u01() < spec.dropout;
+  return n;
+}
+
+Vec2d mount_in_world(const Pose2d& pose, const SensorSpec& spec) {
+  return pose.position() + vpf::rotate(Vec2d(spec.mount.x, spec.mount.y), pose.theta);
+}
+
+/// The reading of a ray cast along robot-frame angle alpha_R + jitter from the mount, in the
+/// robot-centre polar frame (REP-117), with its noise applied.
+Reading finish_ray(const Pose2d& pose, const SensorSpec& spec, double alpha_R, const RayNoise& n,
+                   const RayHit& h) {
+  const double jitter = n.jitter;
+  const double eps = n.eps;
+  const bool drop = n.drop;
   Reading r;
   // the controller believes the ray went along its nominal angle
   r.angle = vpf::wrap(alpha_R);
@@ -70,6 +84,17 @@ Reading read_ray(const World& world, int robot, const SensorSpec& spec, double a
   }
   r.range = std::clamp(range + spec.noise_bias + eps, 0.0, spec.range_max);
   return r;
+}
+
+/// Casts one ray of robot `robot` in robot-frame direction `alpha_R` from the sensor mount
+/// with Box2D (sonar sub-rays), with noise.
+Reading read_ray(const World& world, int robot, const SensorSpec& spec, double alpha_R, Rng* noise,
+                 bool apply_range_noise) {
+  const Pose2d& pose = world.robot_pose(robot);
+  const RayNoise n = draw_noise(spec, noise, apply_range_noise);
+  const RayHit h = world.cast(mount_in_world(pose, spec),
+                              vpf::unit(pose.theta + alpha_R + n.jitter), spec.range_max, robot);
+  return finish_ray(pose, spec, alpha_R, n, h);
 }
 
 void emit(std::vector<Reading>& rs, const SensorSpec& spec, bool full_circle, Scan& out) {
@@ -106,11 +131,38 @@ double laser_ray_angle(const SensorSpec& spec, int k) noexcept {
 
 void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out) {
   const int n = std::clamp(spec.rays, 0, kMaxRays);
-  thread_local std::vector<Reading> rs;  // reused: no allocation per scan
-  rs.assign(static_cast<std::size_t>(n), Reading{});
-  for (int k = 0; k < n; ++k) {
-    rs[static_cast<std::size_t>(k)] =
-        read_ray(world, robot, spec, laser_ray_angle(spec, k), noise, true);
+  // reused buffers: no allocation per scan
+  thread_local std::vector<Reading> rs;
+  thread_local std::vector<RayNoise> noises;
+  thread_local std::vector<double> angles, ranges;
+  thread_local std::vector<vpf::HitClass> hits;
+  thread_local std::vector<std::int32_t> ids;
+  const auto nu = static_cast<std::size_t>(n);
+  rs.assign(nu, Reading{});
+  noises.resize(nu);
+  angles.resize(nu);
+  ranges.resize(nu);
+  hits.resize(nu);
+  ids.resize(nu);
+  for (std::size_t k = 0; k < nu; ++k) {
+    noises[k] = draw_noise(spec, noise, true);
+    angles[k] = laser_ray_angle(spec, static_cast<int>(k)) + noises[k].jitter;
+  }
+  // every ray of the scan in one call (FastScanner; exact in double, see fast_scan.hpp)
+  const Pose2d& pose = world.robot_pose(robot);
+  const Vec2d mount_W = mount_in_world(pose, spec);
+  world.scan_fast(mount_W, pose.theta, angles.data(), n, spec.range_max, robot,
+                  FastScanOut{ranges.data(), hits.data(), ids.data(), nullptr});
+  for (std::size_t k = 0; k < nu; ++k) {
+    RayHit h;
+    h.valid = !std::isnan(ranges[k]);
+    h.range = ranges[k];
+    h.hit = hits[k];
+    h.robot = ids[k];
+    if (h.valid && h.hit != vpf::HitClass::kNone) {
+      h.point = mount_W + ranges[k] * vpf::unit(pose.theta + angles[k]);
+    }
+    rs[k] = finish_ray(pose, spec, laser_ray_angle(spec, static_cast<int>(k)), noises[k], h);
   }
   emit(rs, spec, spec.fov >= 2 * kPiD - 1e-9, out);
 }

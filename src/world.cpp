@@ -144,6 +144,8 @@ World::World(const Scenario& scenario, const std::vector<Obstacle>& extra)
     add_all(o.name, o.shape);
   }
   index_.build(geoms_);
+  fast_.set_static(geoms_);
+  fast_ready_ = true;
 
   // robots: kinematic discs
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
@@ -252,6 +254,9 @@ bool World::add_obstacle(const std::string& name, const Shape& shape) {
   geoms_.push_back(make_geom(shape));
   named_.push_back({name, static_cast<int>(geoms_.size()) - 1, body, shape});
   index_.build(geoms_);
+  if (fast_ready_) {
+    fast_.update_static(geoms_, static_cast<int>(geoms_.size()) - 1);
+  }
   return true;
 }
 
@@ -275,6 +280,7 @@ bool World::move_obstacle(const std::string& name, const Vec2d& to) {
   n.body->SetTransform(to_b2(shape_centre(n.shape)), n.body->GetAngle());
   geoms_[static_cast<std::size_t>(n.geom)] = make_geom(n.shape);
   index_.build(geoms_);
+  fast_.update_static(geoms_, n.geom);
   sync();
   return true;
 }
@@ -289,6 +295,7 @@ bool World::remove_obstacle(const std::string& name) {
   n.body = nullptr;
   geoms_[static_cast<std::size_t>(n.geom)].active = false;
   index_.build(geoms_);
+  fast_.update_static(geoms_, n.geom);
   return true;
 }
 
@@ -314,7 +321,21 @@ bool World::set_robot_pose(int i, const Pose2d& pose) {
   }
   poses_[ui] = pose;
   robot_bodies_[ui]->SetTransform(to_b2(pose.position()), to_f(pose.theta));
+  robots_dirty_ = true;
   return true;
+}
+
+void World::scan_fast(const Vec2d& origin, double heading, const double* angle_R, int n,
+                      double max_range, int ignore_robot, const FastScanOut& out) const {
+  if (robots_dirty_) {
+    centres_.resize(poses_.size());
+    for (std::size_t i = 0; i < poses_.size(); ++i) {
+      centres_[i] = poses_[i].position();
+    }
+    fast_.set_robots(centres_, radii_);
+    robots_dirty_ = false;
+  }
+  fast_.scan(origin, heading, angle_R, n, max_range, ignore_robot, out);
 }
 
 void World::sync() {

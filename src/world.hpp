@@ -20,6 +20,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "clearance.hpp"
+#include "fast_scan.hpp"
 
 class b2World;
 class b2Body;
@@ -67,6 +68,12 @@ class World {
   /// fixture of robot `ignore_robot` (-1: none). Rays starting inside a shape do not hit it.
   RayHit cast(const Vec2d& origin, const Vec2d& dir, double max_range, int ignore_robot = -1) const;
 
+  /// The closest hits of n rays from `origin` at world angles heading + angle_R[k], in
+  /// double precision (FastScanner: one broad-phase query per scan), with the semantics of
+  /// cast(): rays starting inside a shape do not hit it, robot `ignore_robot` is not seen.
+  void scan_fast(const Vec2d& origin, double heading, const double* angle_R, int n,
+                 double max_range, int ignore_robot, const FastScanOut& out) const;
+
   /// Static shapes (walls as segments, obstacles, stations, extras), stable indices.
   const std::vector<StaticGeom>& geoms() const noexcept { return geoms_; }
 
@@ -110,6 +117,11 @@ class World {
   std::vector<StaticGeom> geoms_;
   StaticIndex index_;
   std::vector<Named> named_;
+  // the scanner caches ray directions and the robot grid: state, not part of the world
+  mutable FastScanner fast_;
+  bool fast_ready_ = false;  ///< set_static done (the constructor adds shapes before)
+  mutable bool robots_dirty_ = true;
+  mutable std::vector<Vec2d> centres_;
 };
 
 /// Fills `out` with the range scan of robot `robot` at its current world pose: the laser or
