@@ -44,6 +44,10 @@
 ///   line of sight from resetting the follower controller every tick (it is reset on every
 ///   change of target, because its leader estimate belongs to one robot). Without a
 ///   candidate the follower keeps its leader and dead-reckons (it is told "not visible").
+/// - Blocking: a follower held still (|v| < 0.02 m/s) for 2 s while more than 0.3 m from its
+///   slot (by its own estimate) chains the same way, and holds the chain for at least 8 s.
+///   Why: two wedge followers reach a passage that fits one robot side by side and jam; the
+///   one farther from the leader then falls in 1 m behind the other, which frees the way.
 
 #include <algorithm>
 #include <cmath>
@@ -70,6 +74,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kRetargetTicks = 3;
+// a follower held still for 2 s more than 0.3 m from its slot is blocked (two followers
+// jammed side by side at a passage narrower than both): it follows the robot in front for
+// 8 s, which makes it back off and lets that one through (the wedge becomes a column)
+constexpr int kBlockTicks = 20, kBlockHoldTicks = 80;
+constexpr double kBlockSpeed = 0.02, kBlockError = 0.3;
 constexpr double kFormL = 0.15, kFormPsi = 0.2, kFormV = 0.03;
 constexpr double kParkDistance = 0.05, kSlotTolerance = 0.5;
 constexpr int kMaxGroup = 16;  // followers per leader the formation manager handles
@@ -119,6 +128,8 @@ struct Bot {
   Manager* group = nullptr;  ///< formation manager of its leader's group (nullptr: own slot)
   int group_index = -1;      ///< index in that manager
   int occluded_ticks = 0, visible_ticks = 0;
+  int blocked_ticks = 0;     ///< ticks the follower has been held still away from its slot
+  int block_hold_ticks = 0;  ///< ticks left following the robot in front after a block
   Anchor stuck_anchor, park_anchor;
   bool in_contact = false;
   // metrics
@@ -423,7 +434,11 @@ struct Simulation::Impl {
   void choose_target(Bot& b, int i, const Pose2d& pose, bool leader_seen) {
     const auto& ls = b.spec->leader_sensor;
     int target = b.target;
-    if (b.target == b.leader && b.occluded_ticks >= kRetargetTicks) {
+    if (b.block_hold_ticks > 0) {
+      --b.block_hold_ticks;
+    }
+    const bool blocked = b.blocked_ticks >= kBlockTicks;
+    if (b.target == b.leader && (b.occluded_ticks >= kRetargetTicks || blocked)) {
       std::vector<vpf::ChainCandidate<double>> cands;
       for (std::size_t j = 0; j < n; ++j) {
         const int jj = static_cast<int>(j);
@@ -443,8 +458,13 @@ struct Simulation::Impl {
                                          static_cast<int>(cands.size()));
       if (pick >= 0) {
         target = cands[static_cast<std::size_t>(pick)].id;
+        if (blocked) {
+          b.block_hold_ticks = kBlockHoldTicks;
+        }
       }
-    } else if (b.target != b.leader && leader_seen && b.visible_ticks >= kRetargetTicks) {
+      b.blocked_ticks = 0;
+    } else if (b.target != b.leader && leader_seen && b.visible_ticks >= kRetargetTicks &&
+               b.block_hold_ticks == 0) {
       target = b.leader;
     }
     // no reset on a change of target: the follower keeps one estimate per robot it tracks,
@@ -476,6 +496,10 @@ struct Simulation::Impl {
     z.robot_id = b.target;
     b.status = b.follow_ctl->step(pose, z, slot, scan, tc, b.cmd);
     b.mode = b.follow_ctl->info().mode;
+    // held still (safety layer, a jam at a passage) while away from its slot
+    const bool still_away = std::abs(b.cmd.v) < kBlockSpeed &&
+                            std::abs(b.follow_ctl->info().formation_error_l) > kBlockError;
+    b.blocked_ticks = still_away ? b.blocked_ticks + 1 : 0;
   }
 
   /// Sense and control (the world does not change until integration).

@@ -2078,8 +2078,14 @@ Scenario load_scenario(const std::string& name_or_path,
                        const std::vector<std::pair<std::string, std::string>>& overrides,
                        const std::string& controller) {
   const fs::path path = resolve(name_or_path);
-  const Ctx ctx{path.string()};
-  const std::string text = read_file(path);
+  return load_scenario_text(read_file(path), path.string(), overrides, controller);
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& file,
+                            const std::vector<std::pair<std::string, std::string>>& overrides,
+                            const std::string& controller) {
+  const fs::path path(file);
+  const Ctx ctx{file};
   screen_bytes(ctx.file, text);
   toml::table root = parse_text(text, ctx.file);
   for (const auto& [key, value] : overrides) {

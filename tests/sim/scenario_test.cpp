@@ -209,7 +209,8 @@ TEST(ScenarioTest, NarrowPassageIsTheLabOfMethodSection52) {
     EXPECT_DOUBLE_EQ(f.start.x, 0.62);
     EXPECT_EQ(f.sensor.kind, sim::SensorSpec::Kind::kLaser);
     EXPECT_EQ(f.sensor.rays, 360);
-    EXPECT_EQ(f.leader_sensor.estimator, sim::LeaderSensorSpec::Estimator::kRangeBearing);
+    EXPECT_EQ(f.leader_sensor.estimator, sim::LeaderSensorSpec::Estimator::kRelativeHeading);
+    EXPECT_NEAR(f.leader_sensor.heading_sigma, 2 * kPi / 180, 1e-12);
   }
   EXPECT_GT(s.robots[1].slot_bearing, 0);
   EXPECT_DOUBLE_EQ(s.robots[1].start.y, 3.19);
