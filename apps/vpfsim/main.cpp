@@ -20,6 +20,7 @@
 #include "deps.hpp"
 #include "fsutil.hpp"
 #include "merge.hpp"
+#include "render.hpp"
 #include "report.hpp"
 #include "runner.hpp"
 #include "seeds.hpp"
@@ -201,7 +202,10 @@ std::string shell_words(const std::vector<std::string>& argv) {
   return out;
 }
 
+std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed);
+
 struct MainOptions {
+  bool no_pictures = false;
   int jobs = 0;
   std::string out;
   bool resume = false;
@@ -322,6 +326,17 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
     std::signal(r.signal, SIG_DFL);
     std::raise(r.signal);
     return kExitOther;
+  }
+  // a picture of the first seed, so a new user sees something after the first command
+  if (p.trajectories && !p.shard && !m.no_pictures && !p.seeds.empty() && r.crashed == 0) {
+    try {
+      const std::uint64_t first = p.seeds.front();
+      vpfsim::fs::create_directories(p.out / "pictures");
+      vpfsim::atomic_write(p.out / "pictures" / (vpfsim::seed_stem(first) + ".svg"),
+                           seed_picture(l.scenario, p.out, first));
+    } catch (const std::exception& e) {
+      std::cerr << "vpfsim: warning: no picture: " << e.what() << "\n";
+    }
   }
   if (!m.quiet) {
     vpfsim::TableInput t;
@@ -561,6 +576,142 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
   return worst;
 }
 
+/// The scenario a run directory was made from: reloaded from its manifest (argument,
+/// overrides, controller) and checked against the recorded hash.
+vpf::sim::Scenario scenario_of_run(const path& dir) {
+  const auto text = vpfsim::read_file(dir / "manifest.json");
+  if (!text) {
+    throw vpfsim::UsageError("--run " + dir.string() + ": no manifest.json (not a vpfsim run?)");
+  }
+  const auto m = vpfsim::Json::parse(*text);
+  const vpfsim::Json* sc = m ? m->get("scenario") : nullptr;
+  const vpfsim::Json* source = sc ? sc->get("source") : nullptr;
+  const vpfsim::Json* hash = sc ? sc->get("hash") : nullptr;
+  if (source == nullptr || hash == nullptr) {
+    throw vpfsim::UsageError("--run " + dir.string() + ": manifest.json has no scenario");
+  }
+  std::vector<std::pair<std::string, std::string>> overrides;
+  if (const vpfsim::Json* ov = m->get("overrides"); ov != nullptr && ov->is_array()) {
+    for (std::size_t i = 0; i < ov->size(); ++i) {
+      const vpfsim::Json* k = ov->at(i).get("key");
+      const vpfsim::Json* v = ov->at(i).get("value");
+      if (k != nullptr && v != nullptr) {
+        overrides.emplace_back(k->text(), v->text());
+      }
+    }
+  }
+  const vpfsim::Json* ctl = m->get("controller");
+  vpf::sim::Scenario s =
+      vpf::sim::load_scenario(source->text(), overrides, ctl != nullptr ? ctl->text() : "");
+  if (vpfsim::fnv1a64(vpf::sim::canonical_text(s)) != hash->text()) {
+    std::cerr << "vpfsim: warning: " << source->text()
+              << " changed since the run; the picture shows the scenario as it is now\n";
+  }
+  return s;
+}
+
+/// DIR/pictures/seed_NNNNNN.svg of one seed of a run (trajectory and robots rows from DIR).
+std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed) {
+  const std::string id = vpfsim::seed_stem(seed);
+  const path traj = dir / "trajectories" / (id + ".csv");
+  if (!vpfsim::fs::exists(traj)) {
+    throw vpfsim::UsageError(traj.string() + " does not exist (run without --no-trajectories?)");
+  }
+  vpf::sim::RenderOptions o;
+  o.seed = seed;
+  return vpf::sim::render_trajectories_svg(
+      sc, vpf::sim::read_trajectory_csv(traj.string()),
+      vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed), o);
+}
+
+struct RenderArgs {
+  std::string run;
+  std::int64_t seed = -1;
+  std::string out;
+  bool animate = false;
+  bool rays = false;
+};
+
+int render_command(const RenderArgs& a) {
+  const path dir(a.run);
+  const vpf::sim::Scenario sc = scenario_of_run(dir);
+  std::uint64_t seed = 0;
+  if (a.seed >= 0) {
+    seed = static_cast<std::uint64_t>(a.seed);
+  } else {
+    // the first seed that has a trajectory
+    const auto names = vpfsim::list_names(dir / "trajectories", "seed_", ".csv");
+    if (names.empty()) {
+      throw vpfsim::UsageError(a.run + " has no trajectories (run without --no-trajectories)");
+    }
+    seed = std::stoull(names.front().substr(5, 6));
+  }
+  std::string doc;
+  if (a.animate) {
+    const std::string id = vpfsim::seed_stem(seed);
+    const auto traj =
+        vpf::sim::read_trajectory_csv((dir / "trajectories" / (id + ".csv")).string());
+    const auto robots = vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed);
+    vpf::sim::RenderOptions o;
+    o.seed = seed;
+    o.rays = a.rays;
+    const bool html = a.out.size() > 5 && a.out.substr(a.out.size() - 5) == ".html";
+    doc = html ? vpf::sim::render_animation_html(sc, traj, robots, o)
+               : vpf::sim::render_animation_svg(sc, traj, robots, o);
+  } else {
+    doc = seed_picture(sc, dir, seed);
+  }
+  vpfsim::atomic_write(a.out, doc);
+  std::cout << a.out << "\n";
+  return kExitOk;
+}
+
+struct FieldArgs {
+  std::string scenario;
+  std::string flow;
+  int robot = 0;
+  double time_s = 0;
+  double cell_m = 0.25;
+  std::vector<std::string> sets;
+  std::string out;
+};
+
+int field_command(const FieldArgs& a) {
+  if (a.scenario.empty() == a.flow.empty()) {
+    throw vpfsim::UsageError("field takes exactly one of --scenario NAME and --flow NAME");
+  }
+  std::string doc;
+  if (!a.flow.empty()) {
+    try {
+      doc = vpf::sim::render_flow_svg(a.flow);
+    } catch (const std::invalid_argument& e) {
+      throw vpfsim::UsageError(std::string("--flow: ") + e.what());
+    }
+  } else {
+    std::vector<std::pair<std::string, std::string>> overrides;
+    for (const auto& kv : a.sets) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        throw vpfsim::UsageError("--set " + kv + ": expected KEY=VALUE");
+      }
+      overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+    }
+    const vpf::sim::Scenario sc = vpf::sim::load_scenario(a.scenario, overrides);
+    if (a.robot < 0 || a.robot >= static_cast<int>(sc.robots.size())) {
+      throw vpfsim::UsageError("--robot must be in 0.." + std::to_string(sc.robots.size() - 1));
+    }
+    if (!(a.cell_m > 0.01)) {
+      throw vpfsim::UsageError("--cell must be above 0.01 m");
+    }
+    vpf::sim::FieldOptions o;
+    o.cell_m = a.cell_m;
+    doc = vpf::sim::render_field_svg(sc, a.robot, a.time_s, o);
+  }
+  vpfsim::atomic_write(a.out, doc);
+  std::cout << a.out << "\n";
+  return kExitOk;
+}
+
 constexpr const char* kFooter =
     R"(Outputs (in DIR; default runs/<scenario>/<UTC timestamp>/, runs/<scenario>/latest -> it):
   summary.csv     one row per seed, sorted by seed (outcome success only when every robot succeeded)
@@ -621,6 +772,9 @@ int vpfsim_main(int argc, char** argv) {
                  "Run only shard K of N (K = 0..N-1) of the seeds (strided; see below)")
       ->type_name("K/N");
   app.add_flag("--quiet,-q", mo.quiet, "No progress bar and no table; errors still go to stderr");
+  app.add_flag("--no-pictures", mo.no_pictures,
+               "Do not draw DIR/pictures/seed_NNNNNN.svg of the first seed (drawn only with "
+               "trajectories and without --shard)");
 
   CLI::App* list =
       app.add_subcommand("list", "List the built-in scenarios with a one-line description");
@@ -679,6 +833,40 @@ int vpfsim_main(int argc, char** argv) {
   compare->add_option("--out,-o", cargs.out, "Output directory")->required()->type_name("DIR");
   compare->add_flag("--quiet,-q", cargs.quiet, "No progress lines and no table");
 
+  RenderArgs rargs;
+  CLI::App* render = app.add_subcommand(
+      "render",
+      "Draw one seed of a run: paths, footprints, formation links, stations (SVG), "
+      "or with --animate an SMIL SVG / self-contained HTML animation");
+  render->add_option("--run", rargs.run, "Run directory (as written by vpfsim)")
+      ->required()
+      ->type_name("DIR");
+  render->add_option("--seed", rargs.seed, "Seed to draw (default: the first with a trajectory)")
+      ->type_name("N");
+  render->add_option("--out,-o", rargs.out, "Output file (.svg; .html with --animate)")
+      ->required()
+      ->type_name("FILE");
+  render->add_flag("--animate", rargs.animate, "An animation instead of a still figure");
+  render->add_flag("--rays", rargs.rays, "Animate the range rays too (recomputed, noise-free)");
+
+  FieldArgs fargs;
+  CLI::App* field = app.add_subcommand(
+      "field",
+      "Draw the velocity command field of a scenario's robot, or an elementary flow "
+      "of the paper (Figs 1-3)");
+  field->add_option("--scenario", fargs.scenario, "Scenario NAME or PATH")->type_name("NAME");
+  field
+      ->add_option("--flow", fargs.flow,
+                   "source|sink|vortex|spiral|doublet|uniform, combined with '+' "
+                   "(e.g. uniform+source)")
+      ->type_name("FLOW");
+  field->add_option("--robot", fargs.robot, "Robot index (default 0)")->type_name("I");
+  field->add_option("--time", fargs.time_s, "World events up to this time applied [s]")
+      ->type_name("T");
+  field->add_option("--cell", fargs.cell_m, "Grid spacing [m] (default 0.25)")->type_name("M");
+  field->add_option("--set", fargs.sets, "Override a scenario key")->type_name("KEY=VALUE");
+  field->add_option("--out,-o", fargs.out, "Output SVG")->required()->type_name("FILE");
+
   // the long explanation only under the top-level --help (set after the subcommands, which
   // would otherwise inherit it)
   app.footer(kFooter);
@@ -701,11 +889,12 @@ int vpfsim_main(int argc, char** argv) {
   }
 
   try {
-    const bool run_opts_given = !run.scenario.empty() || !run.seeds.empty() ||
-                                !run.controller.empty() || !run.sets.empty() ||
-                                run.no_trajectories || mo.jobs != 0 || !mo.out.empty() ||
-                                mo.resume || mo.overwrite || !mo.shard.empty() || mo.quiet;
-    if ((list->parsed() || merge->parsed() || slurm->parsed() || compare->parsed()) &&
+    const bool run_opts_given =
+        !run.scenario.empty() || !run.seeds.empty() || !run.controller.empty() ||
+        !run.sets.empty() || run.no_trajectories || mo.jobs != 0 || !mo.out.empty() || mo.resume ||
+        mo.overwrite || !mo.shard.empty() || mo.quiet || mo.no_pictures;
+    if ((list->parsed() || merge->parsed() || slurm->parsed() || compare->parsed() ||
+         render->parsed() || field->parsed()) &&
         run_opts_given) {
       throw vpfsim::UsageError(
           "run options go without a subcommand (vpfsim --scenario ...); "
@@ -716,6 +905,12 @@ int vpfsim_main(int argc, char** argv) {
     }
     if (compare->parsed()) {
       return compare_command(cargs, args);
+    }
+    if (render->parsed()) {
+      return render_command(rargs);
+    }
+    if (field->parsed()) {
+      return field_command(fargs);
     }
     if (merge->parsed()) {
       return merge_command(merge_dirs, merge_out, merge_quiet, args);

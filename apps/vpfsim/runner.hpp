@@ -462,6 +462,7 @@ inline void prepare_dir(const RunPlan& plan, DirLock& lock, const std::string& s
     }
     fs::remove_all(paths.seeds);
     fs::remove_all(paths.trajectories);
+    fs::remove_all(plan.out / "pictures");
   }
   remove_tmp_files(plan.out);
   remove_tmp_files(paths.seeds);
