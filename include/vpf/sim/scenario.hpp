@@ -54,30 +54,30 @@ struct Station {
 struct SensorSpec {
   enum class Kind : std::uint8_t { kLaser, kSonar };
   Kind kind = Kind::kLaser;
-  int rays = 360;             ///< laser rays, 1..kMaxRays
+  int rays = 360;                      ///< laser rays, 1..kMaxRays
   double fov = 2 * 3.141592653589793;  ///< laser field of view [rad], (0, 2pi]
-  double range_min = 0.0;     ///< [m], >= 0, < range_max
-  double range_max = 5.0;     ///< [m], > 0
-  Pose2d mount{0, 0, 0};      ///< sensor pose in the robot frame (must lie inside the body)
+  double range_min = 0.0;              ///< [m], >= 0, < range_max
+  double range_max = 5.0;              ///< [m], > 0
+  Pose2d mount{0, 0, 0};             ///< sensor pose in the robot frame (must lie inside the body)
   std::vector<double> sonar_angles;  ///< sonar beam directions [rad] (robot frame)
   double sonar_cone = 0.2617993877991494;  ///< full beam width [rad]
-  int sub_rays = 5;           ///< sub-rays per sonar beam
+  int sub_rays = 5;                        ///< sub-rays per sonar beam
   // noise (per robot and source: its own random stream)
-  double noise_sigma = 0;     ///< Gaussian range noise [m], >= 0 (never on a no-return ray)
-  double noise_bias = 0;      ///< constant range bias [m]
-  double dropout = 0;         ///< probability a ray returns NaN (invalid), [0, 1)
-  double angle_jitter = 0;    ///< Gaussian ray-angle noise [rad], >= 0
+  double noise_sigma = 0;   ///< Gaussian range noise [m], >= 0 (never on a no-return ray)
+  double noise_bias = 0;    ///< constant range bias [m]
+  double dropout = 0;       ///< probability a ray returns NaN (invalid), [0, 1)
+  double angle_jitter = 0;  ///< Gaussian ray-angle noise [rad], >= 0
 };
 
 /// How a follower measures its leader (method.md §4.3).
 struct LeaderSensorSpec {
   enum class Estimator : std::uint8_t { kRangeBearing, kRelativeHeading, kOracle };
   Estimator estimator = Estimator::kRangeBearing;
-  double range_sigma = 0.02;    ///< [m]
+  double range_sigma = 0.02;                    ///< [m]
   double bearing_sigma = 0.008726646259971648;  ///< [rad] (0.5 degree)
-  double heading_sigma = 0.0;   ///< relative-heading noise [rad]
-  double max_range = 5.0;       ///< beyond this the leader is not seen [m]
-  bool line_of_sight = true;    ///< occlusion by static geometry and other robots
+  double heading_sigma = 0.0;                   ///< relative-heading noise [rad]
+  double max_range = 5.0;                       ///< beyond this the leader is not seen [m]
+  bool line_of_sight = true;                    ///< occlusion by static geometry and other robots
 };
 
 /// One robot. Invariants: unique name; start pose finite and not overlapping any static shape
@@ -87,39 +87,39 @@ struct RobotSpec {
   enum class Role : std::uint8_t { kSingle, kLeader, kFollower };
   std::string name;
   Role role = Role::kSingle;
-  Pose2d start;                  ///< [m, m, rad]
-  vpf::Params<double> params;    ///< controller parameters (radius, limits, gains)
+  Pose2d start;                    ///< [m, m, rad]
+  vpf::Params<double> params;      ///< controller parameters (radius, limits, gains)
   std::string controller = "vpf";  ///< one of controller_names()
   SensorSpec sensor;
   // goal-seeking robots (single, leader)
   bool has_goal = false;
-  Vec2d goal{0, 0};              ///< [m]
-  std::string station;           ///< station it delivers to ("" when the goal is a bare point)
-  bool carries_pallet = true;    ///< it starts loaded at the dock
+  Vec2d goal{0, 0};            ///< [m]
+  std::string station;         ///< station it delivers to ("" when the goal is a bare point)
+  bool carries_pallet = true;  ///< it starts loaded at the dock
   // followers
-  std::string leader;            ///< name of the robot it follows
-  double slot_range = 1.0;       ///< l_d [m]
+  std::string leader;                       ///< name of the robot it follows
+  double slot_range = 1.0;                  ///< l_d [m]
   double slot_bearing = 3.141592653589793;  ///< psi_d [rad]
   LeaderSensorSpec leader_sensor;
-  std::vector<Vec2d> route;      ///< AGV floor trace (controller "agv"), >= 2 points
+  std::vector<Vec2d> route;  ///< AGV floor trace (controller "agv"), >= 2 points
 };
 
 /// A scripted change of the world that robots learn of only through their sensors.
 struct WorldEvent {
   enum class Kind : std::uint8_t { kAppear, kMove, kDisappear };
-  double time_s = 0;       ///< >= 0
+  double time_s = 0;  ///< >= 0
   Kind kind = Kind::kAppear;
-  std::string obstacle;    ///< name of the obstacle (appear: a new name)
-  Shape shape;             ///< appear: the shape
-  Vec2d to{0, 0};          ///< move: new centre [m]
+  std::string obstacle;  ///< name of the obstacle (appear: a new name)
+  Shape shape;           ///< appear: the shape
+  Vec2d to{0, 0};        ///< move: new centre [m]
 };
 
 /// Procedural clutter drawn per seed (method.md §8b), inside `area`.
 struct ClutterSpec {
   bool enabled = false;
-  Vec2d area_min{0, 0}, area_max{0, 0};  ///< region that receives obstacles [m]
-  double density = 0.12;         ///< fraction of the area covered, [0, 0.5]
-  double box_half_min = 0.2, box_half_max = 0.5;    ///< [m]
+  Vec2d area_min{0, 0}, area_max{0, 0};           ///< region that receives obstacles [m]
+  double density = 0.12;                          ///< fraction of the area covered, [0, 0.5]
+  double box_half_min = 0.2, box_half_max = 0.5;  ///< [m]
   double pillar_radius_min = 0.15, pillar_radius_max = 0.4;  ///< [m]
   double keep_clear = 0.6;       ///< no obstacle within this of a start or a goal [m]
   double route_inflation = 0.3;  ///< route check: robot radius + margin [m]
@@ -128,9 +128,9 @@ struct ClutterSpec {
 
 /// Per-seed randomization (method.md §5, issue #5).
 struct Randomization {
-  double start_xy = 0.1;         ///< uniform +/- jitter of start positions [m]
+  double start_xy = 0.1;                    ///< uniform +/- jitter of start positions [m]
   double start_theta = 0.0872664625997165;  ///< uniform +/- jitter of start headings [rad]
-  bool start_y_range = false;    ///< traps: start y uniform in [y_lo, y_hi] instead of jitter
+  bool start_y_range = false;  ///< traps: start y uniform in [y_lo, y_hi] instead of jitter
   double y_lo = 0, y_hi = 0.1;
 };
 
@@ -146,23 +146,23 @@ struct Termination {
 
 /// A complete, validated scenario.
 struct Scenario {
-  std::string name;              ///< --scenario key (file stem)
-  std::string description;       ///< one line
-  std::string source_path;       ///< file it came from
+  std::string name;                                 ///< --scenario key (file stem)
+  std::string description;                          ///< one line
+  std::string source_path;                          ///< file it came from
   std::uint64_t seeds_first = 0, seeds_last = 100;  ///< default seeds [first, last)
-  double control_period = 0.1;   ///< T_c [s]
-  int substeps = 5;              ///< integration sub-steps per control period (>= 1, and
-                                 ///< v_max*T_c/substeps <= radius/4 for every robot)
+  double control_period = 0.1;                      ///< T_c [s]
+  int substeps = 5;  ///< integration sub-steps per control period (>= 1, and
+                     ///< v_max*T_c/substeps <= radius/4 for every robot)
   Vec2d world_min{0, 0}, world_max{10, 10};  ///< bounding walls (a closed chain) [m]
   bool boundary_walls = true;
   std::vector<Obstacle> obstacles;
   std::vector<Station> stations;
-  std::vector<RobotSpec> robots;  ///< leaders before their followers
-  std::vector<WorldEvent> events; ///< sorted by time
+  std::vector<RobotSpec> robots;   ///< leaders before their followers
+  std::vector<WorldEvent> events;  ///< sorted by time
   ClutterSpec clutter;
   Randomization randomization;
   Termination termination;
-  std::string canonical;         ///< canonical TOML of the resolved scenario (see canonical_text)
+  std::string canonical;  ///< canonical TOML of the resolved scenario (see canonical_text)
 };
 
 }  // namespace vpf::sim
