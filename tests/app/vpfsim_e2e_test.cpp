@@ -607,3 +607,42 @@ TEST_F(VpfsimE2E, DefaultOutputDirectoryAndLatestLink) {
 
 }  // namespace
 }  // namespace vpf
+
+namespace vpf {
+namespace {
+
+// issue #10: every file of the bad-input catalogue, run through vpfsim itself: exit 2, the
+// message names file:line:col and the key (tests/bad_inputs/expected.txt), no crash, and no
+// output directory is created
+TEST(VpfsimBadInputs, CatalogueExitsTwoWithLocationAndWritesNothing) {
+  const fs::path dir = fs::path(VPF_SOURCE_DIR) / "tests" / "bad_inputs";
+  std::ifstream expected(dir / "expected.txt");
+  ASSERT_TRUE(expected) << "missing expected.txt";
+  std::string line;
+  int checked = 0;
+  while (std::getline(expected, line)) {
+    if (line.empty() || line[0] == '#') {
+      continue;
+    }
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string file = line.substr(0, tab);
+    const std::string want = line.substr(tab + 1);
+    const fs::path cwd = fresh_dir("bad_" + file);
+    const fs::path path = dir / file;
+    const Result r = run({"--scenario", path.string(), "--seeds", "0:2", "--out", "out"}, cwd);
+    EXPECT_EQ(r.status, 2) << file << "\n" << r.err;
+    EXPECT_NE(r.err.find(path.string() + want), std::string::npos)
+        << file << ": expected '" << want << "' after the path in:\n"
+        << r.err;
+    EXPECT_EQ(r.err.rfind("vpfsim: error: ", 0), 0u) << file << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(cwd / "out")) << file << ": an output directory was created";
+    EXPECT_FALSE(fs::exists(cwd / "runs")) << file << ": a runs/ directory was created";
+    fs::remove_all(cwd);
+    ++checked;
+  }
+  EXPECT_GE(checked, 40);
+}
+
+}  // namespace
+}  // namespace vpf
