@@ -21,6 +21,8 @@ foreach(src IN LISTS benches)
   if(TARGET vpf_sim)
     target_link_libraries(${name} PRIVATE vpf::sim box2d::box2d fcl ccd)
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_compile_definitions(${name} PRIVATE VPFSIM_EXE="$<TARGET_FILE:vpfsim>")
+    add_dependencies(${name} vpfsim)
   endif()
   add_test(NAME bench.${unit} COMMAND ${name} --benchmark_min_time=0.05
     --benchmark_out=${PROJECT_BINARY_DIR}/bench/${unit}.json --benchmark_out_format=json)
