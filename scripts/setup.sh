@@ -20,10 +20,11 @@ set -euo pipefail
 #   librsvg2-bin libxml2-utils  picture tests rasterize and parse the SVG we write
 #   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib   the core links into a Cortex-M4F image
 #   slurm-wlm munge python3     the cluster test runs a real single-node Slurm
+#   time                        the soak test reads peak memory from GNU time
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
   libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   librsvg2-bin libxml2-utils gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
-  slurm-wlm munge python3)
+  slurm-wlm munge python3 time)
 if [[ "${1:-}" == "--full" ]]; then
   # clang for sanitizers and fuzzing
   packages+=(clang libclang-rt-14-dev)

@@ -32,6 +32,10 @@ if(VPF_BUILD_SIM)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)
   set_tests_properties(cluster.slurm_roundtrip PROPERTIES LABELS cluster RUN_SERIAL TRUE TIMEOUT 900)
+  # 10,000 seeds with flat memory (issue #10); heavy: only in the `full` mode
+  add_test(NAME soak.narrow_passage
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/soak_test.sh $<TARGET_FILE:vpfsim>)
+  set_tests_properties(soak.narrow_passage PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   if(TARGET app_tests)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
