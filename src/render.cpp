@@ -425,18 +425,6 @@ std::vector<Obstacle> seed_clutter(const Scenario& sc, std::uint64_t seed) {
 
 // ---- robots ---------------------------------------------------------------------------------
 
-const char* role_name(RobotSpec::Role r) {
-  switch (r) {
-    case RobotSpec::Role::kLeader:
-      return "leader";
-    case RobotSpec::Role::kFollower:
-      return "follower";
-    case RobotSpec::Role::kSingle:
-      return "single";
-  }
-  return "single";
-}
-
 /// Index of the robot named `name`, -1 if none.
 int robot_index(const Scenario& sc, const std::string& name) {
   for (std::size_t j = 0; j < sc.robots.size(); ++j) {
@@ -654,7 +642,7 @@ void legend_robot(LegendCtx& c, const Scenario& sc, const std::vector<RobotResul
                   {"stroke-width", "3"}});
   w.leaf("circle", {{"cx", num(c.x + 14)}, {"cy", num(c.y - 5)}, {"r", "4.5"}, {"fill", col}});
   const RobotSpec& r = sc.robots[i];
-  text(w, c.x + 36, c.y, r.name + " · " + role_name(r.role) + " · " + robot_task(sc, i), 15,
+  text(w, c.x + 36, c.y, r.name + " · " + to_string(r.role) + " · " + robot_task(sc, i), 15,
        "start", "bold", col);
   c.y += 4;
   const RobotResult* res = result_of(robots, static_cast<int>(i));
@@ -1783,7 +1771,7 @@ void html_table(Writer& h, const Scenario& sc, const std::vector<RobotResult>& r
   for (std::size_t i = 0; i < sc.robots.size() && sc.robots.size() <= 50; ++i) {
     h.open("tr");
     h.text("td", {{"style", "color:" + robot_colour(i) + ";font-weight:bold"}}, sc.robots[i].name);
-    h.text("td", {}, role_name(sc.robots[i].role));
+    h.text("td", {}, to_string(sc.robots[i].role));
     h.text("td", {{"id", "mode" + std::to_string(i)}}, "");
     const RobotResult* res = result_of(robots, static_cast<int>(i));
     h.text("td", {}, res != nullptr ? res->outcome + " at " + seconds(res->time_s) : "");

@@ -143,18 +143,6 @@ struct Bot {
   double err_l = 0, err_psi = 0;  ///< true formation error this tick (followers)
 };
 
-const char* role_name(RobotSpec::Role r) {
-  switch (r) {
-    case RobotSpec::Role::kLeader:
-      return "leader";
-    case RobotSpec::Role::kFollower:
-      return "follower";
-    case RobotSpec::Role::kSingle:
-      return "single";
-  }
-  return "single";
-}
-
 /// The slot a follower holds now: the manager's assignment, or its scenario slot.
 vpf::FormationSlot<double> own_slot(const Bot& b) {
   if (b.group != nullptr) {
@@ -666,7 +654,7 @@ struct Simulation::Impl {
     RobotResult r;
     r.robot = static_cast<int>(i);
     r.name = b.spec->name;
-    r.role = role_name(b.spec->role);
+    r.role = to_string(b.spec->role);
     r.outcome = b.outcome;
     r.time_s = b.done_time;
     if (!b.done) {

@@ -706,17 +706,6 @@ void read_leader_sensor(const Ctx& ctx, const toml::table& t, const std::string&
 
 // ---- the whole document ----
 
-const char* role_name(RobotSpec::Role r) {
-  switch (r) {
-    case RobotSpec::Role::kLeader:
-      return "leader";
-    case RobotSpec::Role::kFollower:
-      return "follower";
-    default:
-      return "single";
-  }
-}
-
 struct Builder {
   const Ctx& ctx;
   const toml::table& root;
@@ -1120,7 +1109,7 @@ struct Builder {
     } else {
       if (r.leader_item) {
         r.leader_item->fail(std::string("only followers have a leader (this robot's role is \"") +
-                            role_name(s.role) + "\")");
+                            to_string(s.role) + "\")");
       }
       t.forbid("slot_range", "only followers have a formation slot");
       t.forbid("slot_bearing_deg", "only followers have a formation slot");
@@ -1941,7 +1930,7 @@ std::string render(const Scenario& sc) {
   for (const RobotSpec& r : sc.robots) {
     e.section("[[robots]]");
     e.str("name", r.name);
-    e.str("role", role_name(r.role));
+    e.str("role", to_string(r.role));
     e.str("controller", r.controller);
     e.raw("start = { x = " + Emitter::toml_float(r.start.x) +
           ", y = " + Emitter::toml_float(r.start.y) +

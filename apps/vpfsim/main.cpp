@@ -203,6 +203,18 @@ std::string shell_words(const std::vector<std::string>& argv) {
 }
 
 std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed);
+vpf::sim::Scenario scenario_of_run(const path& dir);
+
+/// DIR/pictures/seed_NNNNNN.svg of `seed`; a failure to draw is a warning, not an error.
+void write_first_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed) {
+  try {
+    vpfsim::fs::create_directories(dir / "pictures");
+    vpfsim::atomic_write(dir / "pictures" / (vpfsim::seed_stem(seed) + ".svg"),
+                         seed_picture(sc, dir, seed));
+  } catch (const std::exception& e) {
+    std::cerr << "vpfsim: warning: no picture: " << e.what() << "\n";
+  }
+}
 
 struct MainOptions {
   bool no_pictures = false;
@@ -329,14 +341,7 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
   // a picture of the first seed, so a new user sees something after the first command
   if (p.trajectories && !p.shard && !m.no_pictures && !p.seeds.empty() && r.crashed == 0) {
-    try {
-      const std::uint64_t first = p.seeds.front();
-      vpfsim::fs::create_directories(p.out / "pictures");
-      vpfsim::atomic_write(p.out / "pictures" / (vpfsim::seed_stem(first) + ".svg"),
-                           seed_picture(l.scenario, p.out, first));
-    } catch (const std::exception& e) {
-      std::cerr << "vpfsim: warning: no picture: " << e.what() << "\n";
-    }
+    write_first_picture(l.scenario, p.out, p.seeds.front());
   }
   if (!m.quiet) {
     vpfsim::TableInput t;
@@ -391,6 +396,10 @@ int merge_command(const std::vector<std::string>& dirs, const std::string& out, 
   }
   std::vector<path> inputs(dirs.begin(), dirs.end());
   const auto res = vpfsim::merge_runs(inputs, out, argv, VPF_VERSION_STRING);
+  // the same picture a single-machine run draws (merged runs are whole runs)
+  if (res.plan.trajectories && !res.plan.all_seeds.empty() && res.report.crashed == 0) {
+    write_first_picture(scenario_of_run(out), out, res.plan.all_seeds.front());
+  }
   if (!quiet) {
     vpfsim::TableInput t;
     t.title = res.plan.scenario_name + " (merged from " + std::to_string(inputs.size()) +
@@ -511,14 +520,7 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
   }
   // every scenario must load (with the overrides) before anything runs or is written
   for (const auto& sc : scenarios) {
-    std::vector<std::pair<std::string, std::string>> overrides;
-    for (const auto& kv : c.sets) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        throw vpfsim::UsageError("--set " + kv + ": expected KEY=VALUE");
-      }
-      overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    const auto overrides = parse_sets(c.sets);
     (void)vpf::sim::load_scenario(sc, overrides, controllers.front());
   }
   (void)vpfsim::parse_seed_spec(c.seeds);
@@ -688,14 +690,7 @@ int field_command(const FieldArgs& a) {
       throw vpfsim::UsageError(std::string("--flow: ") + e.what());
     }
   } else {
-    std::vector<std::pair<std::string, std::string>> overrides;
-    for (const auto& kv : a.sets) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        throw vpfsim::UsageError("--set " + kv + ": expected KEY=VALUE");
-      }
-      overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    }
+    const auto overrides = parse_sets(a.sets);
     const vpf::sim::Scenario sc = vpf::sim::load_scenario(a.scenario, overrides);
     if (a.robot < 0 || a.robot >= static_cast<int>(sc.robots.size())) {
       throw vpfsim::UsageError("--robot must be in 0.." + std::to_string(sc.robots.size() - 1));

@@ -104,6 +104,19 @@ struct RobotSpec {
   std::vector<Vec2d> route;  ///< AGV floor trace (controller "agv"), >= 2 points
 };
 
+/// "single", "leader" or "follower" (CSV, pictures, canonical text).
+inline const char* to_string(RobotSpec::Role role) noexcept {
+  switch (role) {
+    case RobotSpec::Role::kLeader:
+      return "leader";
+    case RobotSpec::Role::kFollower:
+      return "follower";
+    case RobotSpec::Role::kSingle:
+      return "single";
+  }
+  return "single";
+}
+
 /// A scripted change of the world that robots learn of only through their sensors.
 struct WorldEvent {
   enum class Kind : std::uint8_t { kAppear, kMove, kDisappear };
