@@ -36,6 +36,11 @@ if(VPF_BUILD_SIM)
   add_test(NAME soak.narrow_passage
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/soak_test.sh $<TARGET_FILE:vpfsim>)
   set_tests_properties(soak.narrow_passage PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
+  # kill -9 at random moments of a 200-seed run, 20 times, then --resume: byte-identical
+  add_test(NAME faults.kill_resume_200
+    COMMAND app_tests --gtest_filter=VpfsimE2E.RepeatedKillsAtRandomMomentsThenResume)
+  set_tests_properties(faults.kill_resume_200 PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600
+    ENVIRONMENT "VPFSIM_KILL_SEEDS=200;VPFSIM_KILL_ROUNDS=20")
   if(TARGET app_tests)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/src

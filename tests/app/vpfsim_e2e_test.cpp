@@ -330,12 +330,21 @@ TEST_F(VpfsimE2E, SigtermStopsTheWorkersAndTellsHowToResume) {
   EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
 }
 
+// VPFSIM_KILL_SEEDS / VPFSIM_KILL_ROUNDS enlarge it (the `full` mode: 200 seeds, 20 kills)
+int env_int(const char* name, int fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr ? std::atoi(v) : fallback;
+}
+
 TEST_F(VpfsimE2E, RepeatedKillsAtRandomMomentsThenResume) {
-  const auto args = cat(kShort, {"--seeds", "0:10", "--jobs", "2", "--quiet"});
+  const int seeds = env_int("VPFSIM_KILL_SEEDS", 10);
+  const int rounds = env_int("VPFSIM_KILL_ROUNDS", 6);
+  const auto args =
+      cat(kShort, {"--seeds", "0:" + std::to_string(seeds), "--jobs", "2", "--quiet"});
   ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
   std::mt19937 rng(20261212);
-  std::uniform_int_distribution<int> delay_ms(5, 600);
-  for (int round = 0; round < 6; ++round) {
+  std::uniform_int_distribution<int> delay_ms(5, 60 * seeds);
+  for (int round = 0; round < rounds; ++round) {
     const Proc p = spawn(cat(args, {"--out", "run", "--resume"}), dir_);
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
     ::kill(p.pid, SIGKILL);
