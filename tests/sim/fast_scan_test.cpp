@@ -743,7 +743,13 @@ TEST(FastScanTest, UnsortedAnglesGiveTheSameRaysAsSorted) {
   const auto unsorted = scan_all(fs, o, 0.4, a, 30.0, -1);
   for (std::size_t k = 0; k < a.size(); ++k) {
     const auto one = scan_all(fs, o, 0.4, {a[k]}, 30.0, -1);
-    EXPECT_EQ(one[0].range, unsorted[k].range) << k;
+    // the same ray, whatever the order; the direction may come from sin/cos or from the
+    // cached polynomial, so the last bits may differ (seen with clang)
+    if (std::isinf(one[0].range) || std::isinf(unsorted[k].range)) {
+      EXPECT_EQ(one[0].range, unsorted[k].range) << k;
+    } else {
+      EXPECT_NEAR(one[0].range, unsorted[k].range, 1e-9 * std::max(1.0, one[0].range)) << k;
+    }
     EXPECT_EQ(one[0].hit, unsorted[k].hit) << k;
   }
 }
