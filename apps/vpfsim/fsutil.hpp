@@ -167,6 +167,10 @@ inline bool is_missing_or_empty(const fs::path& dir) {
 
 /// An exclusive advisory lock on `<dir>/.lock` (flock), held for the life of the object and
 /// inherited by forked workers: two vpfsim processes never write one directory.
+/// The lock's descriptor, for forked workers to close at once: a worker holding it would keep
+/// the directory locked after its parent was killed, until the kernel reaps the worker.
+inline int g_lock_fd = -1;
+
 class DirLock {
  public:
   DirLock() = default;
@@ -176,6 +180,7 @@ class DirLock {
   ~DirLock() {
     if (fd_ >= 0) {
       ::close(fd_);
+      g_lock_fd = -1;
     }
   }
 
@@ -205,6 +210,7 @@ class DirLock {
       fd_ = -1;
       return false;
     }
+    g_lock_fd = fd_;
     // record who holds it (informational only)
     if (::ftruncate(fd_, 0) == 0) {
       const std::string pid = std::to_string(::getpid()) + "\n";

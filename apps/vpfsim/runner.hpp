@@ -649,6 +649,9 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
         break;  // retry after a worker has finished
       }
       if (pid == 0) {
+        if (g_lock_fd >= 0) {
+          ::close(g_lock_fd);  // only the parent holds the directory lock
+        }
         worker_main(plan, fn, pending[next], self);
       }
       workers.add(pid, pending[next++]);
