@@ -80,36 +80,60 @@ inline fs::path tmp_path_for(const fs::path& target) {
                   std::to_string(counter++));
 }
 
-/// Replaces `target` with `data` atomically and durably: a reader sees the old file or the
-/// complete new one, never a prefix. Throws IoError (the temp file is removed).
-inline void atomic_write(const fs::path& target, std::string_view data) {
-  const fs::path tmp = tmp_path_for(target);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw IoError("cannot create " + tmp.string() + ": " + errno_text(errno));
-  }
-  try {
-    write_all(fd, data, tmp.string());
-    if (::fsync(fd) != 0) {
-      throw IoError("cannot fsync " + tmp.string() + ": " + errno_text(errno));
+/// A file written in pieces that replaces `target` atomically and durably on commit(): a
+/// reader sees the old file or the complete new one, never a prefix. Without commit() (an
+/// exception on the way) the temp file is removed. Throws IoError.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const fs::path& target) : target_(target), tmp_(tmp_path_for(target)) {
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw IoError("cannot create " + tmp_.string() + ": " + errno_text(errno));
     }
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
   }
-  if (::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw IoError("cannot close " + tmp.string() + ": " + errno_text(err));
+
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  ~AtomicFile() {
+    if (fd_ >= 0) {
+      ::close(fd_);
+      ::unlink(tmp_.c_str());
+    }
   }
-  if (::rename(tmp.c_str(), target.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw IoError("cannot rename " + tmp.string() + " to " + target.string() + ": " +
-                  errno_text(err));
+
+  void write(std::string_view data) { write_all(fd_, data, tmp_.string()); }
+
+  void commit() {
+    if (::fsync(fd_) != 0) {
+      throw IoError("cannot fsync " + tmp_.string() + ": " + errno_text(errno));
+    }
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) {
+      const int err = errno;
+      ::unlink(tmp_.c_str());
+      throw IoError("cannot close " + tmp_.string() + ": " + errno_text(err));
+    }
+    if (::rename(tmp_.c_str(), target_.c_str()) != 0) {
+      const int err = errno;
+      ::unlink(tmp_.c_str());
+      throw IoError("cannot rename " + tmp_.string() + " to " + target_.string() + ": " +
+                    errno_text(err));
+    }
+    fsync_dir(target_.has_parent_path() ? target_.parent_path() : fs::path("."));
   }
-  fsync_dir(target.has_parent_path() ? target.parent_path() : fs::path("."));
+
+ private:
+  fs::path target_, tmp_;
+  int fd_ = -1;
+};
+
+/// Replaces `target` with `data` atomically and durably (see AtomicFile).
+inline void atomic_write(const fs::path& target, std::string_view data) {
+  AtomicFile f(target);
+  f.write(data);
+  f.commit();
 }
 
 /// The whole file, or nullopt when it cannot be opened.

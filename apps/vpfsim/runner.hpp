@@ -721,10 +721,26 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
     }
   }
 
-  // collect the records in seed order and write the assembled files
+  // stream the records in seed order into the assembled files (written only when the run
+  // is complete); the report keeps just what the table needs, so memory stays flat
+  std::optional<AtomicFile> summary, robots;
+  if (!report.interrupted) {
+    summary.emplace(plan.out / "summary.csv");
+    robots.emplace(plan.out / "robots.csv");
+    summary->write(std::string(kSummaryHeader) + "\n");
+    robots->write(std::string(kRobotsHeader) + "\n");
+  }
   for (const std::uint64_t s : plan.seeds) {
     auto rec = load_record(paths, s);
     if (rec) {
+      if (summary) {
+        summary->write(rec->summary_line + "\n");
+        for (const auto& l : rec->robot_lines) {
+          robots->write(l + "\n");
+        }
+      }
+      std::string().swap(rec->summary_line);
+      std::vector<std::string>().swap(rec->robot_lines);
       report.records.push_back(std::move(*rec));
     } else if (!report.interrupted) {
       throw IoError("seed " + std::to_string(s) + " has no complete record in " +
@@ -745,8 +761,8 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
                                                            report.wall_s, entries, extra));
     return report;
   }
-  atomic_write(plan.out / "summary.csv", assemble_summary(report.records));
-  atomic_write(plan.out / "robots.csv", assemble_robots(report.records));
+  summary->commit();
+  robots->commit();
   atomic_write(plan.out / "manifest.json",
                make_manifest(plan, report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
                              report.wall_s, entries, extra));

@@ -4,7 +4,7 @@
 #
 # Soak (issue #10, `full` mode): 1,000 and then 10,000 seeds of narrow_passage without
 # trajectories; the peak resident memory (of vpfsim and its workers) must stay flat: at
-# 10,000 seeds at most 1.5x that at 1,000 plus 16 MiB. Prints both.
+# 10,000 seeds at most 1.25x that at 1,000 plus 4 MiB. Prints both.
 # usage: soak_test.sh VPFSIM_EXE
 set -euo pipefail
 VPFSIM=${1:?usage: soak_test.sh VPFSIM_EXE}
@@ -20,5 +20,5 @@ large=$(peak_kib 10000)
 lines=$(($(wc -l < "$S/run_10000/summary.csv") - 1))
 echo "soak: peak RSS ${small} KiB at 1,000 seeds, ${large} KiB at 10,000 seeds (${lines} rows)"
 [ "$lines" -eq 10000 ] || { echo "FAIL: summary has $lines rows" >&2; exit 1; }
-limit=$((small * 3 / 2 + 16384))
+limit=$((small * 5 / 4 + 4096))
 [ "$large" -le "$limit" ] || { echo "FAIL: memory grew: $large KiB > $limit KiB" >&2; exit 1; }
