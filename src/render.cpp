@@ -1379,6 +1379,22 @@ std::string smil_values(int frames, F value) {
   return out;
 }
 
+/// A robot of radius rp (pixels) at the origin: a disc in its colour with a white heading line.
+void robot_glyph(Writer& w, double rp, const std::string& col) {
+  w.leaf("circle", {{"r", num(rp)},
+                    {"fill", col},
+                    {"fill-opacity", "0.85"},
+                    {"stroke", "#000000"},
+                    {"stroke-width", "1"}});
+  w.leaf("line", {{"x1", "0"},
+                  {"y1", "0"},
+                  {"x2", num(rp)},
+                  {"y2", "0"},
+                  {"stroke", "#ffffff"},
+                  {"stroke-width", "2.2"},
+                  {"stroke-linecap", "round"}});
+}
+
 void smil_rays(Writer& w, const Scenario& sc, const Frames& f, const View& v,
                const RenderOptions& o, const std::string& dur) {
   const auto rays = frame_rays(sc, f, v, o.seed, o.ray_stride);
@@ -1441,18 +1457,7 @@ void smil_robot(Writer& w, const Scenario& sc, const Frames& f, const View& v, s
                                                      })},
                               {"dur", dur},
                               {"repeatCount", "indefinite"}});
-  w.leaf("circle", {{"r", num(rp)},
-                    {"fill", col},
-                    {"fill-opacity", "0.85"},
-                    {"stroke", "#000000"},
-                    {"stroke-width", "1"}});
-  w.leaf("line", {{"x1", "0"},
-                  {"y1", "0"},
-                  {"x2", num(rp)},
-                  {"y2", "0"},
-                  {"stroke", "#ffffff"},
-                  {"stroke-width", "2.2"},
-                  {"stroke-linecap", "round"}});
+  robot_glyph(w, rp, col);
   w.close("g");
   if (sc.robots.size() <= 12) {
     text(w, 0, -rp - 6, sc.robots[i].name, 14, "middle", "bold", col, true);
@@ -1635,18 +1640,7 @@ void html_robot(Writer& fig, const std::string& id, double rp, const std::string
                       {"fill", "none"},
                       {"stroke", "none"},
                       {"stroke-width", "4"}});
-  fig.leaf("circle", {{"r", num(rp)},
-                      {"fill", col},
-                      {"fill-opacity", "0.85"},
-                      {"stroke", "#000000"},
-                      {"stroke-width", "1"}});
-  fig.leaf("line", {{"x1", "0"},
-                    {"y1", "0"},
-                    {"x2", num(rp)},
-                    {"y2", "0"},
-                    {"stroke", "#ffffff"},
-                    {"stroke-width", "2.2"},
-                    {"stroke-linecap", "round"}});
+  robot_glyph(fig, rp, col);
   fig.close("g");
   if (name != nullptr) {
     fig.text("text",
