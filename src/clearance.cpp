@@ -14,6 +14,24 @@ namespace vpf::sim {
 
 namespace {
 
+/// Calls visit(x, y) for every cell of the square ring at Chebyshev distance k around
+/// (ix, iy) (k = 0: the cell itself). The grids' nearest queries search ring by ring.
+template <class Visit>
+void visit_ring(int ix, int iy, int k, Visit& visit) {
+  if (k == 0) {
+    visit(ix, iy);
+    return;
+  }
+  for (int x = ix - k; x <= ix + k; ++x) {
+    visit(x, iy - k);
+    visit(x, iy + k);
+  }
+  for (int y = iy - k + 1; y <= iy + k - 1; ++y) {
+    visit(ix - k, y);
+    visit(ix + k, y);
+  }
+}
+
 double cross(const Vec2d& a, const Vec2d& b) noexcept {
   return a.x() * b.y() - a.y() * b.x();
 }
@@ -213,18 +231,7 @@ Nearest StaticIndex::nearest(const std::vector<StaticGeom>& geoms, const Vec2d& 
   };
   const int kmax = std::max(nx_, ny_);
   for (int k = 0; k <= kmax; ++k) {
-    if (k == 0) {
-      visit(ix, iy);
-    } else {
-      for (int x = ix - k; x <= ix + k; ++x) {
-        visit(x, iy - k);
-        visit(x, iy + k);
-      }
-      for (int y = iy - k + 1; y <= iy + k - 1; ++y) {
-        visit(ix - k, y);
-        visit(ix + k, y);
-      }
-    }
+    visit_ring(ix, iy, k, visit);
     // every shape not seen yet lies in rings > k, at least k cells away
     if (best_sd <= static_cast<double>(k) * cell_) {
       break;
@@ -322,18 +329,7 @@ Nearest RobotIndex::nearest(int i) const {
   };
   const int kmax = std::max(nx_, ny_);
   for (int k = 0; k <= kmax; ++k) {
-    if (k == 0) {
-      visit(ix, iy);
-    } else {
-      for (int x = ix - k; x <= ix + k; ++x) {
-        visit(x, iy - k);
-        visit(x, iy + k);
-      }
-      for (int y = iy - k + 1; y <= iy + k - 1; ++y) {
-        visit(ix - k, y);
-        visit(ix + k, y);
-      }
-    }
+    visit_ring(ix, iy, k, visit);
     if (best.clearance <= static_cast<double>(k) * cell_ - r[ui] - r_max_) {
       break;
     }
