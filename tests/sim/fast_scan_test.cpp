@@ -12,31 +12,18 @@
 
 #include <gtest/gtest.h>
 
+#include "shapes.hpp"
 #include "world.hpp"
 
 namespace vpf::sim {
 namespace {
 
+using test::box;
+using test::circle;
+
 constexpr double kPiD = 3.141592653589793;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using Real = long double;
-
-Shape box(double cx, double cy, double hx, double hy, double angle = 0) {
-  Shape s;
-  s.kind = Shape::Kind::kBox;
-  s.center = Vec2d(cx, cy);
-  s.half_extents = Vec2d(hx, hy);
-  s.angle = angle;
-  return s;
-}
-
-Shape circle(double cx, double cy, double r) {
-  Shape s;
-  s.kind = Shape::Kind::kCircle;
-  s.center = Vec2d(cx, cy);
-  s.radius = r;
-  return s;
-}
 
 RobotSpec robot(const std::string& name, double x, double y, double th, double r = 0.25) {
   RobotSpec spec;

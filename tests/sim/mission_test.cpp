@@ -9,25 +9,15 @@
 
 #include <vpf/sim/run.hpp>
 
+#include "shapes.hpp"
+
 namespace vpf::sim {
 namespace {
 
+using test::box;
+using test::segment;
+
 constexpr double kPiD = 3.141592653589793;
-
-Shape box(double cx, double cy, double hx, double hy) {
-  Shape s;
-  s.kind = Shape::Kind::kBox;
-  s.center = Vec2d(cx, cy);
-  s.half_extents = Vec2d(hx, hy);
-  return s;
-}
-
-Shape segment(Vec2d a, Vec2d b) {
-  Shape s;
-  s.kind = Shape::Kind::kSegment;
-  s.points = {a, b};
-  return s;
-}
 
 /// The clutter arena of method.md §8b: [-1, 11] x [-5, 5], start (1, y0), goal (9, 0).
 Scenario clutter_arena() {

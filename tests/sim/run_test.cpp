@@ -12,9 +12,12 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "mission.hpp"
+#include "shapes.hpp"
 
 namespace vpf::sim {
 namespace {
+
+using test::box;
 
 constexpr double kPiD = 3.141592653589793;
 
@@ -49,14 +52,6 @@ Scenario base(double w = 12, double h = 9) {
   s.randomization.start_xy = 0;
   s.randomization.start_theta = 0;
   s.termination.t_max = 60;
-  return s;
-}
-
-Shape box(double cx, double cy, double hx, double hy) {
-  Shape s;
-  s.kind = Shape::Kind::kBox;
-  s.center = Vec2d(cx, cy);
-  s.half_extents = Vec2d(hx, hy);
   return s;
 }
 

@@ -11,37 +11,18 @@
 #include "mission.hpp"
 #include "rng.hpp"
 #include "sensor.hpp"
+#include "shapes.hpp"
 
 namespace vpf::sim {
 namespace {
 
+using test::box;
+using test::circle;
+using test::segment;
+
 constexpr double kPiD = 3.141592653589793;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRayTol = 1e-4;  // Box2D works in float
-
-Shape box(double cx, double cy, double hx, double hy, double angle = 0) {
-  Shape s;
-  s.kind = Shape::Kind::kBox;
-  s.center = Vec2d(cx, cy);
-  s.half_extents = Vec2d(hx, hy);
-  s.angle = angle;
-  return s;
-}
-
-Shape circle(double cx, double cy, double r) {
-  Shape s;
-  s.kind = Shape::Kind::kCircle;
-  s.center = Vec2d(cx, cy);
-  s.radius = r;
-  return s;
-}
-
-Shape segment(Vec2d a, Vec2d b) {
-  Shape s;
-  s.kind = Shape::Kind::kSegment;
-  s.points = {a, b};
-  return s;
-}
 
 RobotSpec robot(const std::string& name, double x, double y, double th) {
   RobotSpec r;
