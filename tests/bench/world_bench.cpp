@@ -1,8 +1,8 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 // BM_WorldStep/<robots>: one full control period (sense, control, integrate, clearance) of a
-// hall with that many robots in crossing traffic; items = robot-steps, so the cost per
-// robot-step at 1,000 robots can be compared with that at 10.
+// hall with that many robots in crossing traffic at a fixed density; items = robot-steps, so
+// the cost per robot-step at 1,000 robots can be compared with that at 10.
 // BM_BatchSeeds/<jobs>: seeds per second of `vpfsim --scenario narrow_passage` with 1 or 2
 // worker processes (wall-clock time: the work happens in the workers).
 #include <cmath>
@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include <vpf/config.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
@@ -20,28 +22,41 @@
 
 namespace {
 
-// robots on a 2 m grid heading for the mirrored cell (every path crosses the centre),
-// a 1 x 1 m station in every fourth cell's corner
+// Robots on a 2 m grid in four crossing flows (a checkerboard of east-, north-, west- and
+// south-bound robots, as in a warehouse), a 0.6 m station in every fourth cell's corner. Every
+// size has the same density and the same traffic, so the cost per robot-step can be compared
+// across sizes: goals are kGoalDistance away and every run is restarted after kWindowTicks
+// (untimed), so no robot ever parks (a parked robot skips sensing and would make small, quickly
+// finished worlds look cheaper per robot) and no crowd builds up that only large worlds have.
+constexpr double kPitch = 2.0;          // grid pitch [m]
+constexpr double kGoalDistance = 40.0;  // no goal is reached within the window [m]
+constexpr int kWindowTicks = 100;       // 10 s of traffic, then a fresh start
+
 vpf::sim::Scenario crossing_hall(int robots) {
   vpf::sim::Scenario s;
   s.name = "crossing_hall";
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(robots))));
-  const double size = 2.0 * side + 2.0;
-  s.world_min = vpf::sim::Vec2d(0, 0);
-  s.world_max = vpf::sim::Vec2d(size, size);
+  const double margin = kGoalDistance + kPitch;  // goals stay inside the walls
+  const double field = kPitch * side;
+  s.world_min = vpf::sim::Vec2d(-margin, -margin);
+  s.world_max = vpf::sim::Vec2d(field + margin, field + margin);
   s.control_period = 0.1;
   s.substeps = 5;
   s.termination.t_max = 1e6;
   s.randomization.start_xy = 0;
   s.randomization.start_theta = 0;
+  const double kHeading[4] = {0.0, 0.5 * vpf::kPi<double>, vpf::kPi<double>,
+                              -0.5 * vpf::kPi<double>};
   for (int i = 0; i < robots; ++i) {
     const int cx = i % side, cy = i / side;
+    const double heading = kHeading[(cx % 2) + 2 * (cy % 2)];
     vpf::sim::RobotSpec r;
     r.name = "R" + std::to_string(i);
     r.params = vpf::default_params<double>();
-    r.start = vpf::sim::Pose2d{2.0 + 2.0 * cx, 2.0 + 2.0 * cy, 0.0};
+    r.start = vpf::sim::Pose2d{kPitch * cx + 1.0, kPitch * cy + 1.0, heading};
     r.has_goal = true;
-    r.goal = vpf::sim::Vec2d(size - r.start.x, size - r.start.y);
+    r.goal = vpf::sim::Vec2d(r.start.x + kGoalDistance * std::cos(heading),
+                             r.start.y + kGoalDistance * std::sin(heading));
     s.robots.push_back(r);
     if (i % 4 == 0) {
       vpf::sim::Station st;
@@ -60,23 +75,27 @@ void BM_WorldStep(benchmark::State& state) {
   const vpf::sim::Scenario s = crossing_hall(robots);
   vpf::sim::RunOptions o;
   o.record_trajectory = false;
-  auto sim = std::make_unique<vpf::sim::Simulation>(s, 1, o);
-  for (int i = 0; i < 3; ++i) {
-    (void)sim->step();  // warm-up: first contacts, buffers
-  }
+  // one iteration is a whole window, so every size averages over the same traffic
   for (auto _ : state) {
-    if (!sim->step()) {
-      state.PauseTiming();
-      sim = std::make_unique<vpf::sim::Simulation>(s, 1, o);
-      state.ResumeTiming();
+    state.PauseTiming();
+    auto sim = std::make_unique<vpf::sim::Simulation>(s, 1, o);
+    state.ResumeTiming();
+    for (int tick = 0; tick < kWindowTicks; ++tick) {
+      if (!sim->step()) {
+        state.SkipWithError("the run ended inside the window");
+        return;
+      }
     }
+    state.PauseTiming();
+    sim.reset();  // tearing a world down is not a step either
+    state.ResumeTiming();
   }
-  state.SetItemsProcessed(state.iterations() * robots);
+  state.SetItemsProcessed(state.iterations() * robots * kWindowTicks);
 }
 
 void BM_BatchSeeds(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
-  const int seeds = 8;
+  const int seeds = 40;  // enough work per iteration that process start-up is noise
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("vpf_bench_batch_" + std::to_string(jobs));
   for (auto _ : state) {
@@ -98,4 +117,62 @@ void BM_BatchSeeds(benchmark::State& state) {
 
 BENCHMARK(BM_WorldStep)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchSeeds)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+
+namespace {
+
+// UseRealTime() appends "/real_time" to a benchmark's name; names are a public contract
+// ("BM_BatchSeeds/2", issue #9), so the reporters print them without it. The JSON still says
+// which clock was used: real_time and cpu_time are both in every entry.
+template <class Reporter>
+class PlainNames : public Reporter {
+ public:
+  using Reporter::Reporter;
+
+  void ReportRuns(const std::vector<benchmark::BenchmarkReporter::Run>& runs) override {
+    std::vector<benchmark::BenchmarkReporter::Run> plain = runs;
+    for (auto& r : plain) {
+      r.run_name.time_type.clear();
+    }
+    Reporter::ReportRuns(plain);
+  }
+};
+
+// the value of --name=value in argv, or "" (before benchmark::Initialize consumes them)
+std::string flag(int argc, char** argv, const std::string& name) {
+  const std::string prefix = "--" + name + "=";
+  std::string value;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind(prefix, 0) == 0) {
+      value = a.substr(prefix.size());
+    }
+  }
+  return value;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string format = flag(argc, argv, "benchmark_format");
+  const std::string out = flag(argc, argv, "benchmark_out");
+  const std::string out_format = flag(argc, argv, "benchmark_out_format");
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    return 1;
+  }
+  PlainNames<benchmark::ConsoleReporter> console;
+  PlainNames<benchmark::JSONReporter> json_display;
+  // (the deprecated CSV format is not offered)
+  benchmark::BenchmarkReporter* display =
+      format == "json" ? static_cast<benchmark::BenchmarkReporter*>(&json_display) : &console;
+  PlainNames<benchmark::JSONReporter> json_file;
+  PlainNames<benchmark::ConsoleReporter> console_file;
+  benchmark::BenchmarkReporter* file = nullptr;  // only with --benchmark_out (else an error)
+  if (!out.empty()) {
+    file = out_format == "console" ? static_cast<benchmark::BenchmarkReporter*>(&console_file)
+                                   : &json_file;
+  }
+  benchmark::RunSpecifiedBenchmarks(display, file);
+  benchmark::Shutdown();
+  return 0;
+}

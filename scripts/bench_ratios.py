@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+# SPDX-FileCopyrightText: 2026 The vpf authors
+# SPDX-License-Identifier: Apache-2.0
+"""Prints, as a Markdown table, the ratios issue #9 sets goals for, read off the Google
+Benchmark JSON files in DIR (written by scripts/bench.sh): medians where repetitions exist.
+
+Usage: scripts/bench_ratios.py DIR
+"""
+import json
+import sys
+from pathlib import Path
+
+
+def load(directory):
+    """name -> (items_per_second, real_time_ns, cpu_time_ns); the median when aggregated."""
+    out = {}
+    for path in sorted(Path(directory).glob("*.json")):
+        for b in json.loads(path.read_text())["benchmarks"]:
+            if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+                continue
+            scale = {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
+            out[b.get("run_name", b["name"])] = (b.get("items_per_second"),
+                                                 b["real_time"] * scale, b["cpu_time"] * scale)
+    return out
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    r = load(sys.argv[1])
+
+    def ips(name):
+        if name not in r or r[name][0] is None:
+            sys.exit(f"bench_ratios: {name} is missing in {sys.argv[1]}")
+        return r[name][0]
+
+    rows = [
+        ("rays/s of BM_ScanFast/360 / BM_ScanBox2D/360", ips("BM_ScanFast/360") /
+         ips("BM_ScanBox2D/360"), ">= 10", lambda x: x >= 10),
+        ("time of BM_ControllerStep/360 / one BM_ScanBox2D/360 scan",
+         r["BM_ControllerStep/360"][2] / r["BM_ScanBox2D/360"][2], "<= 0.1", lambda x: x <= 0.1),
+        ("cost per robot-step of BM_WorldStep/1000 / BM_WorldStep/10",
+         ips("BM_WorldStep/10") / ips("BM_WorldStep/1000"), "<= 2", lambda x: x <= 2),
+        ("seeds/s of BM_BatchSeeds/2 / BM_BatchSeeds/1", ips("BM_BatchSeeds/2") /
+         ips("BM_BatchSeeds/1"), ">= 1.5", lambda x: x >= 1.5),
+    ]
+    print("| ratio | measured | goal | met |")
+    print("|---|---|---|---|")
+    for label, value, goal, ok in rows:
+        print(f"| {label} | {value:.3g} | {goal} | {'yes' if ok(value) else 'no'} |")
+    print()
+    print("| benchmark | items/s | CPU time per iteration |")
+    print("|---|---|---|")
+    for name, (items, _, cpu) in sorted(r.items()):
+        items_s = f"{items:.4g}" if items is not None else "-"
+        print(f"| {name} | {items_s} | {cpu / 1e3:.4g} us |")
+
+
+if __name__ == "__main__":
+    main()
