@@ -24,9 +24,23 @@
 /// - stuck: not done, not circulating, and it stayed within stuck_distance of one point for
 ///   stuck_time (default 20 s: longer than the 8 s trap window plus the time the escape mode
 ///   needs to start moving); it is stopped.
+///   An AGV in its safety stop (Mode::kWaiting) is never stuck: it waits for the way to clear,
+///   as a plant's vehicle does (its waiting time and `blocked` say what that cost).
 /// - timeout: none of the above by t_max. In `paper` termination the run ends when the first
 ///   goal-seeking robot is delivered: followers then succeed if within 0.5 m of their slot,
 ///   every other robot that is not done gets "timeout".
+///
+/// Controller "agv" (issue #8): every robot whose controller is "agv", followers included, is an
+/// independent vehicle on its own floor trace (RobotSpec::route). Without one, a single robot or
+/// leader drives start -> goal; a follower drives start -> the spot of its slot with its leader
+/// standing at the end of the leader's route, heading along its last segment. An AGV follower
+/// has no leader in the run (no formation manager, no formation metrics); it succeeds at the end
+/// of its route like any AGV.
+///
+/// Waiting and blocking (issue #8, every controller): a robot that is not done waits while its
+/// commanded |v| < kWaitSpeed (an AGV's safety stop, a VP robot turning on the spot or held by
+/// its safety layer). It is `blocked` when one such stop lasted stuck_time (20 s: what counts as
+/// stuck for the others) or it was still stopped when the run ended without it done.
 ///
 /// Formation manager (issue #5):
 /// - Slots: one vpf::FormationManager per leader holds its direct followers' (l_d, psi_d)
@@ -81,7 +95,8 @@ constexpr int kBlockTicks = 20, kBlockHoldTicks = 80;
 constexpr double kBlockSpeed = 0.02, kBlockError = 0.3;
 constexpr double kFormL = 0.15, kFormPsi = 0.2, kFormV = 0.03;
 constexpr double kParkDistance = 0.05, kSlotTolerance = 0.5;
-constexpr int kMaxGroup = 16;  // followers per leader the formation manager handles
+constexpr int kMaxGroup = 16;        // followers per leader the formation manager handles
+constexpr double kWaitSpeed = 0.02;  // |v| below this while not done counts as waiting [m/s]
 
 using GoalCtl = vpf::GoalController<double, kMaxRays>;
 using FollowCtl = vpf::FollowerController<double, kMaxRays>;
@@ -141,6 +156,9 @@ struct Bot {
   int form_samples = 0;
   int circ_episodes = 0;
   double err_l = 0, err_psi = 0;  ///< true formation error this tick (followers)
+  long wait_ticks = 0;            ///< ticks stopped while not done
+  long stop_ticks = 0;            ///< length of the current stop [ticks]
+  long longest_stop = 0;          ///< longest single stop [ticks]
 };
 
 /// The slot a follower holds now: the manager's assignment, or its scenario slot.
@@ -239,9 +257,46 @@ struct Simulation::Impl {
     world = std::make_unique<World>(placed, clutter);
   }
 
+  /// Index of the robot called `name` other than `self`, or -1.
+  int index_of(const std::string& name, std::size_t self) const {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j != self && scenario.robots[j].name == name) {
+        return static_cast<int>(j);
+      }
+    }
+    return -1;
+  }
+
+  /// The floor trace of AGV i (see the top): its route, or start -> goal, or for a follower
+  /// start -> its slot at the end of its leader's route (leaders come first in `routes`).
+  std::vector<Vec2d> agv_route(std::size_t i, const std::vector<std::vector<Vec2d>>& routes) const {
+    const RobotSpec& s = scenario.robots[i];
+    if (s.route.size() >= 2) {
+      return s.route;
+    }
+    if (s.has_goal) {
+      return {starts[i].position(), s.goal};
+    }
+    const int l = index_of(s.leader, i);
+    if (l < 0) {
+      return {};  // nowhere to go: every step is a stop
+    }
+    // the leader's trace even when the leader itself is not an AGV (no cycles: this ends)
+    const std::size_t li = static_cast<std::size_t>(l);
+    const std::vector<Vec2d> lr = routes[li].size() >= 2 ? routes[li] : agv_route(li, routes);
+    if (lr.size() < 2) {
+      return {};
+    }
+    const Vec2d end = lr.back();
+    const Vec2d last = end - lr[lr.size() - 2];
+    const double heading = std::atan2(last.y(), last.x());
+    return {starts[i].position(), end + s.slot_range * vpf::unit(heading + s.slot_bearing)};
+  }
+
   /// Robots, their controllers and random streams.
   void build_robots() {
     bots.resize(n);
+    std::vector<std::vector<Vec2d>> routes(n);  // AGV routes (leaders before their followers)
     for (std::size_t i = 0; i < n; ++i) {
       Bot& b = bots[i];
       b.spec = &scenario.robots[i];
@@ -249,23 +304,14 @@ struct Simulation::Impl {
       const std::uint64_t key = robot_key(b.spec->name.c_str());
       b.laser_rng = Rng(seed, key, Purpose::kLaser);
       b.leader_rng = Rng(seed, key, Purpose::kLeader);
-      if (b.spec->role == RobotSpec::Role::kFollower) {
-        for (std::size_t j = 0; j < n; ++j) {
-          if (j != i && scenario.robots[j].name == b.spec->leader) {
-            b.leader = static_cast<int>(j);
-            break;
-          }
-        }
-        b.follow_ctl = std::make_unique<FollowCtl>(b.params);
-      } else if (b.spec->controller == "agv") {
-        // the floor trace, or start -> goal when the scenario gives none
-        std::vector<Vec2d> route = b.spec->route;
-        if (route.size() < 2 && b.spec->has_goal) {
-          route = {starts[i].position(), b.spec->goal};
-        }
+      if (b.spec->controller == "agv") {
+        routes[i] = agv_route(i, routes);
         b.agv_ctl = std::make_unique<AgvCtl>(b.params);
         // an invalid route makes every step a stop (kInvalidParams): reported as data
-        (void)b.agv_ctl->set_route(route.data(), static_cast<int>(route.size()));
+        (void)b.agv_ctl->set_route(routes[i].data(), static_cast<int>(routes[i].size()));
+      } else if (b.spec->role == RobotSpec::Role::kFollower) {
+        b.leader = index_of(b.spec->leader, i);
+        b.follow_ctl = std::make_unique<FollowCtl>(b.params);
       } else {
         b.goal_ctl = std::make_unique<GoalCtl>(b.params);
       }
@@ -286,9 +332,9 @@ struct Simulation::Impl {
       bots[i].root = k;
     }
     for (auto& b : bots) {
-      const bool no_task = b.spec->role == RobotSpec::Role::kFollower
-                               ? b.leader < 0
-                               : !b.spec->has_goal && b.agv_ctl == nullptr;
+      const bool no_task =
+          b.agv_ctl == nullptr &&
+          (b.spec->role == RobotSpec::Role::kFollower ? b.leader < 0 : !b.spec->has_goal);
       if (no_task) {
         b.done = true;
         b.outcome = "success";
@@ -510,7 +556,19 @@ struct Simulation::Impl {
       if (!vpf::is_usable(b.status) || !std::isfinite(b.cmd.v) || !std::isfinite(b.cmd.omega)) {
         b.cmd = {};
       }
+      count_wait(b);
     }
+  }
+
+  /// Waiting time and the longest stop of a robot that is not done after its control step.
+  void count_wait(Bot& b) const {
+    if (b.done || std::abs(b.cmd.v) >= kWaitSpeed) {
+      b.stop_ticks = 0;
+      return;
+    }
+    ++b.wait_ticks;
+    ++b.stop_ticks;
+    b.longest_stop = std::max(b.longest_stop, b.stop_ticks);
   }
 
   /// Follower termination (§4.5) and formation metrics, from the true geometry.
@@ -605,7 +663,7 @@ struct Simulation::Impl {
         continue;
       }
       const Vec2d p = world->robot_pose(static_cast<int>(i)).position();
-      if (b.mode == vpf::Mode::kCirculate) {
+      if (b.mode == vpf::Mode::kCirculate || (b.agv_ctl && b.mode == vpf::Mode::kWaiting)) {
         b.stuck_anchor.reset(p, t_end);
         continue;
       }
@@ -683,6 +741,11 @@ struct Simulation::Impl {
       r.formation_max_psi_rad = b.max_psi;
     }
     r.circulation_episodes = b.circ_episodes;
+    r.waiting_time_s = static_cast<double>(b.wait_ticks) * tc;
+    // a stop as long as the stuck rule's, or still stopped when the run ended without it
+    r.blocked =
+        static_cast<double>(b.longest_stop) * tc >= scenario.termination.stuck_time - 1e-9 ||
+        (!b.done && b.stop_ticks > 0);
     const bool has_task = b.spec->has_goal || b.leader >= 0 || b.agv_ctl != nullptr;
     r.pallets_delivered = r.outcome == "success" && b.spec->carries_pallet && has_task ? 1 : 0;
     return r;
@@ -702,6 +765,8 @@ struct Simulation::Impl {
           std::min({out.min_clearance_m, r.min_clearance_static_m, r.min_clearance_robot_m});
       out.path_length_m += r.path_length_m;
       out.pallets_delivered += r.pallets_delivered;
+      out.waiting_time_s += r.waiting_time_s;
+      out.robots_blocked += r.blocked ? 1 : 0;
       out.robots.push_back(std::move(r));
     }
     out.outcome = "success";

@@ -461,12 +461,12 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
     if (name == nullptr) {
       it->fail(name_forbidden_why);
     }
-    const std::size_t k = it->choice({"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf"});
+    const std::size_t k = it->choice({"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv"});
     *name = controller_names()[k];
   }
   const std::string by_name =
       "is set by the controller name (name = \"vpf\" | \"vpf-reactive\" | "
-      "\"vpf-paper\" | \"vpf-kt0\" | \"apf\"), not directly";
+      "\"vpf-paper\" | \"vpf-kt0\" | \"apf\" | \"agv\"), not directly";
   tab.finish({{"method", by_name},
               {"escape", by_name},
               {"control_period", "is run.control_period (one period for every robot)"},
@@ -491,6 +491,7 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
     p.method = vpf::Method::kApf;
     p.escape = false;
   }
+  // "agv": the route follower (vpf/agv.hpp) reads only its own fields; nothing to switch
 }
 
 // ---- shapes ----
@@ -1011,14 +1012,19 @@ struct Builder {
     }
     const bool follower = s.role == RobotSpec::Role::kFollower;
 
-    // controller parameters: role defaults < [controller] < [follower_controller] < robot's own
-    s.params = follower ? vpf::default_follower_params<double>() : vpf::default_params<double>();
+    // controller parameters: role defaults < [controller] < [follower_controller] < robot's own.
+    // Under "agv" a follower is a vehicle on its own route like any other (same cruise speed):
+    // it starts from the single-robot defaults and [follower_controller] does not apply.
+    const bool agv_follower =
+        follower && (controller_arg.empty() ? def_name.value_or("vpf") : controller_arg) == "agv";
+    s.params = follower && !agv_follower ? vpf::default_follower_params<double>()
+                                         : vpf::default_params<double>();
     std::optional<std::string> own_name;
     if (def_controller) {
       std::optional<std::string> ignored;
       apply_params(ctx, def_controller->table(), "controller", s.params, r.origins, &ignored, "");
     }
-    if (follower && def_follower_controller) {
+    if (follower && !agv_follower && def_follower_controller) {
       apply_params(ctx, def_follower_controller->table(), "follower_controller", s.params,
                    r.origins, nullptr, "");
     }
@@ -1072,8 +1078,9 @@ struct Builder {
     if (auto it = t.get("carries_pallet")) {
       s.carries_pallet = it->boolean();
     }
+    // a route is used only under the "agv" controller (followers too: each AGV drives its own
+    // trace); other controllers ignore it, so one scenario file serves every controller
     if (auto it = t.get("route")) {
-      it->require(!follower, "followers follow their leader, not a route");
       const std::size_t n = it->array().size();
       it->require(n >= 2 && n <= 10000,
                   "a route needs 2 to 10000 points, got " + std::to_string(n));
@@ -2021,7 +2028,7 @@ std::string render(const Scenario& sc) {
 }  // namespace
 
 std::vector<std::string> controller_names() {
-  return {"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf"};
+  return {"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv"};
 }
 
 std::vector<ScenarioInfo> list_scenarios() {

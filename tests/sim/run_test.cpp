@@ -65,7 +65,8 @@ Scenario base(double w = 12, double h = 9) {
   };
   if (a.seed != b.seed || a.outcome != b.outcome || !eq(a.time_s, b.time_s) ||
       a.collisions != b.collisions || !eq(a.min_clearance_m, b.min_clearance_m) ||
-      !eq(a.path_length_m, b.path_length_m) || a.pallets_delivered != b.pallets_delivered) {
+      !eq(a.path_length_m, b.path_length_m) || a.pallets_delivered != b.pallets_delivered ||
+      !eq(a.waiting_time_s, b.waiting_time_s) || a.robots_blocked != b.robots_blocked) {
     return fail("seed summary differs");
   }
   if (a.robots.size() != b.robots.size() || a.trajectory.size() != b.trajectory.size()) {
@@ -83,7 +84,8 @@ Scenario base(double w = 12, double h = 9) {
         !eq(x.formation_rms_psi_rad, y.formation_rms_psi_rad) ||
         !eq(x.formation_max_psi_rad, y.formation_max_psi_rad) ||
         x.circulation_episodes != y.circulation_episodes ||
-        x.pallets_delivered != y.pallets_delivered) {
+        x.pallets_delivered != y.pallets_delivered || !eq(x.waiting_time_s, y.waiting_time_s) ||
+        x.blocked != y.blocked) {
       return fail("robot ") << i << " differs";
     }
   }
@@ -209,12 +211,113 @@ TEST(RunTest, AgvFollowsItsRouteAndWaitsBehindABlockage) {
   EXPECT_EQ(r.robots[0].outcome, "success");
   EXPECT_GT(r.robots[0].path_length_m, 8.5);
   EXPECT_EQ(r.pallets_delivered, 1);
-  // a box on the trace: the AGV never leaves its route, it waits and ends stuck
+  EXPECT_FALSE(r.robots[0].blocked);
+  EXPECT_LT(r.robots[0].waiting_time_s, 2.0);  // turning on the spot at the corner at most
+  // a box on the trace: the AGV never leaves its route; it waits (never "stuck") until t_max
   s.obstacles.push_back({"block", box(6, 4, 0.6, 0.3)});
   s.termination.stuck_time = 5;
   const SeedResult b = run_seed(s, 0);
-  EXPECT_EQ(b.robots[0].outcome, "stuck");
+  EXPECT_EQ(b.robots[0].outcome, "timeout");
   EXPECT_EQ(b.collisions, 0);
+  EXPECT_TRUE(b.robots[0].blocked);
+  EXPECT_EQ(b.robots_blocked, 1);
+  EXPECT_EQ(b.pallets_delivered, 0);
+  EXPECT_GT(b.robots[0].waiting_time_s, 40.0);  // from about 14 s to the end at 60 s
+  EXPECT_DOUBLE_EQ(b.waiting_time_s, b.robots[0].waiting_time_s);
+  const auto& last = b.trajectory.back();
+  EXPECT_EQ(last.mode, "waiting");
+  EXPECT_LT(last.y_m, 4 - 0.3 - 0.25);  // stopped short of the box, on its trace
+  EXPECT_NEAR(last.x_m, 6, 0.1);
+}
+
+TEST(RunTest, AgvFollowersDriveTheirOwnRoutesOrToTheirSlot) {
+  Scenario s = base();
+  RobotSpec l = single("L", 1, 2, 0, 6, 2);
+  l.role = RobotSpec::Role::kLeader;
+  l.controller = "agv";
+  l.route = {Vec2d(1, 2), Vec2d(6, 2)};
+  s.robots.push_back(l);
+  RobotSpec f1 = follower("F1", "L", 1, 7.5, 0, 1.0, kPiD);
+  f1.controller = "agv";
+  f1.params = vpf::default_params<double>();
+  f1.route = {Vec2d(1, 7.5), Vec2d(4, 7.5), Vec2d(7, 6.5)};  // its own trace
+  s.robots.push_back(f1);
+  RobotSpec f2 = follower("F2", "L", 1, 5.5, 0, 1.5, kPiD / 2);  // no route: to its slot
+  f2.controller = "agv";
+  f2.params = vpf::default_params<double>();
+  s.robots.push_back(f2);
+  const SeedResult r = run_seed(s, 0);
+  ASSERT_EQ(r.robots.size(), 3u);
+  for (const auto& rb : r.robots) {
+    EXPECT_EQ(rb.outcome, "success") << rb.name;
+    EXPECT_EQ(rb.pallets_delivered, 1) << rb.name;
+    EXPECT_FALSE(rb.blocked) << rb.name;
+  }
+  EXPECT_EQ(r.robots[1].role, "follower");
+  EXPECT_EQ(r.collisions, 0);
+  // F1 ends its own route; F2 ends where its slot is with L at the end of L's route, heading
+  // along its last segment (+x): 1.5 m to the left of (6, 2)
+  const auto end_of = [&](int robot) {
+    Vec2d p(0, 0);
+    for (const auto& t : r.trajectory) {
+      if (t.robot == robot) {
+        p = Vec2d(t.x_m, t.y_m);
+      }
+    }
+    return p;
+  };
+  EXPECT_LT((end_of(1) - Vec2d(7, 6.5)).norm(), 0.06);
+  EXPECT_LT((end_of(2) - Vec2d(6, 3.5)).norm(), 0.06);
+  // an AGV follower has no leader in the run: no formation metrics, no target
+  EXPECT_EQ(r.robots[1].formation_rms_l_m, 0.0);
+  for (const auto& t : r.trajectory) {
+    EXPECT_EQ(t.target, -1);
+  }
+}
+
+TEST(RunTest, AFollowerRouteIsIgnoredUnlessTheControllerIsAgv) {
+  Scenario s = base();
+  s.termination.t_max = 20;
+  RobotSpec l = single("L", 2, 4, 0, 8, 4);
+  l.role = RobotSpec::Role::kLeader;
+  s.robots.push_back(l);
+  s.robots.push_back(follower("F", "L", 1, 4, 0, 1.0, kPiD));
+  const SeedResult plain = run_seed(s, 3);
+  s.robots[1].route = {Vec2d(1, 4), Vec2d(1, 8), Vec2d(5, 8)};
+  const SeedResult routed = run_seed(s, 3);
+  EXPECT_TRUE(same(plain, routed));
+  bool followed = false;
+  for (const auto& t : routed.trajectory) {
+    followed = followed || (t.robot == 1 && t.mode == "follow" && t.target == 0);
+  }
+  EXPECT_TRUE(followed);
+}
+
+TEST(RunTest, AgvInDynamicObstacleStopsBeforeTheAppearingStationAndIsBlocked) {
+  const Scenario s = load_scenario("dynamic_obstacle", {}, "agv");
+  const SeedResult r = run_seed(s, 0);
+  ASSERT_EQ(r.robots.size(), 2u);
+  const RobotResult& r0 = r.robots[0];
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GT(r.min_clearance_m, 0.0);
+  EXPECT_TRUE(r0.blocked);
+  EXPECT_FALSE(r.robots[1].blocked);  // R1's lane to A_LL is clear
+  // X1 (x in [9.4, 10.4]) stands on R0's trace from 5 s to 90 s: R0 waits west of it
+  EXPECT_GT(r0.waiting_time_s, 80.0);
+  int waiting_ticks = 0;
+  for (const auto& t : r.trajectory) {
+    if (t.robot == 0 && t.time_s > 6 && t.time_s < 90) {
+      EXPECT_EQ(t.mode, "waiting") << t.time_s;
+      EXPECT_LT(t.x_m + 0.25, 9.4) << t.time_s;
+      EXPECT_EQ(t.v_mps, 0.0);
+      ++waiting_ticks;
+    }
+  }
+  EXPECT_GT(waiting_ticks, 800);
+  // once X1 is removed it drives on and delivers, long after a VP robot would have
+  EXPECT_EQ(r0.outcome, "success");
+  EXPECT_GT(r0.time_s, 90.0);
+  EXPECT_EQ(r.pallets_delivered, 2);
 }
 
 TEST(RunTest, EventsChangeTheWorldAndAnAppearingBoxNeverSpawnsOnARobot) {

@@ -294,9 +294,12 @@ TEST(ScenarioTest, ClutterAndDynamicObstacleAndWarehouse) {
 // ---- controllers ----
 
 TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
-  EXPECT_EQ(sim::controller_names(),
-            (std::vector<std::string>{"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf"}));
+  EXPECT_EQ(sim::controller_names(), (std::vector<std::string>{"vpf", "vpf-reactive", "vpf-paper",
+                                                               "vpf-kt0", "apf", "agv"}));
   for (const auto& name : sim::controller_names()) {
+    if (name == "agv") {
+      continue;  // AgvControllerAppliesToFollowersToo
+    }
     SCOPED_TRACE(name);
     const Scenario s = sim::load_scenario("narrow_passage", {}, name);
     const auto& p = s.robots[0].params;
@@ -315,6 +318,55 @@ TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
   const std::string msg = error_of(dir, kMinimal, {}, "dwa");
   EXPECT_TRUE(mentions(msg, "--controller"));
   EXPECT_TRUE(mentions(msg, "dwa"));
+}
+
+TEST(ScenarioTest, AgvControllerAppliesToFollowersToo) {
+  // --controller agv: every robot, followers included, is an AGV with the single-robot
+  // parameters (same cruise speed); the transfer scenarios give every robot a floor trace
+  for (const char* name : {"transfer_1", "transfer_2", "transfer_3", "dynamic_obstacle"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = sim::load_scenario(name, {}, "agv");
+    for (const auto& r : s.robots) {
+      SCOPED_TRACE(r.name);
+      EXPECT_EQ(r.controller, "agv");
+      EXPECT_GE(r.route.size(), 2u);
+      EXPECT_DOUBLE_EQ(r.params.v_max, 0.4);
+    }
+  }
+  const Scenario t3 = sim::load_scenario("transfer_3", {}, "agv");
+  ASSERT_EQ(t3.robots[1].role, sim::RobotSpec::Role::kFollower);
+  EXPECT_TRUE(t3.robots[1].route.back().isApprox(sim::Vec2d(8.4, 7.9)));
+  // without agv the follower keeps the follower law, its parameters and (unused) route
+  const Scenario vp = sim::load_scenario("transfer_3");
+  EXPECT_EQ(vp.robots[1].controller, "vpf");
+  EXPECT_DOUBLE_EQ(vp.robots[1].params.v_max, 0.5);
+  EXPECT_TRUE(vp.robots[1].route == t3.robots[1].route);
+  // a route on a follower loads with any controller; "name" accepts agv
+  TempDir dir;
+  const std::string with_route = R"(description = "agv follower"
+[world]
+min = [0, 0]
+max = [10, 10]
+
+[controller]
+name = "agv"
+
+[[robots]]
+name = "R0"
+role = "leader"
+start = { x = 1, y = 5, theta_deg = 90 }
+goal = [8, 8]
+
+[[robots]]
+name = "F"
+leader = "R0"
+route = [[1, 3], [4, 3]]
+)";
+  EXPECT_EQ(error_of(dir, with_route), "");
+  const Scenario f = sim::load_scenario(dir.write("f.toml", with_route));
+  EXPECT_EQ(f.robots[1].controller, "agv");
+  EXPECT_EQ(f.robots[1].route.size(), 2u);
+  EXPECT_EQ(error_of(dir, with_route, {}, "vpf"), "");
 }
 
 TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {

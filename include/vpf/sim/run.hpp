@@ -30,7 +30,8 @@ struct ScenarioInfo {
 };
 
 /// Controllers selectable with --controller (method.md §2, §6.1; issue #6).
-/// "vpf" (escape on), "vpf-reactive", "vpf-paper", "vpf-kt0", "apf" (later: "agv").
+/// "vpf" (escape on), "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv" (the route follower
+/// of vpf/agv.hpp; issue #8).
 std::vector<std::string> controller_names();
 
 /// Built-in scenarios, sorted by name.
@@ -79,6 +80,8 @@ struct RobotResult {
   double formation_rms_psi_rad = 0, formation_max_psi_rad = 0;
   int circulation_episodes = 0;
   int pallets_delivered = 0;
+  double waiting_time_s = 0;  ///< time not done with commanded |v| < 0.02 m/s (AGV: safety stop)
+  bool blocked = false;       ///< one stop lasted stuck_time, or it ended stopped and not done
 };
 
 /// Everything one seed produced. Depends only on (scenario, seed, options): byte-identical
@@ -91,6 +94,8 @@ struct SeedResult {
   double min_clearance_m = 0;  ///< over robots, static and robot-robot
   double path_length_m = 0;    ///< sum over robots
   int pallets_delivered = 0;
+  double waiting_time_s = 0;  ///< sum over robots
+  int robots_blocked = 0;
   std::vector<RobotResult> robots;
   std::vector<TrajectorySample> trajectory;  ///< empty unless RunOptions::record_trajectory
 };
