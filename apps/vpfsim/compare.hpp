@@ -43,6 +43,10 @@ struct PairStats {
   double path_length_mean_m = std::numeric_limits<double>::quiet_NaN();  ///< per seed, all robots
   int pallets_delivered = 0;
   int pallets = 0;  ///< robots that carried one
+  /// Mean over the robots of non-crashed seeds of the time each waited (stopped, not done).
+  double waiting_mean_s = std::numeric_limits<double>::quiet_NaN();
+  int blocked_runs = 0;    ///< seeds in which at least one robot was blocked
+  int blocked_robots = 0;  ///< (seed, robot) pairs that were blocked
 };
 
 /// 95 % Wilson score interval of k successes in n trials (z = 1.96); [0, 0] for n = 0.
@@ -123,10 +127,24 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
       ++path_n;
     }
     s.pallets_delivered += parse_int(r.at(6)).value_or(0);
+    s.blocked_runs += parse_int(r.at(15)).value_or(0) > 0 ? 1 : 0;
   }
   const auto robots = detail::read_table(robots_csv, kRobotsHeader, scenario + "/" + controller);
   // every robot carries one pallet in the missions
   s.pallets = static_cast<int>(robots.size());
+  double wait_sum = 0;
+  int wait_n = 0;
+  for (const auto& r : robots) {
+    const double w = detail::num_or_nan(r.at(16));  // empty for a crashed seed
+    if (std::isfinite(w)) {
+      wait_sum += w;
+      ++wait_n;
+    }
+    s.blocked_robots += parse_int(r.at(17)).value_or(0);
+  }
+  if (wait_n > 0) {
+    s.waiting_mean_s = wait_sum / wait_n;
+  }
   s.success_rate = s.seeds > 0 ? s.successes / static_cast<double>(s.seeds) : 0;
   wilson_interval(s.successes, s.seeds, s.wilson_low, s.wilson_high);
   if (!times.empty()) {
@@ -149,6 +167,7 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
   }
   h.str("time_median_s").str("time_p95_s").str("min_clearance_m").str("collisions");
   h.str("path_length_mean_m").str("pallets_delivered").str("pallets");
+  h.str("waiting_mean_s").str("blocked_runs").str("blocked_robots");
   std::string out = h.line() + "\n";
   for (const auto& p : pairs) {
     CsvRow r;
@@ -159,20 +178,23 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
     }
     r.num(p.time_median_s).num(p.time_p95_s).num(p.min_clearance_m).integer(p.collisions);
     r.num(p.path_length_mean_m).integer(p.pallets_delivered).integer(p.pallets);
+    r.num(p.waiting_mean_s).integer(p.blocked_runs).integer(p.blocked_robots);
     out += r.line() + "\n";
   }
   return out;
 }
 
-/// compare.md: a Markdown table for people (and the README).
+/// compare.md: a Markdown table for people (and the README). Waiting: mean per robot of the
+/// time stopped while not done (an AGV's safety stop; |v| < 0.02 m/s for every controller);
+/// blocked runs: seeds where a robot stopped for stuck_time at once or ended stopped.
 inline std::string compare_md(const std::vector<PairStats>& pairs, const std::string& seeds_note) {
   auto f = [](const char* spec, double x) {
     return std::isfinite(x) ? fmt(spec, x) : std::string("–");
   };
   std::string t =
       "| scenario | controller | success (95 % CI) | outcomes | time median / p95 [s] | "
-      "min clearance [m] | collisions | pallets |\n";
-  t += "|---|---|---|---|---|---|---|---|\n";
+      "min clearance [m] | collisions | pallets | waiting / robot [s] | blocked runs |\n";
+  t += "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : pairs) {
     std::string outcomes;
     for (const auto& o : outcome_names()) {
@@ -185,7 +207,8 @@ inline std::string compare_md(const std::vector<PairStats>& pairs, const std::st
          fmt("%.0f", 100 * p.wilson_high) + " %) | " + outcomes + " | " +
          f("%.1f", p.time_median_s) + " / " + f("%.1f", p.time_p95_s) + " | " +
          f("%.3f", p.min_clearance_m) + " | " + std::to_string(p.collisions) + " | " +
-         std::to_string(p.pallets_delivered) + "/" + std::to_string(p.pallets) + " |\n";
+         std::to_string(p.pallets_delivered) + "/" + std::to_string(p.pallets) + " | " +
+         f("%.1f", p.waiting_mean_s) + " | " + std::to_string(p.blocked_runs) + " |\n";
   }
   t += "\n" + seeds_note + "\n";
   return t;

@@ -68,8 +68,9 @@ void add_run_args(CLI::App& app, RunArgs& a) {
       ->type_name("SPEC");
   app.add_option("--controller", a.controller,
                  "Controller of every robot: vpf (the method, with escape mode), vpf-reactive, "
-                 "vpf-paper, vpf-kt0 or apf (default: each robot's from the scenario, "
-                 "normally vpf)")
+                 "vpf-paper, vpf-kt0, apf, or agv (every robot, followers too, drives its own "
+                 "route and stops while anything is close ahead) (default: each robot's from the "
+                 "scenario, normally vpf)")
       ->type_name("C");
   app.add_option("--set", a.sets,
                  "Override a scenario key, validated like the file: --set controller.k_t=0.3 "
@@ -476,7 +477,7 @@ struct CompareArgs {
   std::string scenarios =
       "wall,dish,u_trap,clutter,narrow_passage,transfer_1,transfer_2,"
       "transfer_3,dynamic_obstacle";
-  std::string controllers = "vpf,vpf-reactive,vpf-paper,vpf-kt0,apf";
+  std::string controllers = "vpf,vpf-reactive,vpf-paper,vpf-kt0,apf,agv";
   std::string seeds = "0:100";
   std::vector<std::string> sets;
   int jobs = 0;
@@ -518,10 +519,18 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
       throw vpfsim::UsageError("--controllers: unknown controller '" + ctl + "'");
     }
   }
-  // every scenario must load (with the overrides) before anything runs or is written
+  // every scenario must load (with the overrides) before anything runs or is written; agv
+  // runs only where some robot has a route or a goal (else it would "succeed" doing nothing)
+  std::vector<std::string> no_agv;
   for (const auto& sc : scenarios) {
     const auto overrides = parse_sets(c.sets);
-    (void)vpf::sim::load_scenario(sc, overrides, controllers.front());
+    const auto loaded = vpf::sim::load_scenario(sc, overrides, controllers.front());
+    const auto& robots = loaded.robots;
+    if (std::none_of(robots.begin(), robots.end(), [](const vpf::sim::RobotSpec& r) {
+          return r.has_goal || r.route.size() >= 2;
+        })) {
+      no_agv.push_back(sc);
+    }
   }
   (void)vpfsim::parse_seed_spec(c.seeds);
   const path out(c.out);
@@ -529,6 +538,12 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
   int worst = kExitOk;
   for (const auto& sc : scenarios) {
     for (const auto& ctl : controllers) {
+      if (ctl == "agv" && std::find(no_agv.begin(), no_agv.end(), sc) != no_agv.end()) {
+        if (!c.quiet) {
+          std::cerr << "vpfsim compare: " << sc << " / agv skipped (no route and no goal)\n";
+        }
+        continue;
+      }
       const path dir = out / "runs" / sc / ctl;
       RunArgs ra;
       ra.scenario = sc;

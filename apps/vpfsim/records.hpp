@@ -25,17 +25,19 @@
 
 namespace vpfsim {
 
+// The columns of issues #5/#6 are a public contract: new ones are only ever appended
+// (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult).
 inline constexpr std::string_view kSummaryHeader =
     "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,robots,"
     "robots_succeeded,robots_stuck,robots_collided,robots_timed_out,circulation_episodes,"
-    "crash_reason";
-inline constexpr std::size_t kSummaryColumns = 14;
+    "crash_reason,waiting_time_s,robots_blocked";
+inline constexpr std::size_t kSummaryColumns = 16;
 
 inline constexpr std::string_view kRobotsHeader =
     "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
     "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
-    "formation_max_psi_rad,circulation_episodes,pallets_delivered";
-inline constexpr std::size_t kRobotsColumns = 16;
+    "formation_max_psi_rad,circulation_episodes,pallets_delivered,waiting_time_s,blocked";
+inline constexpr std::size_t kRobotsColumns = 18;
 
 inline constexpr std::string_view kTrajectoryHeader =
     "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
@@ -89,7 +91,9 @@ inline std::string summary_row(const vpf::sim::SeedResult& r) {
       .integer(collided)
       .integer(timed_out)
       .integer(circulations)
-      .empty();
+      .empty()
+      .num(r.waiting_time_s)
+      .integer(r.robots_blocked);
   return row.line();
 }
 
@@ -111,7 +115,9 @@ inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb
       .num(rb.formation_rms_psi_rad)
       .num(rb.formation_max_psi_rad)
       .integer(rb.circulation_episodes)
-      .integer(rb.pallets_delivered);
+      .integer(rb.pallets_delivered)
+      .num(rb.waiting_time_s)
+      .integer(rb.blocked ? 1 : 0);
   return row.line();
 }
 
@@ -135,7 +141,7 @@ inline std::string make_crash_record(const std::string& hash, std::uint64_t seed
                                      const std::string& reason) {
   CsvRow s;
   s.integer(seed).str("crashed").empty().empty().empty().empty().empty().integer(robots.size());
-  s.empty().empty().empty().empty().empty().str(reason);
+  s.empty().empty().empty().empty().empty().str(reason).empty().empty();
   std::string out;
   out.append(kRecordMagic).append(hash).append("\n");
   out.append(kSummaryHeader).append("\n").append(s.line()).append("\n");

@@ -274,6 +274,75 @@ TEST_F(VpfsimE2E, DeterministicAcrossJobs) {
   }
 }
 
+/// The fields of a CSV line (no quoted commas in the tables read here).
+std::vector<std::string> fields_of(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) {
+    out.push_back(f);
+  }
+  return out;
+}
+
+TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
+  // --controller agv runs every robot, the follower too, on its floor trace
+  const Result a = run({"--scenario", "transfer_1", "--controller", "agv", "--seeds", "0:2",
+                        "--no-trajectories", "--quiet", "--out", "agv"},
+                       dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto robots = lines_of(slurp(dir_ / "agv" / "robots.csv"));
+  ASSERT_EQ(robots.size(), 7U);
+  // the columns of issue #6 first, unchanged; the new ones appended
+  EXPECT_EQ(robots[0],
+            "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
+            "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,"
+            "formation_rms_psi_rad,formation_max_psi_rad,circulation_episodes,pallets_delivered,"
+            "waiting_time_s,blocked");
+  for (std::size_t i = 1; i < robots.size(); ++i) {
+    const auto f = fields_of(robots[i]);
+    ASSERT_EQ(f.size(), 18U) << robots[i];
+    EXPECT_EQ(f[4], "success") << robots[i];
+    EXPECT_EQ(f[15], "1") << robots[i];
+    EXPECT_EQ(f[17], "0") << robots[i];
+  }
+  EXPECT_EQ(lines_of(slurp(dir_ / "agv" / "summary.csv"))[0],
+            "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,"
+            "robots,robots_succeeded,robots_stuck,robots_collided,robots_timed_out,"
+            "circulation_episodes,crash_reason,waiting_time_s,robots_blocked");
+
+  // compare: the AGV waits at the station that appears on its trace; vpf goes around it
+  const Result c = run({"compare", "--scenarios", "dynamic_obstacle", "--controllers", "vpf,agv",
+                        "--seeds", "0:2", "--quiet", "--out", "cmp"},
+                       dir_);
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto table = lines_of(slurp(dir_ / "cmp" / "compare.csv"));
+  ASSERT_EQ(table.size(), 3U);
+  const auto h = fields_of(table[0]);
+  std::map<std::string, std::map<std::string, std::string>> row;
+  for (std::size_t i = 1; i < table.size(); ++i) {
+    const auto f = fields_of(table[i]);
+    ASSERT_EQ(f.size(), h.size()) << table[i];
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      row[f[1]][h[k]] = f[k];
+    }
+  }
+  ASSERT_EQ(h.size(), 22U) << table[0];
+  EXPECT_EQ(h[19], "waiting_mean_s");
+  EXPECT_EQ(h[20], "blocked_runs");
+  EXPECT_EQ(h[21], "blocked_robots");
+  EXPECT_EQ(row["agv"]["blocked_runs"], "2");
+  EXPECT_EQ(row["agv"]["blocked_robots"], "2");  // R0 only; R1's lane is clear
+  EXPECT_EQ(row["agv"]["collisions"], "0");
+  EXPECT_EQ(row["agv"]["pallets_delivered"], "4");  // X1 goes away at 90 s: late, but delivered
+  EXPECT_GT(std::stod(row["agv"]["waiting_mean_s"]), 30.0);
+  EXPECT_GT(std::stod(row["agv"]["time_median_s"]), 90.0);
+  EXPECT_EQ(row["vpf"]["blocked_runs"], "0");
+  EXPECT_LT(std::stod(row["vpf"]["waiting_mean_s"]), 5.0);
+  EXPECT_LT(std::stod(row["vpf"]["time_median_s"]), 40.0);
+  const std::string md = slurp(dir_ / "cmp" / "compare.md");
+  EXPECT_NE(md.find("| waiting / robot [s] | blocked runs |"), std::string::npos) << md;
+}
+
 TEST_F(VpfsimE2E, KillNineThenResumeIsByteIdentical) {
   const auto args = cat(kShort, {"--seeds", "0:8", "--jobs", "2", "--quiet"});
   ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
@@ -456,7 +525,7 @@ TEST_F(VpfsimE2E, CrashingSeedCostsOnlyThatSeed) {
   for (const std::size_t i : {0U, 1U, 2U, 4U}) {
     EXPECT_EQ(got[i], ref[i]);  // header and the other seeds untouched
   }
-  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV");
+  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,");
   EXPECT_FALSE(fs::exists(dir_ / "run" / "trajectories" / "seed_000002.csv"));
   const std::string robots = slurp(dir_ / "run" / "robots.csv");
   EXPECT_NE(robots.find("\n2,0,"), std::string::npos);
