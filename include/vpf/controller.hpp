@@ -195,7 +195,13 @@ class GoalController {
     circulation_time_ = T(0);
     d_hit_ = T(0);
     last_tangent_ = Vec2<T>::Zero();
-    last_sign_ = 1;
+    hand_ = 1;
+    episodes_ = 0;
+    hit_point_ = Vec2<T>::Zero();
+    last_position_ = Vec2<T>::Zero();
+    path_ = T(0);
+    crumbs_ = 0;
+    crumb_spacing_ = T(0);
   }
 
   /// Parameters in use.
@@ -322,10 +328,7 @@ class GoalController {
     if (!circulating_ && field_.engaged() && rho_g > p.rho_gr && history_count_ == history_len_) {
       const T progress = oldest_rho() - rho_g;
       if (progress < p.trap_progress * expected_sum()) {
-        circulating_ = true;
-        d_hit_ = rho_g;
-        circulation_time_ = T(0);
-        ++info_.circulation_episodes;
+        start_episode(pose, rho_g, obs);
       }
     }
     if (!circulating_) {
@@ -343,20 +346,121 @@ class GoalController {
       return false;
     }
     a = Vec2<T>::Zero();
-    if (obs.closest >= 0) {
-      // follow the closest cluster's boundary at clearance c_ref, on its latched side
-      const detail::Cluster<T>& cl = field_.cluster(obs.closest);
-      const T corr = clamp(p.k_c * (p.c_ref - obs.clearance) / p.c_ref, T(-1), T(1));
-      const Vec2<T> u = cl.tangent + corr * cl.normal;
+    const int f = followed_cluster(obs);
+    if (f >= 0) {
+      // follow cluster f at clearance c_ref with the episode's hand; closer clusters on the
+      // other side only push (a corridor narrower than 2 c_ref: both walls balance)
+      const detail::Cluster<T>& cl = field_.cluster(f);
+      const Vec2<T> t = hand_tangent(cl);
+      Vec2<T> u = t + clamp(p.k_c * (p.c_ref - cl.clearance) / p.c_ref, T(-1), T(1)) * cl.normal;
+      for (int c = 0; c < field_.count(); ++c) {
+        const detail::Cluster<T>& other = field_.cluster(c);
+        if (c != f && other.clearance < p.c_ref) {
+          u += std::min(T(1), p.k_c * (p.c_ref - other.clearance) / p.c_ref) * other.normal;
+        }
+      }
       o = p.v_max * u / std::max(T(1), u.norm());
-      last_tangent_ = cl.tangent;
-      last_sign_ = cl.sign;
+      last_tangent_ = t;
+      track_loop(pose);
     } else {
       // lost the wall: turn back toward the side it was on
       const Vec2<T> t = last_tangent_.norm() > T(0) ? last_tangent_ : g;
-      o = T(0.5) * p.v_max * rotate(t, -T(last_sign_) * kPi<T> / T(4));
+      o = T(0.5) * p.v_max * rotate(t, -T(hand_) * kPi<T> / T(4));
+      track_loop(pose);
     }
     return true;
+  }
+
+  void start_episode(const Pose2<T>& pose, T rho_g, const detail::ObstacleTerm<T>& obs) noexcept {
+    const Params<T>& p = params_;
+    circulating_ = true;
+    d_hit_ = rho_g;
+    circulation_time_ = T(0);
+    ++info_.circulation_episodes;
+    // one hand for the whole episode, the closest cluster's latched (goal-side) one: following
+    // the closest cluster with its own sign hops between clusters of a pocket whose signs
+    // differ and loops in the free space between them (method.md §7). Trapped again where
+    // the last episode began: that hand did not get out, take the other (Bug2's switch).
+    const Vec2<T> x = pose.position();
+    const bool again = episodes_ > 0 && (x - hit_point_).norm() < p.rho_or;
+    if (again) {
+      hand_ = static_cast<std::int8_t>(-hand_);
+    } else {
+      hand_ = obs.closest >= 0 ? field_.cluster(obs.closest).sign : std::int8_t{1};
+    }
+    ++episodes_;
+    hit_point_ = x;
+    last_tangent_ = unit(pose.theta);
+    last_position_ = x;
+    path_ = T(0);
+    crumbs_ = 0;
+    crumb_spacing_ = p.loop_radius;
+  }
+
+  Vec2<T> hand_tangent(const detail::Cluster<T>& cl) const noexcept {
+    return hand_ > 0 ? perp(cl.normal) : Vec2<T>(-perp(cl.normal));
+  }
+
+  // The closest cluster whose hand tangent does not send the robot back the way it came
+  // (more than 120 degrees from the last tangent): with a fixed hand, the wall on the other
+  // side of a corridor would reverse the robot every time it got closer than the followed
+  // one. An inner corner (tangent turned 90 degrees) is taken. None such: the closest.
+  int followed_cluster(const detail::ObstacleTerm<T>& obs) const noexcept {
+    int best = -1;
+    T best_c = std::numeric_limits<T>::infinity();
+    for (int c = 0; c < field_.count(); ++c) {
+      const detail::Cluster<T>& cl = field_.cluster(c);
+      if (hand_tangent(cl).dot(last_tangent_) > T(-0.5) && cl.clearance < best_c) {
+        best_c = cl.clearance;
+        best = c;
+      }
+    }
+    return best >= 0 ? best : obs.closest;
+  }
+
+  // Bug2's loop check: back on the episode's own path, going the same way, the boundary this
+  // hand follows closes on itself without a way out: the episode ends, and the next one (the
+  // reactive law brings the robot back to the trap) takes the other hand.
+  void track_loop(const Pose2<T>& pose) noexcept {
+    const Params<T>& p = params_;
+    const Vec2<T> x = pose.position();
+    const T step = (x - last_position_).norm();
+    last_position_ = x;
+    path_ += step;
+    if (!(p.loop_radius > T(0))) {
+      return;
+    }
+    for (int i = 0; i < crumbs_; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      if (path_ - crumb_path_[iu] > T(8) * p.loop_radius &&
+          (x - crumb_pos_[iu]).norm() < p.loop_radius &&
+          crumb_dir_[iu].dot(last_tangent_) > T(0.5)) {
+        circulating_ = false;
+        history_count_ = 0;
+        history_head_ = 0;
+        return;
+      }
+    }
+    if (crumbs_ == 0 ||
+        path_ - crumb_path_[static_cast<std::size_t>(crumbs_ - 1)] >= crumb_spacing_) {
+      if (crumbs_ == kCrumbs) {
+        // full: keep every other one at twice the spacing (bounded memory, any path length)
+        for (int i = 0; i < kCrumbs / 2; ++i) {
+          const auto d = static_cast<std::size_t>(i);
+          const auto src = static_cast<std::size_t>(2 * i);
+          crumb_pos_[d] = crumb_pos_[src];
+          crumb_dir_[d] = crumb_dir_[src];
+          crumb_path_[d] = crumb_path_[src];
+        }
+        crumbs_ = kCrumbs / 2;
+        crumb_spacing_ *= T(2);
+      }
+      const auto c = static_cast<std::size_t>(crumbs_);
+      crumb_pos_[c] = x;
+      crumb_dir_[c] = last_tangent_;
+      crumb_path_[c] = path_;
+      ++crumbs_;
+    }
   }
 
   // the ray nearest the goal bearing has no return, or more clearance than the goal needs
@@ -455,7 +559,18 @@ class GoalController {
   T circulation_time_ = T(0);
   T d_hit_ = T(0);
   Vec2<T> last_tangent_ = Vec2<T>::Zero();
-  std::int8_t last_sign_ = 1;
+  std::int8_t hand_ = 1;  // +1: tangent R(+pi/2) N, for the whole episode
+  int episodes_ = 0;
+  Vec2<T> hit_point_ = Vec2<T>::Zero();  // where the last episode began
+  Vec2<T> last_position_ = Vec2<T>::Zero();
+  T path_ = T(0);  // path length of this episode [m]
+  // breadcrumbs of this episode's path for the loop check
+  static constexpr int kCrumbs = 64;
+  int crumbs_ = 0;
+  T crumb_spacing_ = T(0);
+  std::array<Vec2<T>, kCrumbs> crumb_pos_{};
+  std::array<Vec2<T>, kCrumbs> crumb_dir_{};
+  std::array<T, kCrumbs> crumb_path_{};
 };
 
 /// Estimates a leader's position, heading, speed and turn rate from what a follower measures
