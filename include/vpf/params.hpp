@@ -78,12 +78,13 @@ struct Params {
   T k_nr = T(0.20);   ///< inter-robot normal gain [m^2/s], >= 0
   T k_tr = T(0.10);   ///< inter-robot "keep right" tangential gain [m^2/s], >= 0
   // trap escape / circulation (§2.7)
-  bool escape = true;              ///< enable the circulation mode
-  T trap_window = T(8);            ///< T_p [s], > control_period
-  T trap_progress = T(0.2);        ///< kappa in (0, 1)
-  T leave_margin = T(0.2);         ///< delta [m], >= 0
-  T c_ref = T(0.4);                ///< boundary-following clearance [m], > 0
-  T k_c = T(1.5);                  ///< boundary-following gain, >= 0
+  bool escape = true;        ///< enable the circulation mode
+  T trap_window = T(8);      ///< T_p [s], > control_period
+  T trap_progress = T(0.2);  ///< kappa in (0, 1)
+  T leave_margin = T(0.2);   ///< delta [m], >= 0
+  T c_ref = T(0.15);  ///< boundary-following clearance [m], > 0 (0.4 in method.md: in clutter
+                      ///< it keeps the robot off the gaps that lead out of a pocket)
+  T k_c = T(1.5);     ///< boundary-following gain, >= 0
   T circulation_timeout = T(200);  ///< T_circ [s], > 0
   T loop_radius = T(0.3);          ///< back on the episode's own path within this: a loop, the
                            ///< episode ends and the next takes the other hand [m]; >= 0 (0 = off)
