@@ -78,13 +78,16 @@ struct Params {
   T k_nr = T(0.20);   ///< inter-robot normal gain [m^2/s], >= 0
   T k_tr = T(0.10);   ///< inter-robot "keep right" tangential gain [m^2/s], >= 0
   // trap escape / circulation (§2.7)
-  bool escape = true;              ///< enable the circulation mode
-  T trap_window = T(8);            ///< T_p [s], > control_period
-  T trap_progress = T(0.2);        ///< kappa in (0, 1)
-  T leave_margin = T(0.2);         ///< delta [m], >= 0
-  T c_ref = T(0.4);                ///< boundary-following clearance [m], > 0
-  T k_c = T(1.5);                  ///< boundary-following gain, >= 0
+  bool escape = true;        ///< enable the circulation mode
+  T trap_window = T(8);      ///< T_p [s], > control_period
+  T trap_progress = T(0.2);  ///< kappa in (0, 1)
+  T leave_margin = T(0.2);   ///< delta [m], >= 0
+  T c_ref = T(0.15);  ///< boundary-following clearance [m], > 0 (0.4 in method.md: in clutter
+                      ///< it keeps the robot off the gaps that lead out of a pocket)
+  T k_c = T(1.5);     ///< boundary-following gain, >= 0
   T circulation_timeout = T(200);  ///< T_circ [s], > 0
+  T loop_radius = T(0.3);          ///< back on the episode's own path within this: a loop, the
+                           ///< episode ends and the next takes the other hand [m]; >= 0 (0 = off)
   // APF baseline (§6.1)
   T apf_d_star = T(1.0);  ///< conic/quadratic switch distance [m], > 0
   T apf_rho0 = T(0.8);    ///< repulsion range [m], > 0
@@ -149,11 +152,12 @@ template <class T>
       positive(p.rho_rr) && non_negative(p.k_nr) && non_negative(p.k_tr) &&
       positive(p.trap_window) && p.trap_window > p.control_period && positive(p.trap_progress) &&
       p.trap_progress < T(1) && non_negative(p.leave_margin) && positive(p.c_ref) &&
-      non_negative(p.k_c) && positive(p.circulation_timeout) && positive(p.apf_d_star) &&
-      positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
-      positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
-      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
-      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.k_c) && positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
+      positive(p.apf_d_star) && positive(p.apf_rho0) && non_negative(p.apf_eta) &&
+      positive(p.offset_d) && positive(p.a1) && positive(p.a2) && positive(p.est_alpha) &&
+      p.est_alpha <= T(1) && non_negative(p.est_v_threshold) && positive(p.est_window) &&
+      non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
+      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;
