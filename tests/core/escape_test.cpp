@@ -1,0 +1,265 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// Trap escape (method.md §2.7) of GoalController: one hand per circulation episode, the loop
+// check (Params::loop_radius) and the side switch when trapped again where the last episode
+// began. Deterministic runs in the kinematic test world (no noise), float and double.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpf/controller.hpp>
+
+#include "scalar_names.hpp"
+#include "test_world.hpp"
+
+namespace vpf {
+namespace {
+
+using testing::box_walls;
+using testing::run_goal;
+using testing::scan_at;
+using testing::seg_distance;
+using testing::Segment;
+
+template <class T>
+class EscapeTyped : public ::testing::Test {};
+
+TYPED_TEST_SUITE(EscapeTyped, testing::Scalars, testing::ScalarNames);
+
+/// One circulation episode as seen from outside: the ticks in kCirculate between entering and
+/// leaving the mode, and the angle swept about a reference point (+: counter-clockwise).
+struct Episode {
+  double start = 0;
+  double end = -1;  ///< -1: still circulating when the run ended
+  double x0 = 0, y0 = 0;
+  double swept = 0;
+  int number = 0;  ///< info().circulation_episodes while it ran
+};
+
+struct Trace {
+  std::vector<Episode> episodes;
+  bool delivered = false;
+  bool failed = false;  ///< info().circulation_failed at the end
+  double min_clearance = std::numeric_limits<double>::infinity();
+};
+
+/// Runs one robot (T_c = 0.1 s, 5 sub-steps, as run_goal) and splits the run into episodes.
+template <class T>
+Trace trace_run(const Params<T>& p, Pose2<double> pose, Vec2<double> goal,
+                const std::vector<Segment>& segs, double cx, double cy, double t_max) {
+  GoalController<T, 360> ctl(p);
+  RayScan<T, 360> scan;
+  Trace tr;
+  const double tc = 0.1;
+  const double r = double(p.radius);
+  double prev_angle = 0;
+  bool in = false;
+  for (int k = 0; k < static_cast<int>(t_max / tc); ++k) {
+    const Pose2<T> pt{T(pose.x), T(pose.y), T(pose.theta)};
+    scan_at(pt, segs, {}, scan);
+    Command<T> cmd;
+    const Status s = ctl.step(pt, Vec2<T>(T(goal.x()), T(goal.y())), scan, T(tc), cmd);
+    const double t = k * tc;
+    const bool circ = ctl.info().mode == Mode::kCirculate;
+    const double angle = std::atan2(pose.y - cy, pose.x - cx);
+    if (circ && !in) {
+      Episode e;
+      e.start = t;
+      e.x0 = pose.x;
+      e.y0 = pose.y;
+      e.number = ctl.info().circulation_episodes;
+      tr.episodes.push_back(e);
+    } else if (circ && in) {
+      tr.episodes.back().swept += std::remainder(angle - prev_angle, 2 * M_PI);
+    } else if (!circ && in) {
+      tr.episodes.back().end = t;
+    }
+    in = circ;
+    prev_angle = angle;
+    if (s == Status::kDelivered) {
+      tr.delivered = true;
+      break;
+    }
+    const Command<double> c{double(cmd.v), double(cmd.omega)};
+    for (int sub = 0; sub < 5; ++sub) {
+      pose = integrate_unicycle(pose, c, tc / 5);
+      for (const Segment& sg : segs) {
+        tr.min_clearance = std::min(tr.min_clearance, seg_distance(pose.x, pose.y, sg) - r);
+      }
+    }
+  }
+  tr.failed = ctl.info().circulation_failed;
+  return tr;
+}
+
+// A closed 3 m x 3 m room with the goal outside: the boundary the robot follows closes on
+// itself whichever hand it takes, and there is no way out.
+std::vector<Segment> closed_room() {
+  return box_walls(0, 3, -1.5, 1.5);
+}
+
+constexpr double kRoomCx = 1.5, kRoomCy = 0.0;
+const Pose2<double> kRoomStart{1, 0.1, 0};
+const Vec2<double> kRoomGoal(6, 0);
+
+// An isolated 2 m x 2 m box with the goal inside: following its outside closes on itself.
+std::vector<Segment> goal_in_box() {
+  return box_walls(4, 6, -1, 1);
+}
+
+constexpr double kBoxCx = 5.0, kBoxCy = 0.0;
+const Pose2<double> kBoxStart{1, 0.1, 0};
+const Vec2<double> kBoxGoal(5, 0);
+
+constexpr double kTwoPi = 2 * M_PI;
+
+// With the loop check, an episode that comes back onto its own path ends after about one lap
+// (not a timeout), and the next episode starts; without it (loop_radius = 0), the first
+// episode goes round and round until circulation_timeout and is reported as a failure.
+template <class T>
+void expect_loop_check_ends_episode(const std::vector<Segment>& world, Pose2<double> start,
+                                    Vec2<double> goal, double cx, double cy) {
+  Params<T> p = default_params<T>();
+  ASSERT_GT(p.loop_radius, T(0));  // on by default
+  const double timeout = double(p.circulation_timeout);
+  const Trace on = trace_run(p, start, goal, world, cx, cy, timeout + 40);
+  EXPECT_FALSE(on.delivered);
+  ASSERT_GE(on.episodes.size(), 2u);
+  const Episode& first = on.episodes[0];
+  EXPECT_EQ(first.number, 1);
+  ASSERT_GE(first.end, 0.0) << "the first episode never ended";
+  EXPECT_LT(first.end - first.start, 0.5 * timeout);  // ended by the loop check, not T_circ
+  EXPECT_GT(std::abs(first.swept), 0.75 * kTwoPi);    // about one lap ...
+  EXPECT_LT(std::abs(first.swept), 1.25 * kTwoPi);    // ... and no more
+  EXPECT_EQ(on.episodes[1].number, 2);                // a new episode, not the old one resumed
+  EXPECT_FALSE(on.failed);                            // no episode ran into T_circ
+  EXPECT_GT(on.min_clearance, 0.02);
+
+  p.loop_radius = T(0);
+  const Trace off = trace_run(p, start, goal, world, cx, cy, timeout + 40);
+  EXPECT_FALSE(off.delivered);
+  ASSERT_GE(off.episodes.size(), 1u);
+  const Episode& only = off.episodes[0];
+  ASSERT_GE(only.end, 0.0);
+  EXPECT_GE(only.end - only.start, timeout - 0.5);  // circled until T_circ
+  EXPECT_GT(std::abs(only.swept), 2 * kTwoPi);      // several laps
+  EXPECT_TRUE(off.failed);
+}
+
+TYPED_TEST(EscapeTyped, LoopCheckEndsEpisodeThatCirclesAClosedRoom) {
+  expect_loop_check_ends_episode<TypeParam>(closed_room(), kRoomStart, kRoomGoal, kRoomCx, kRoomCy);
+}
+
+TYPED_TEST(EscapeTyped, LoopCheckEndsEpisodeThatCirclesAnIsolatedBox) {
+  expect_loop_check_ends_episode<TypeParam>(goal_in_box(), kBoxStart, kBoxGoal, kBoxCx, kBoxCy);
+}
+
+// Trapped again within rho_or of where the last episode began, the next episode takes the
+// other hand: in the closed room the robot goes round one way, then the other, alternately.
+TYPED_TEST(EscapeTyped, EpisodeStartingWhereTheLastBeganTakesTheOtherHand) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  const Trace tr = trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, 160);
+  ASSERT_GE(tr.episodes.size(), 3u);
+  for (std::size_t i = 0; i + 1 < 3; ++i) {
+    const Episode& a = tr.episodes[i];
+    const Episode& b = tr.episodes[i + 1];
+    ASSERT_GE(a.end, 0.0);
+    ASSERT_GE(b.end, 0.0);
+    // the premise: the next episode starts near where this one started
+    ASSERT_LT(std::hypot(b.x0 - a.x0, b.y0 - a.y0), double(p.rho_or)) << "episode " << i + 2;
+    // each goes (about) once round the room, in opposite directions
+    EXPECT_GT(std::abs(a.swept), 0.75 * kTwoPi) << "episode " << i + 1;
+    EXPECT_GT(std::abs(b.swept), 0.75 * kTwoPi) << "episode " << i + 2;
+    EXPECT_LT(a.swept * b.swept, 0.0)
+        << "episodes " << i + 1 << " and " << i + 2 << " went round the same way";
+  }
+  EXPECT_GT(tr.min_clearance, 0.02);
+}
+
+// The same switch with the loop check off: the second episode (after the first timed out)
+// starts near the first one's start and goes round the other way.
+TYPED_TEST(EscapeTyped, SideSwitchAlsoAfterATimeout) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.loop_radius = T(0);
+  p.circulation_timeout = T(60);
+  const Trace tr = trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, 110);
+  ASSERT_GE(tr.episodes.size(), 2u);
+  const Episode& a = tr.episodes[0];
+  const Episode& b = tr.episodes[1];
+  ASSERT_LT(std::hypot(b.x0 - a.x0, b.y0 - a.y0), double(p.rho_or));
+  EXPECT_GT(std::abs(a.swept), kTwoPi);
+  EXPECT_GT(std::abs(b.swept), 0.5 * M_PI);
+  EXPECT_LT(a.swept * b.swept, 0.0);
+}
+
+// Pockets of several clusters (method.md §7, the clutter failure mode): the U-trap of
+// method.md §6.2 with a box inside it, and a wall with two boxes beside it. The clusters' sign
+// latches differ; following each with its own sign hopped between them. Outcomes below were
+// checked for both scalars; the bounds are generous (actual times in the comments).
+std::vector<Segment> u_with_box(double cx, double cy, double hx, double hy) {
+  std::vector<Segment> s = testing::trap("U3");
+  const auto b = box_walls(cx - hx, cx + hx, cy - hy, cy + hy);
+  s.insert(s.end(), b.begin(), b.end());
+  return s;
+}
+
+std::vector<Segment> wall_and_two_boxes() {
+  std::vector<Segment> s = box_walls(-1, 11, -5, 5);
+  s.push_back({6, -1, 6, 1});
+  for (const auto& b : {box_walls(3.5, 5.45, 1.0, 1.6), box_walls(3.8, 5.55, -1.6, -1.0)}) {
+    s.insert(s.end(), b.begin(), b.end());
+  }
+  return s;
+}
+
+const Pose2<double> kTrapStart{1, 0.1, 0};
+const Vec2<double> kTrapGoal(9, 0);
+
+template <class T>
+testing::RunResult run(const Params<T>& p, const std::vector<Segment>& world, double t_max) {
+  GoalController<T, 360> ctl(p);
+  return run_goal(ctl, kTrapStart, kTrapGoal, world, t_max);
+}
+
+// With the escape on the robot reaches the goal in t_max without touching anything, after at
+// least `episodes` circulation episodes; the reactive law alone (escape off) does not.
+template <class T>
+void expect_escape_needed(const std::vector<Segment>& world, double t_max, int episodes) {
+  const Params<T> p = default_params<T>();
+  const auto e = run(p, world, t_max);
+  EXPECT_TRUE(e.delivered);
+  EXPECT_GE(e.circulation_episodes, episodes);
+  EXPECT_GT(e.min_clearance, 0.02);
+  Params<T> reactive = p;
+  reactive.escape = false;
+  EXPECT_FALSE(run(reactive, world, 240).delivered);
+}
+
+// one hand for the whole episode gets out (64 s, 1 episode); following each cluster with its
+// own latched sign (before ece75db) hops between the box and the U and does not in 240 s
+TYPED_TEST(EscapeTyped, UTrapWithABoxInsideIsEscaped) {
+  expect_escape_needed<TypeParam>(u_with_box(4.6, 0.35, 0.4, 0.4), 150, 1);
+}
+
+// the first episode goes round a small loop between the box and the back of the U; the loop
+// check ends it after 20 s and the next episode gets out (90 s, 2 episodes). With the loop
+// check off the first episode keeps circling there until T_circ (200 s).
+TYPED_TEST(EscapeTyped, UTrapWithABoxNeedsTheLoopCheck) {
+  using T = TypeParam;
+  const auto world = u_with_box(4.79, -0.45, 0.34, 0.48);
+  expect_escape_needed<T>(world, 180, 2);
+  Params<T> no_loop = default_params<T>();
+  no_loop.loop_radius = T(0);
+  EXPECT_FALSE(run(no_loop, world, 240).delivered);
+}
+
+// a wall with a box on either side, 0.55 m and 0.45 m from its ends (50 s, 1 episode)
+TYPED_TEST(EscapeTyped, WallBetweenTwoBoxesIsEscaped) {
+  expect_escape_needed<TypeParam>(wall_and_two_boxes(), 150, 1);
+}
+
+}  // namespace
+}  // namespace vpf
