@@ -82,9 +82,13 @@ inline fs::path tmp_path_for(const fs::path& target) {
 
 /// A file written in pieces that replaces `target` atomically and durably on commit(): a
 /// reader sees the old file or the complete new one, never a prefix. Without commit() (an
-/// exception on the way) the temp file is removed. Throws IoError.
+/// exception on the way) the temp file is removed. Throws IoError. Pieces are buffered (up to
+/// kBuffer bytes): the assembled files are written a line at a time, and a syscall per line
+/// would cost more than the lines.
 class AtomicFile {
  public:
+  static constexpr std::size_t kBuffer = 64 * 1024;
+
   explicit AtomicFile(const fs::path& target) : target_(target), tmp_(tmp_path_for(target)) {
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd_ < 0) {
@@ -102,9 +106,19 @@ class AtomicFile {
     }
   }
 
-  void write(std::string_view data) { write_all(fd_, data, tmp_.string()); }
+  void write(std::string_view data) {
+    if (buf_.size() + data.size() > kBuffer) {
+      flush();
+    }
+    if (data.size() >= kBuffer) {
+      write_all(fd_, data, tmp_.string());
+    } else {
+      buf_.append(data);
+    }
+  }
 
   void commit() {
+    flush();
     if (::fsync(fd_) != 0) {
       throw IoError("cannot fsync " + tmp_.string() + ": " + errno_text(errno));
     }
@@ -125,8 +139,14 @@ class AtomicFile {
   }
 
  private:
+  void flush() {
+    write_all(fd_, buf_, tmp_.string());
+    buf_.clear();
+  }
+
   fs::path target_, tmp_;
   int fd_ = -1;
+  std::string buf_;
 };
 
 /// Replaces `target` with `data` atomically and durably (see AtomicFile).
@@ -136,18 +156,37 @@ inline void atomic_write(const fs::path& target, std::string_view data) {
   f.commit();
 }
 
-/// The whole file, or nullopt when it cannot be opened.
+/// The whole file, or nullopt when it cannot be opened or read. Read straight into a string of
+/// the file's size: a stream and its str() copy held three times a large manifest's size.
 inline std::optional<std::string> read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
     return std::nullopt;
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) {
-    return std::nullopt;
+  std::string out;
+
+  struct stat st {};
+
+  if (::fstat(fd, &st) == 0 && st.st_size > 0) {
+    out.reserve(static_cast<std::size_t>(st.st_size));
   }
-  return ss.str();
+  char buf[16384];
+  while (true) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) {
+      continue;
+    }
+    if (n < 0) {
+      ::close(fd);
+      return std::nullopt;
+    }
+    if (n == 0) {
+      break;
+    }
+    out.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return out;
 }
 
 /// True when `name` is one of our temporary files.

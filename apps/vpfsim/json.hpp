@@ -156,11 +156,18 @@ class Json {
     return out;
   }
 
+  /// Appends this value as dump() writes it nested `indent` spaces deep (no trailing newline),
+  /// so that a writer can stream a long array element by element instead of building it.
+  void dump_nested(std::string& out, int indent) const { dump_to(out, indent); }
+
   /// Parses `text`; nullopt on any syntax error, trailing garbage or nesting deeper than 64.
-  static std::optional<Json> parse(std::string_view text) {
+  /// A member of the top-level object named `skip` is checked like the rest but left out: the
+  /// readers of manifest.json's head (--resume, merge) then do not build its per-seed entries,
+  /// a tree of about a kilobyte per seed.
+  static std::optional<Json> parse(std::string_view text, std::string_view skip = {}) {
     std::size_t pos = 0;
     Json j;
-    if (!parse_value(text, pos, j, 0)) {
+    if (!parse_value(text, pos, j, 0, skip, true)) {
       return std::nullopt;
     }
     skip_ws(text, pos);
@@ -353,7 +360,9 @@ class Json {
     return false;
   }
 
-  static bool parse_value(std::string_view t, std::size_t& p, Json& out, int depth) {
+  /// `keep` false: only checks the syntax (the value and its children are not stored).
+  static bool parse_value(std::string_view t, std::size_t& p, Json& out, int depth,
+                          std::string_view skip, bool keep) {
     if (depth > 64) {
       return false;
     }
@@ -381,11 +390,14 @@ class Json {
           return false;
         }
         ++p;
+        const bool keep_member = keep && (depth > 0 || skip.empty() || key != skip);
         Json v;
-        if (!parse_value(t, p, v, depth + 1)) {
+        if (!parse_value(t, p, v, depth + 1, {}, keep_member)) {
           return false;
         }
-        out.items_.emplace_back(std::move(key), std::move(v));
+        if (keep_member) {
+          out.items_.emplace_back(std::move(key), std::move(v));
+        }
         skip_ws(t, p);
         if (p < t.size() && t[p] == ',') {
           ++p;
@@ -408,10 +420,12 @@ class Json {
       }
       while (true) {
         Json v;
-        if (!parse_value(t, p, v, depth + 1)) {
+        if (!parse_value(t, p, v, depth + 1, {}, keep)) {
           return false;
         }
-        out.items_.emplace_back(std::string(), std::move(v));
+        if (keep) {
+          out.items_.emplace_back(std::string(), std::move(v));
+        }
         skip_ws(t, p);
         if (p < t.size() && t[p] == ',') {
           ++p;

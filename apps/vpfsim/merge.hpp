@@ -29,14 +29,15 @@ class MergeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Reads DIR/manifest.json; throws UsageError when it is missing or not ours.
+/// Reads DIR/manifest.json without its per-seed entries (merge rebuilds them from the seeds'
+/// files); throws UsageError when it is missing or not ours.
 inline Json read_manifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
   const auto text = read_file(path);
   if (!text) {
     throw UsageError(dir.string() + " is not a vpfsim run directory (no manifest.json)");
   }
-  auto m = Json::parse(*text);
+  auto m = Json::parse(*text, "seed_status");
   if (!m || !m->is_object() ||
       m->get_string("format") != std::optional<std::string>("vpfsim-run") ||
       m->get("identity") == nullptr) {
@@ -128,21 +129,17 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   plan.out = out;
   plan.argv = argv;
 
-  // find one complete record (and trajectory) per seed
-  struct Source {
-    fs::path dir;
-    std::string text;
-  };
-
-  std::map<std::uint64_t, Source> found;
-  for (const auto& d : inputs) {
-    const RunPaths p(d);
+  // find one complete record (and trajectory) per seed; only where it is is kept, not its text,
+  // so that merging a large campaign holds a few bytes per seed
+  std::map<std::uint64_t, std::size_t> found;  // seed -> index in inputs
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const RunPaths p(inputs[i]);
     for (const auto& name : list_names(p.seeds, "seed_", ".csv")) {
       const auto seed = parse_seed_file_name(name, ".csv");
       if (!seed || expected.count(*seed) == 0) {
         continue;
       }
-      auto text = read_file(p.seeds / name);
+      const auto text = read_file(p.seeds / name);
       const auto rec = text ? parse_record(*text) : std::nullopt;
       if (!rec || rec->seed != *seed || rec->hash != plan.hash) {
         continue;
@@ -153,13 +150,13 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
       }
       const auto it = found.find(*seed);
       if (it != found.end()) {
-        if (it->second.text != *text) {
+        if (read_file(RunPaths(inputs[it->second]).record(*seed)) != text) {
           throw MergeError("merge: seed " + std::to_string(*seed) + " has different records in " +
-                           it->second.dir.string() + " and " + d.string());
+                           inputs[it->second].string() + " and " + inputs[i].string());
         }
         continue;
       }
-      found.emplace(*seed, Source{d, std::move(*text)});
+      found.emplace(*seed, i);
     }
   }
   std::vector<std::uint64_t> missing;
@@ -223,9 +220,21 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
     atomic_write(to, *data);
   };
 
+  // stream the records in seed order into the assembled files, as execute() does
   MergeResult result;
-  for (const auto& [seed, src] : found) {
-    const RunPaths ip(src.dir);
+  result.report.records.reserve(found.size());
+  AtomicFile summary(out / "summary.csv");
+  AtomicFile robots(out / "robots.csv");
+  summary.write(std::string(kSummaryHeader) + "\n");
+  robots.write(std::string(kRobotsHeader) + "\n");
+  for (const auto& [seed, input] : found) {
+    const RunPaths ip(inputs[input]);
+    const auto text = read_file(ip.record(seed));
+    auto rec = text ? parse_record(*text) : std::nullopt;
+    if (!rec || rec->seed != seed || rec->hash != plan.hash) {
+      throw MergeError("merge: the record of seed " + std::to_string(seed) + " in " +
+                       inputs[input].string() + " changed during the merge; merge again");
+    }
     if (plan.trajectories && fs::exists(ip.trajectory(seed), ec)) {
       copy_if_different(ip.trajectory(seed), op.trajectory(seed));
     }
@@ -233,12 +242,12 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
       copy_if_different(ip.meta(seed), op.meta(seed));
     }
     copy_if_different(ip.record(seed), op.record(seed));
-    auto rec = parse_record(src.text);
+    append_rows(summary, robots, *rec);
     result.report.crashed += rec->crashed() ? 1 : 0;
-    result.report.records.push_back(std::move(*rec));
+    result.report.records.push_back(table_fields(std::move(*rec)));
   }
-  atomic_write(out / "summary.csv", assemble_summary(result.report.records));
-  atomic_write(out / "robots.csv", assemble_robots(result.report.records));
+  summary.commit();
+  robots.commit();
   result.report.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json extra = Json::object();
@@ -248,10 +257,8 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   }
   extra.set("merged_from", from);
   extra.set("merged_by_vpf_version", Json::string(version));
-  atomic_write(
-      out / "manifest.json",
-      make_manifest(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
-                    result.report.wall_s, seed_entries(op, result.report.records), extra));
+  write_manifest(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
+                 result.report.wall_s, extra, result.report.records);
   result.plan = plan;
   return result;
 }

@@ -23,7 +23,9 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -133,10 +135,11 @@ inline Json identity_json(const RunPlan& plan) {
   return j;
 }
 
-/// manifest.json. `seed_entries` holds per-seed status and wall time (may be empty while running).
-inline std::string make_manifest(const RunPlan& plan, const std::string& status,
-                                 const std::string& started, const std::string& finished,
-                                 double wall_s, const Json& seed_entries, const Json& extra) {
+/// manifest.json without its per-seed entries: every key in file order, `seed_status` last and
+/// empty (write_manifest streams the entries into it).
+inline Json manifest_head(const RunPlan& plan, const std::string& status,
+                          const std::string& started, const std::string& finished, double wall_s,
+                          const Json& extra) {
   Json m = Json::object();
   m.set("format", Json::string("vpfsim-run"));
   m.set("format_version", Json::integer(1));
@@ -190,8 +193,8 @@ inline std::string make_manifest(const RunPlan& plan, const std::string& status,
   for (std::size_t i = 0; i < extra.size(); ++i) {
     m.set(extra.key_at(i), extra.at(i));
   }
-  m.set("seed_status", seed_entries);
-  return m.dump();
+  m.set("seed_status", Json::array());
+  return m;
 }
 
 /// Reads and validates the record of `seed` in `paths`; nullopt if missing or not complete.
@@ -207,31 +210,82 @@ inline std::optional<SeedRecord> load_record(const RunPaths& paths, std::uint64_
   return rec;
 }
 
-/// Per-seed status entries of manifest.json, from the seeds' metadata files.
-inline Json seed_entries(const RunPaths& paths, const std::vector<SeedRecord>& records) {
-  Json arr = Json::array();
-  for (const auto& r : records) {
-    Json e = Json::object();
-    e.set("seed", Json::integer(r.seed));
-    e.set("outcome", Json::string(r.outcome));
-    if (r.crashed()) {
-      e.set("crash_reason", Json::string(r.crash_reason));
-    }
-    const auto meta_text = read_file(paths.meta(r.seed));
-    const auto meta = meta_text ? Json::parse(*meta_text) : std::nullopt;
-    if (meta && meta->is_object()) {
-      const Json* w = meta->get("wall_s");
-      e.set("wall_s", w != nullptr ? *w : Json::null());
-      const Json* h = meta->get("host");
-      e.set("host", h != nullptr ? *h : Json::null());
-      const Json* f = meta->get("finished_utc");
-      e.set("finished_utc", f != nullptr ? *f : Json::null());
-    } else {
-      e.set("wall_s", Json::null());
-    }
-    arr.push(e);
+/// The seed_status entry of manifest.json for `r`: its status from the record, wall time, host
+/// and finish time from the seed's metadata file.
+inline Json seed_entry(const RunPaths& paths, const SeedRecord& r) {
+  Json e = Json::object();
+  e.set("seed", Json::integer(r.seed));
+  e.set("outcome", Json::string(r.outcome));
+  if (r.crashed()) {
+    e.set("crash_reason", Json::string(r.crash_reason));
   }
-  return arr;
+  const auto meta_text = read_file(paths.meta(r.seed));
+  const auto meta = meta_text ? Json::parse(*meta_text) : std::nullopt;
+  if (meta && meta->is_object()) {
+    const Json* w = meta->get("wall_s");
+    e.set("wall_s", w != nullptr ? *w : Json::null());
+    const Json* h = meta->get("host");
+    e.set("host", h != nullptr ? *h : Json::null());
+    const Json* f = meta->get("finished_utc");
+    e.set("finished_utc", f != nullptr ? *f : Json::null());
+  } else {
+    e.set("wall_s", Json::null());
+  }
+  return e;
+}
+
+/// Writes plan.out/manifest.json atomically: manifest_head() with one seed_status entry per
+/// record. The entries are streamed one at a time into the file, never built as one tree or
+/// one string: on a campaign of many seeds those cost kilobytes per seed (issue #10, soak).
+/// The bytes are those of manifest_head() with the entries set and dump()ed (a unit test
+/// checks it); --resume, merge and users' scripts read this file.
+inline void write_manifest(const RunPlan& plan, const std::string& status,
+                           const std::string& started, const std::string& finished, double wall_s,
+                           const Json& extra, const std::vector<SeedRecord>& records) {
+  std::string head = manifest_head(plan, status, started, finished, wall_s, extra).dump();
+  // seed_status is the last key and empty, so the dump ends with its `[]` and the closing
+  // brace; the entries go in between, laid out as dump() lays out an array of objects
+  constexpr std::string_view kEmptyTail = "[]\n}\n";
+  if (head.size() < kEmptyTail.size() ||
+      std::string_view(head).substr(head.size() - kEmptyTail.size()) != kEmptyTail) {
+    throw std::logic_error("manifest_head: seed_status is not the last key");
+  }
+  AtomicFile f(plan.out / "manifest.json");
+  if (records.empty()) {
+    f.write(head);
+    f.commit();
+    return;
+  }
+  head.resize(head.size() - kEmptyTail.size());
+  f.write(head);
+  f.write("[\n");
+  const RunPaths paths(plan.out);
+  std::string entry;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    entry.assign("    ");
+    seed_entry(paths, records[i]).dump_nested(entry, 4);
+    entry += i + 1 < records.size() ? ",\n" : "\n";
+    f.write(entry);
+  }
+  f.write("  ]\n}\n");
+  f.commit();
+}
+
+/// Appends the rows of `rec` to the summary.csv and robots.csv being assembled.
+inline void append_rows(AtomicFile& summary, AtomicFile& robots, const SeedRecord& rec) {
+  summary.write(rec.summary_line + "\n");
+  for (const auto& l : rec.robot_lines) {
+    robots.write(l + "\n");
+  }
+}
+
+/// `rec` without its row text and hash, which the end-of-run table does not use: a report then
+/// holds a fixed couple of hundred bytes per seed, so memory stays flat over a long campaign.
+inline SeedRecord table_fields(SeedRecord rec) {
+  std::string().swap(rec.summary_line);
+  std::vector<std::string>().swap(rec.robot_lines);
+  std::string().swap(rec.hash);
+  return rec;
 }
 
 /// Checks that an existing DIR may be resumed with `plan`; throws UsageError otherwise. Reads
@@ -245,7 +299,7 @@ inline void check_resumable(const RunPlan& plan) {
   std::error_code ec;
   if (fs::exists(manifest, ec)) {
     const auto text = read_file(manifest);
-    const auto m = text ? Json::parse(*text) : std::nullopt;
+    const auto m = text ? Json::parse(*text, "seed_status") : std::nullopt;
     const Json* id = m ? m->get("identity") : nullptr;
     if (id == nullptr || !id->is_object()) {
       throw UsageError("--resume: " + manifest.string() +
@@ -471,8 +525,7 @@ inline void prepare_dir(const RunPlan& plan, DirLock& lock, const std::string& s
   if (plan.trajectories) {
     fs::create_directories(paths.trajectories);
   }
-  atomic_write(plan.out / "manifest.json",
-               make_manifest(plan, "running", started, "", 0, Json::array(), Json::object()));
+  write_manifest(plan, "running", started, "", 0, Json::object(), {});
 }
 
 namespace detail {
@@ -712,8 +765,7 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
     report.interrupted = report.signal != 0 || !io_failure.empty();
     if (!io_failure.empty()) {
       try {
-        atomic_write(plan.out / "manifest.json", make_manifest(plan, "failed", started, utc_now(),
-                                                               0, Json::array(), Json::object()));
+        write_manifest(plan, "failed", started, utc_now(), 0, Json::object(), {});
       } catch (const IoError&) {
         // the disk that failed the worker may fail this too; the old manifest stays
       }
@@ -722,7 +774,7 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   }
 
   // stream the records in seed order into the assembled files (written only when the run
-  // is complete); the report keeps just what the table needs, so memory stays flat
+  // is complete); the report keeps just the fields the table needs
   std::optional<AtomicFile> summary, robots;
   if (!report.interrupted) {
     summary.emplace(plan.out / "summary.csv");
@@ -730,18 +782,14 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
     summary->write(std::string(kSummaryHeader) + "\n");
     robots->write(std::string(kRobotsHeader) + "\n");
   }
+  report.records.reserve(plan.seeds.size());
   for (const std::uint64_t s : plan.seeds) {
     auto rec = load_record(paths, s);
     if (rec) {
       if (summary) {
-        summary->write(rec->summary_line + "\n");
-        for (const auto& l : rec->robot_lines) {
-          robots->write(l + "\n");
-        }
+        append_rows(*summary, *robots, *rec);
       }
-      std::string().swap(rec->summary_line);
-      std::vector<std::string>().swap(rec->robot_lines);
-      report.records.push_back(std::move(*rec));
+      report.records.push_back(table_fields(std::move(*rec)));
     } else if (!report.interrupted) {
       throw IoError("seed " + std::to_string(s) + " has no complete record in " +
                     paths.seeds.string());
@@ -755,17 +803,14 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   counts.set("resumed", Json::integer(report.resumed));
   counts.set("crashed", Json::integer(report.crashed));
   extra.set("counts", counts);
-  const Json entries = seed_entries(paths, report.records);
   if (report.interrupted) {
-    atomic_write(plan.out / "manifest.json", make_manifest(plan, "interrupted", started, utc_now(),
-                                                           report.wall_s, entries, extra));
+    write_manifest(plan, "interrupted", started, utc_now(), report.wall_s, extra, report.records);
     return report;
   }
   summary->commit();
   robots->commit();
-  atomic_write(plan.out / "manifest.json",
-               make_manifest(plan, report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
-                             report.wall_s, entries, extra));
+  write_manifest(plan, report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
+                 report.wall_s, extra, report.records);
   return report;
 }
 

@@ -308,6 +308,36 @@ TEST(AtomicWriteTest, FailureKeepsTheOldFileAndThrows) {
   fs::remove_all(d);
 }
 
+TEST(AtomicWriteTest, BufferedPiecesAppearWholeOnlyOnCommit) {
+  const fs::path d = fresh_dir("atomic_pieces");
+  const fs::path f = d / "summary.csv";
+  std::string want;
+  {
+    vpfsim::AtomicFile a(f);
+    // small pieces across many buffer fills, and one piece larger than the buffer
+    for (int i = 0; i < 20000; ++i) {
+      const std::string piece = std::to_string(i) + ",row\n";
+      a.write(piece);
+      want += piece;
+      if (i == 7777) {
+        const std::string big(vpfsim::AtomicFile::kBuffer + 3, 'b');
+        a.write(big);
+        want += big;
+      }
+    }
+    EXPECT_FALSE(fs::exists(f));  // nothing under the final name before commit()
+    a.commit();
+  }
+  EXPECT_EQ(slurp(f), want);
+  {
+    vpfsim::AtomicFile dropped(d / "robots.csv");
+    dropped.write(std::string(3 * vpfsim::AtomicFile::kBuffer, 'x'));
+  }
+  EXPECT_FALSE(fs::exists(d / "robots.csv"));
+  EXPECT_EQ(vpfsim::remove_tmp_files(d), 0);
+  fs::remove_all(d);
+}
+
 TEST(AtomicWriteTest, StaleTemporariesAreRemovedSelectively) {
   const fs::path d = fresh_dir("stale");
   vpfsim::atomic_write(d / "seed_000001.csv", "done");
@@ -414,9 +444,10 @@ TEST(RecordTest, CrashRecordIsCompleteAndMarksEveryRobot) {
   EXPECT_TRUE(rec->crashed());
   EXPECT_EQ(rec->crash_reason, "SIGSEGV");
   EXPECT_FALSE(rec->time_s.has_value());
-  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV");
+  // the columns appended after crash_reason (waiting_time_s, robots_blocked / blocked) stay empty
+  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,");
   ASSERT_EQ(rec->robot_lines.size(), 2U);
-  EXPECT_EQ(rec->robot_lines[1], "5,1,F,follower,crashed,,,,,,,,,,,");
+  EXPECT_EQ(rec->robot_lines[1], "5,1,F,follower,crashed,,,,,,,,,,,,,");
 }
 
 TEST(RecordTest, AssembledFilesAreHeaderPlusRowsInOrder) {
@@ -475,6 +506,21 @@ TEST(JsonTest, RejectsGarbageAndDeepNesting) {
   }
   EXPECT_FALSE(vpfsim::Json::parse(std::string(10000, '[') + std::string(10000, ']')).has_value());
   EXPECT_TRUE(vpfsim::Json::parse(std::string(10, '[') + std::string(10, ']')).has_value());
+}
+
+TEST(JsonTest, SkippedTopLevelMemberIsCheckedButNotKept) {
+  const std::string text =
+      R"({"identity": {"seed_status": 1}, "seed_status": [{"seed": 0}, {"seed": 1}], "z": 2})";
+  const auto head = vpfsim::Json::parse(text, "seed_status");
+  ASSERT_TRUE(head.has_value());
+  EXPECT_EQ(head->get("seed_status"), nullptr);
+  EXPECT_EQ(head->get_number("z"), 2.0);  // what follows the skipped member is read
+  EXPECT_NE(head->get("identity")->get("seed_status"), nullptr);  // only at the top level
+  EXPECT_EQ(vpfsim::Json::parse(text)->size(), 3U);
+  // a broken or too deep skipped member still fails the whole parse
+  EXPECT_FALSE(vpfsim::Json::parse(R"({"seed_status": [{"seed": }]})", "seed_status"));
+  EXPECT_FALSE(vpfsim::Json::parse(
+      "{\"seed_status\": " + std::string(100, '[') + std::string(100, ']') + "}", "seed_status"));
 }
 
 // ---- table
@@ -598,6 +644,37 @@ TEST(RunnerTest, OutputsDoNotDependOnJobsAndAbortCostsOneSeed) {
   EXPECT_EQ(m->get("seed_status")->size(), 6U);
   fs::remove_all(d1);
   fs::remove_all(d3);
+}
+
+TEST(RunnerTest, StreamedManifestHasTheBytesOfTheJsonTree) {
+  const fs::path d = fresh_dir("manifest_stream");
+  const Seeds seeds = vpfsim::parse_seed_spec("11:16");  // 13 crashes: crash_reason entry
+  const auto plan = fake_plan(d, seeds, 2);
+  const auto r = vpfsim::execute(plan, fake_run);
+  ASSERT_EQ(r.records.size(), seeds.size());
+  // the report holds only what the table needs: no row text per seed
+  for (const auto& rec : r.records) {
+    EXPECT_TRUE(rec.summary_line.empty() && rec.robot_lines.empty() && rec.hash.empty());
+  }
+  vpfsim::Json extra = vpfsim::Json::object();
+  extra.set("counts", vpfsim::Json::integer(5));
+  for (const std::size_t n : {std::size_t{0}, std::size_t{1}, seeds.size()}) {
+    const std::vector<vpfsim::SeedRecord> recs(r.records.begin(), r.records.begin() + n);
+    vpfsim::Json tree = vpfsim::manifest_head(plan, "complete", "S", "F", 1.5, extra);
+    vpfsim::Json entries = vpfsim::Json::array();
+    for (const auto& rec : recs) {
+      entries.push(vpfsim::seed_entry(vpfsim::RunPaths(d), rec));
+    }
+    tree.set("seed_status", entries);
+    vpfsim::write_manifest(plan, "complete", "S", "F", 1.5, extra, recs);
+    const std::string text = slurp(d / "manifest.json");
+    EXPECT_EQ(text, tree.dump()) << n << " entries";
+    const auto back = vpfsim::Json::parse(text);
+    ASSERT_TRUE(back.has_value());
+    EXPECT_EQ(back->get("seed_status")->size(), n);
+  }
+  EXPECT_NE(slurp(d / "manifest.json").find("\"crash_reason\": \"SIGABRT\""), std::string::npos);
+  fs::remove_all(d);
 }
 
 TEST(RunnerTest, ResumeSkipsDoneSeedsAndRedoesPartialOnes) {
