@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -102,6 +103,8 @@ class AtomicFile {
   ~AtomicFile() {
     if (fd_ >= 0) {
       ::close(fd_);
+    }
+    if (fd_ >= 0 || prepared_) {
       ::unlink(tmp_.c_str());
     }
   }
@@ -118,6 +121,14 @@ class AtomicFile {
   }
 
   void commit() {
+    prepare();
+    publish();
+  }
+
+  /// The first half of commit(): everything written, flushed and synced, where a full disk
+  /// shows. Several files that belong together are all prepared, then all published, so a
+  /// failure leaves none of them replaced rather than some.
+  void prepare() {
     flush();
     if (::fsync(fd_) != 0) {
       throw IoError("cannot fsync " + tmp_.string() + ": " + errno_text(errno));
@@ -129,6 +140,12 @@ class AtomicFile {
       ::unlink(tmp_.c_str());
       throw IoError("cannot close " + tmp_.string() + ": " + errno_text(err));
     }
+    prepared_ = true;
+  }
+
+  /// The second half of commit(): the prepared file replaces the target.
+  void publish() {
+    prepared_ = false;
     if (::rename(tmp_.c_str(), target_.c_str()) != 0) {
       const int err = errno;
       ::unlink(tmp_.c_str());
@@ -146,8 +163,21 @@ class AtomicFile {
 
   fs::path target_, tmp_;
   int fd_ = -1;
+  bool prepared_ = false;  // closed, not yet renamed: the destructor removes it
   std::string buf_;
 };
+
+/// Commits files that belong together (a run's summary.csv, robots.csv and manifest.json):
+/// all are prepared before any is published, in the order given, so a full disk replaces
+/// none of them rather than some.
+inline void commit_together(std::initializer_list<AtomicFile*> files) {
+  for (AtomicFile* f : files) {
+    f->prepare();
+  }
+  for (AtomicFile* f : files) {
+    f->publish();
+  }
+}
 
 /// Replaces `target` with `data` atomically and durably (see AtomicFile).
 inline void atomic_write(const fs::path& target, std::string_view data) {

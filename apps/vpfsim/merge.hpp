@@ -246,8 +246,6 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
     result.report.crashed += rec->crashed() ? 1 : 0;
     result.report.records.push_back(table_fields(std::move(*rec)));
   }
-  summary.commit();
-  robots.commit();
   result.report.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json extra = Json::object();
@@ -257,8 +255,11 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   }
   extra.set("merged_from", from);
   extra.set("merged_by_vpf_version", Json::string(version));
-  write_manifest(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
-                 result.report.wall_s, extra, result.report.records);
+  // the tables and the manifest all or none, as a run writes them
+  const auto manifest =
+      manifest_file(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
+                    result.report.wall_s, extra, result.report.records);
+  commit_together({&summary, &robots, manifest.get()});
   result.plan = plan;
   return result;
 }

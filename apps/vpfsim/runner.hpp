@@ -22,6 +22,7 @@
 #include <ctime>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -234,14 +235,16 @@ inline Json seed_entry(const RunPaths& paths, const SeedRecord& r) {
   return e;
 }
 
-/// Writes plan.out/manifest.json atomically: manifest_head() with one seed_status entry per
-/// record. The entries are streamed one at a time into the file, never built as one tree or
-/// one string: on a campaign of many seeds those cost kilobytes per seed (issue #10, soak).
-/// The bytes are those of manifest_head() with the entries set and dump()ed (a unit test
-/// checks it); --resume, merge and users' scripts read this file.
-inline void write_manifest(const RunPlan& plan, const std::string& status,
-                           const std::string& started, const std::string& finished, double wall_s,
-                           const Json& extra, const std::vector<SeedRecord>& records) {
+/// plan.out/manifest.json, written but not yet committed: manifest_head() with one seed_status
+/// entry per record. The entries are streamed one at a time into the file, never built as one tree
+/// or one string: on a campaign of many seeds those cost kilobytes per seed (issue #10, soak). The
+/// bytes are those of manifest_head() with the entries set and dump()ed (a unit test checks it);
+/// --resume, merge and users' scripts read this file.
+inline std::unique_ptr<AtomicFile> manifest_file(const RunPlan& plan, const std::string& status,
+                                                 const std::string& started,
+                                                 const std::string& finished, double wall_s,
+                                                 const Json& extra,
+                                                 const std::vector<SeedRecord>& records) {
   std::string head = manifest_head(plan, status, started, finished, wall_s, extra).dump();
   // seed_status is the last key and empty, so the dump ends with its `[]` and the closing
   // brace; the entries go in between, laid out as dump() lays out an array of objects
@@ -250,25 +253,31 @@ inline void write_manifest(const RunPlan& plan, const std::string& status,
       std::string_view(head).substr(head.size() - kEmptyTail.size()) != kEmptyTail) {
     throw std::logic_error("manifest_head: seed_status is not the last key");
   }
-  AtomicFile f(plan.out / "manifest.json");
+  auto f = std::make_unique<AtomicFile>(plan.out / "manifest.json");
   if (records.empty()) {
-    f.write(head);
-    f.commit();
-    return;
+    f->write(head);
+    return f;
   }
   head.resize(head.size() - kEmptyTail.size());
-  f.write(head);
-  f.write("[\n");
+  f->write(head);
+  f->write("[\n");
   const RunPaths paths(plan.out);
   std::string entry;
   for (std::size_t i = 0; i < records.size(); ++i) {
     entry.assign("    ");
     seed_entry(paths, records[i]).dump_nested(entry, 4);
     entry += i + 1 < records.size() ? ",\n" : "\n";
-    f.write(entry);
+    f->write(entry);
   }
-  f.write("  ]\n}\n");
-  f.commit();
+  f->write("  ]\n}\n");
+  return f;
+}
+
+/// manifest_file(), committed.
+inline void write_manifest(const RunPlan& plan, const std::string& status,
+                           const std::string& started, const std::string& finished, double wall_s,
+                           const Json& extra, const std::vector<SeedRecord>& records) {
+  manifest_file(plan, status, started, finished, wall_s, extra, records)->commit();
 }
 
 /// Appends the rows of `rec` to the summary.csv and robots.csv being assembled.
@@ -807,10 +816,11 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
     write_manifest(plan, "interrupted", started, utc_now(), report.wall_s, extra, report.records);
     return report;
   }
-  summary->commit();
-  robots->commit();
-  write_manifest(plan, report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
-                 report.wall_s, extra, report.records);
+  // all three or none: a full disk must not leave a new summary.csv beside an old robots.csv
+  // or a manifest still saying "running" (scripts take a summary.csv for a finished run)
+  const auto manifest = manifest_file(plan, report.crashed > 0 ? "crashed" : "complete", started,
+                                      utc_now(), report.wall_s, extra, report.records);
+  commit_together({&*summary, &*robots, manifest.get()});
   return report;
 }
 

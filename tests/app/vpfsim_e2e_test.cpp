@@ -488,6 +488,68 @@ TEST_F(VpfsimE2E, DiskFullFailsCleanlyAndResumes) {
   EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
 }
 
+TEST_F(VpfsimE2E, DiskFullOnTheFinalFilesLeavesNoneAndResumes) {
+  const auto args = cat(kShort, {"--seeds", "0:40", "--jobs", "2", "--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  // a file size limit that every record, the manifest and summary.csv fit, robots.csv not:
+  // the disk fills while the finished run writes its tables
+  const auto manifest = fs::file_size(dir_ / "ref" / "manifest.json");
+  const auto robots = fs::file_size(dir_ / "ref" / "robots.csv");
+  ASSERT_LT(manifest + 1000, robots);
+  ASSERT_LT(fs::file_size(dir_ / "ref" / "summary.csv"), manifest);
+  const Result r = wait_for(spawn(cat(args, {"--out", "run"}), dir_, {}, (manifest + robots) / 2));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  // none of the final files replaced: no summary.csv a script could take for a finished run,
+  // and the manifest still says the run is not complete
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "summary.csv"));
+  EXPECT_FALSE(fs::exists(dir_ / "run" / "robots.csv"));
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("\"status\": \"running\""),
+            std::string::npos);
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);
+  EXPECT_EQ(count_files(dir_ / "run" / "seeds", ".csv"), 40);  // the work is kept
+  const Result again = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("\"resumed\": 40"), std::string::npos);
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
+// A worker killed from outside (the OOM killer, an operator) costs only its seed, which is
+// recorded as crashed with the signal; --resume redoes it.
+TEST_F(VpfsimE2E, WorkerKilledFromOutsideCostsOnlyItsSeed) {
+  const auto args = cat(kShort, {"--seeds", "0:4", "--jobs", "2"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref", "--quiet"}), dir_).status, 0);
+  // every worker sleeps 3 s before writing its record: a window to kill one in
+  const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "3000"}});
+  const fs::path children =
+      "/proc/" + std::to_string(p.pid) + "/task/" + std::to_string(p.pid) + "/children";
+  pid_t worker = -1;
+  for (int i = 0; i < 200 && worker < 0; ++i) {
+    std::istringstream in(slurp(children));
+    if (!(in >> worker)) {
+      worker = -1;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  ASSERT_GT(worker, 0) << "no worker appeared";
+  ASSERT_EQ(::kill(worker, SIGKILL), 0);
+  const Result r = wait_for(p);
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("crashed (SIGKILL)"), std::string::npos) << r.err;
+  int crashed = 0;
+  for (const auto& line : lines_of(slurp(dir_ / "run" / "summary.csv"))) {
+    crashed += line.find(",crashed,") != std::string::npos ? 1 : 0;
+    if (line.find(",crashed,") != std::string::npos) {
+      EXPECT_NE(line.find("SIGKILL"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(crashed, 1);
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);
+  const Result again = run(cat(args, {"--out", "run", "--resume", "--quiet"}), dir_);
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
 TEST_F(VpfsimE2E, ResumeRefusesAnotherConfiguration) {
   const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories"});
   ASSERT_EQ(run(cat(args, {"--out", "run"}), dir_).status, 0);

@@ -14,5 +14,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)vpfsim::parse_record(text);
   (void)vpfsim::split_csv_line(text);
   (void)vpfsim::Json::parse(text);
+  (void)vpfsim::Json::parse(text, "seed_status");  // --resume and merge skip the per-seed entries
   return 0;
 }
