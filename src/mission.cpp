@@ -69,6 +69,9 @@ vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period)
     p.control_period = control_period;
   }
   const std::string& c = spec.controller;
+  if (c != "vpf" && !c.empty()) {
+    p.stationary_time = 0;  // the paper's laws and the APF: every robot keeps right (§3)
+  }
   if (c == "vpf") {
     p.method = vpf::Method::kVelocityPotential;
     p.escape = true;

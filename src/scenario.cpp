@@ -380,6 +380,8 @@ const std::vector<ParamField>& param_fields() {
       {"c_ref", &P::c_ref, Range::kPositive},
       {"k_c", &P::k_c, Range::kNonNegative},
       {"circulation_timeout", &P::circulation_timeout, Range::kPositive},
+      {"traffic_clearance", &P::traffic_clearance, Range::kNonNegative},
+      {"stationary_time", &P::stationary_time, Range::kNonNegative},
       {"apf_d_star", &P::apf_d_star, Range::kPositive},
       {"apf_rho0", &P::apf_rho0, Range::kPositive},
       {"apf_eta", &P::apf_eta, Range::kNonNegative},
@@ -477,6 +479,9 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
 /// The parameter changes a controller name stands for (method.md §2.7, §6.1).
 void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
   p.method = vpf::Method::kVelocityPotential;
+  if (name != "vpf") {
+    p.stationary_time = 0;  // the paper's laws and the APF: every robot keeps right (§3)
+  }
   if (name == "vpf") {
     p.escape = true;
   } else if (name == "vpf-reactive") {

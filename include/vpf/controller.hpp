@@ -187,6 +187,7 @@ class GoalController {
   /// history, circulation, the delivered latch.
   void reset() noexcept {
     field_.reset();
+    stationary_.reset();
     info_ = StepInfo<T>{};
     delivered_ = false;
     history_count_ = 0;
@@ -212,19 +213,21 @@ class GoalController {
   /// @param out the command; a stop unless the status is usable (kOk, kClusterOverflow)
   /// @return kOk, kDelivered (latched until reset()), or why the robot stopped.
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
-                            const RayScan<T, MaxRays>& scan, T dt, Command<T>& out) noexcept {
+                            const RayScan<T, MaxRays>& scan_in, T dt, Command<T>& out) noexcept {
     out = Command<T>{};
     const int episodes = info_.circulation_episodes;
     const bool failed = info_.circulation_failed;
     info_ = StepInfo<T>{};
     info_.circulation_episodes = episodes;
     info_.circulation_failed = failed;
-    const Status input = check_inputs(pose_W, goal_W, scan, dt);
+    const Status input = check_inputs(pose_W, goal_W, scan_in, dt);
     if (input != Status::kOk) {
       return finish(input, Mode::kStopped);
     }
-    detail::scan_clearances(scan, params_.radius, info_.clearance_static, info_.clearance_robot);
+    detail::scan_clearances(scan_in, params_.radius, info_.clearance_static, info_.clearance_robot);
     const Params<T>& p = params_;
+    // robots standing still count as static geometry from here on
+    const RayScan<T, MaxRays>& scan = stationary_.classify(pose_W, scan_in, p, dt);
     const Vec2<T> d = goal_W - pose_W.position();
     const T rho_g = d.norm();
     if (delivered_ || rho_g < p.eps_goal) {
@@ -287,7 +290,9 @@ class GoalController {
       o *= r * r;
       w_o *= r * r;
     }
-    if (p.escape && circulation(pose, g, rho_g, f_g, scan, obs, dt, a, o)) {
+    // a robot close ahead holds this one back: waiting in traffic is not a trap (§2.7)
+    const bool traffic = robot.clearance_ahead < p.traffic_clearance;
+    if (p.escape && circulation(pose, g, rho_g, f_g, scan, obs, traffic, dt, a, o)) {
       mode = Mode::kCirculate;
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;
@@ -315,11 +320,17 @@ class GoalController {
   // closer than where the trap was hit and the way to it is free. Returns true while
   // circulating, with a and o replaced.
   bool circulation(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, T f_g,
-                   const RayScan<T, MaxRays>& scan, const detail::ObstacleTerm<T>& obs, T dt,
-                   Vec2<T>& a, Vec2<T>& o) noexcept {
+                   const RayScan<T, MaxRays>& scan, const detail::ObstacleTerm<T>& obs,
+                   bool traffic, T dt, Vec2<T>& a, Vec2<T>& o) noexcept {
     const Params<T>& p = params_;
-    push_history(rho_g, p.v_max * (T(1) - f_g) * dt);
-    if (!circulating_ && field_.engaged() && rho_g > p.rho_gr && history_count_ == history_len_) {
+    // ticks spent behind another robot are left out of the progress window: in a crowd the
+    // missing progress is a queue, and boundary following around a station lined with
+    // parked robots only blocks the queue further (the robot term is what resolves it)
+    if (!traffic) {
+      push_history(rho_g, p.v_max * (T(1) - f_g) * dt);
+    }
+    if (!circulating_ && !traffic && field_.engaged() && rho_g > p.rho_gr &&
+        history_count_ == history_len_) {
       const T progress = oldest_rho() - rho_g;
       if (progress < p.trap_progress * expected_sum()) {
         circulating_ = true;
@@ -443,6 +454,7 @@ class GoalController {
   Status params_status_ = Status::kOk;
   StepInfo<T> info_{};
   detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
+  detail::StationaryRobots<T, MaxRays> stationary_{};
   bool delivered_ = false;
   // trap detection history (ring of the last T_p/T_c ticks)
   int history_len_ = 1;

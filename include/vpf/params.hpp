@@ -74,9 +74,12 @@ struct Params {
   T c_slow = T(0.3);                        ///< slow-down band above c_stop [m], >= 0 (0 = off)
   T safety_sector = T(1.0471975511965976);  ///< half-angle of the front sector [rad], (0, pi]
   // inter-robot term (§3)
-  T rho_rr = T(0.5);  ///< inter-robot window on clearance [m], > 0
-  T k_nr = T(0.20);   ///< inter-robot normal gain [m^2/s], >= 0
-  T k_tr = T(0.10);   ///< inter-robot "keep right" tangential gain [m^2/s], >= 0
+  T rho_rr = T(0.5);         ///< inter-robot window on clearance [m], > 0
+  T k_nr = T(0.20);          ///< inter-robot normal gain [m^2/s], >= 0
+  T k_tr = T(0.10);          ///< inter-robot "keep right" tangential gain [m^2/s], >= 0
+  T stationary_time = T(2);  ///< goal-seeking robots: a robot return whose implied centre moved
+                             ///< less than est_v_threshold * this over this long is treated as
+                             ///< static geometry [s], >= 0 (0 = off: all robots keep right)
   // trap escape / circulation (§2.7)
   bool escape = true;              ///< enable the circulation mode
   T trap_window = T(8);            ///< T_p [s], > control_period
@@ -85,6 +88,9 @@ struct Params {
   T c_ref = T(0.4);                ///< boundary-following clearance [m], > 0
   T k_c = T(1.5);                  ///< boundary-following gain, >= 0
   T circulation_timeout = T(200);  ///< T_circ [s], > 0
+  T traffic_clearance = T(0.5);    ///< a robot ahead (|alpha| < 90 deg) closer than this is
+                                   ///< traffic: the tick does not count toward trap detection
+                                   ///< [m], >= 0 (0 = off, the method's §2.7 as written)
   // APF baseline (§6.1)
   T apf_d_star = T(1.0);  ///< conic/quadratic switch distance [m], > 0
   T apf_rho0 = T(0.8);    ///< repulsion range [m], > 0
@@ -149,11 +155,12 @@ template <class T>
       positive(p.rho_rr) && non_negative(p.k_nr) && non_negative(p.k_tr) &&
       positive(p.trap_window) && p.trap_window > p.control_period && positive(p.trap_progress) &&
       p.trap_progress < T(1) && non_negative(p.leave_margin) && positive(p.c_ref) &&
-      non_negative(p.k_c) && positive(p.circulation_timeout) && positive(p.apf_d_star) &&
-      positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
-      positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
-      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
-      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.k_c) && positive(p.circulation_timeout) && non_negative(p.traffic_clearance) &&
+      non_negative(p.stationary_time) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
+      non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) && positive(p.a2) &&
+      positive(p.est_alpha) && p.est_alpha <= T(1) && non_negative(p.est_v_threshold) &&
+      positive(p.est_window) && non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
+      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;

@@ -214,24 +214,78 @@ TEST(ControllerRobots, HeadOnPairResolvedByKeepRight) {
   EXPECT_GT(min_clear, 0.0);
 }
 
-TEST(ControllerRobots, WithoutTangentHeadOnPairDeadlocks) {
+// two robots with parameters p swap places along the x axis (10 Hz, one step per tick)
+struct PairRun {
+  bool da = false;
+  bool db = false;
+  double min_clear = 1e9;
+};
+
+PairRun swap_pair(const Params<double>& p, int ticks) {
   using testing::Disc;
-  Params<double> p = default_params<double>();
-  p.k_tr = 0;
   GoalController<double, 360> a(p), b(p);
   Pose2<double> pa{0, 0, 0}, pb{6, 0, kPi<double>};
   RayScan<double, 360> sa, sb;
-  bool da = false;
-  for (int k = 0; k < 600; ++k) {
+  PairRun r;
+  for (int k = 0; k < ticks && !(r.da && r.db); ++k) {
     scan_at(pa, {}, {Disc{pb.x, pb.y, 0.25, 1}}, sa);
     scan_at(pb, {}, {Disc{pa.x, pa.y, 0.25, 0}}, sb);
     Command<double> ca, cb;
-    da = a.step(pa, Vec2<double>(6, 0), sa, 0.1, ca) == Status::kDelivered || da;
-    (void)b.step(pb, Vec2<double>(0, 0), sb, 0.1, cb);
+    r.da = a.step(pa, Vec2<double>(6, 0), sa, 0.1, ca) == Status::kDelivered || r.da;
+    r.db = b.step(pb, Vec2<double>(0, 0), sb, 0.1, cb) == Status::kDelivered || r.db;
     pa = integrate_unicycle(pa, ca, 0.1);
     pb = integrate_unicycle(pb, cb, 0.1);
+    r.min_clear = std::min(r.min_clear, std::hypot(pa.x - pb.x, pa.y - pb.y) - 0.5);
   }
-  EXPECT_FALSE(da);  // the control for the test above: keep-right is what resolves it
+  return r;
+}
+
+TEST(ControllerRobots, WithoutTangentHeadOnPairDeadlocks) {
+  // the paper's term alone (stationary_time = 0): a standing pair would otherwise see each
+  // other as static geometry, and the vortex resolves it (see the next test)
+  Params<double> p = default_params<double>();
+  p.k_tr = 0;
+  p.stationary_time = 0;
+  EXPECT_FALSE(swap_pair(p, 600).da);  // the control for the test above: keep-right resolves it
+}
+
+TEST(ControllerRobots, WithoutTangentStandingPairIsResolvedAsStatic) {
+  Params<double> p = default_params<double>();
+  p.k_tr = 0;
+  const PairRun r = swap_pair(p, 900);
+  EXPECT_TRUE(r.da);
+  EXPECT_TRUE(r.db);
+  EXPECT_GT(r.min_clear, 0.0);
+}
+
+TEST(ControllerRobots, StandingRobotIsStaticMovingOneIsNot) {
+  // a disc that stays put becomes static geometry after stationary_time; one that drives
+  // past at 0.3 m/s stays a robot (it keeps its own keep-right term)
+  using testing::Disc;
+  const Params<double> p = default_params<double>();
+  detail::StationaryRobots<double, 360> still, moving;
+  const Pose2<double> me{0, 0, 0.3};
+  RayScan<double, 360> scan;
+  auto count = [](const RayScan<double, 360>& s, HitClass c) {
+    int n = 0;
+    for (int k = 0; k < s.count; ++k) {
+      n += s.hit[static_cast<std::size_t>(k)] == c ? 1 : 0;
+    }
+    return n;
+  };
+  for (int k = 0; k < 50; ++k) {
+    const double t = 0.1 * k;
+    scan_at(me, {}, {Disc{1.5, 0.2, 0.25, 1}}, scan);
+    const auto& a = still.classify(me, scan, p, 0.1);
+    if (t < p.stationary_time) {
+      EXPECT_EQ(count(a, HitClass::kStatic), 0) << t;
+    } else if (t > p.stationary_time + 0.15) {
+      EXPECT_EQ(count(a, HitClass::kRobot), 0) << t;
+    }
+    scan_at(me, {}, {Disc{1.5, -1.0 + 0.3 * t, 0.25, 1}}, scan);
+    const auto& b = moving.classify(me, scan, p, 0.1);
+    EXPECT_EQ(count(b, HitClass::kStatic), 0) << t;
+  }
 }
 
 TEST(ControllerGoal, GoalNextToWallIsReachedWithGnron) {
