@@ -316,6 +316,24 @@ TEST(ControllerSafety, StopsWhenSomethingIsTooCloseInFront) {
   EXPECT_EQ(cmd.v, 0.0);
 }
 
+TEST(ControllerSafety, StopsForAReturnBesideThePathOutsideTheSector) {
+  // a station corner at 70 degrees, 0.26 m from the centre: outside the +-60 degree sector,
+  // but 0.244 m to the side of the path of a 0.25 m disc, which touches it after 3.5 cm
+  const Params<double> p = default_params<double>();
+  RayScan<double, 360> scan;
+  scan.full_circle = false;
+  const double a = 70.0 * kPi<double> / 180.0;
+  ASSERT_TRUE(scan.push_back(a, 0.26, HitClass::kStatic));
+  EXPECT_EQ(detail::safety_limit(scan, p, 0.4), 0.0);
+  // mirrored, and at 80 degrees 0.27 m out (beside the path: passes at full speed)
+  scan.clear();
+  ASSERT_TRUE(scan.push_back(-a, 0.26, HitClass::kStatic));
+  EXPECT_EQ(detail::safety_limit(scan, p, 0.4), 0.0);
+  scan.clear();
+  ASSERT_TRUE(scan.push_back(80.0 * kPi<double> / 180.0, 0.27, HitClass::kStatic));
+  EXPECT_EQ(detail::safety_limit(scan, p, 0.4), 0.4);
+}
+
 TEST(ControllerState, ResetForgetsEverything) {
   const std::vector<Segment> wall = {{1.0, -2.0, 1.0, 2.0}};
   RayScan<double, 360> s;
