@@ -381,6 +381,7 @@ const std::vector<ParamField>& param_fields() {
       {"k_c", &P::k_c, Range::kNonNegative},
       {"circulation_timeout", &P::circulation_timeout, Range::kPositive},
       {"loop_radius", &P::loop_radius, Range::kNonNegative},
+      {"stall_time", &P::stall_time, Range::kNonNegative},
       {"apf_d_star", &P::apf_d_star, Range::kPositive},
       {"apf_rho0", &P::apf_rho0, Range::kPositive},
       {"apf_eta", &P::apf_eta, Range::kNonNegative},

@@ -198,6 +198,11 @@ class GoalController {
     hand_ = 1;
     episodes_ = 0;
     hit_point_ = Vec2<T>::Zero();
+    end_point_ = Vec2<T>::Zero();
+    hand_failed_ = false;
+    stall_point_ = Vec2<T>::Zero();
+    stall_time_ = T(0);
+    stalls_ = 0;
     last_position_ = Vec2<T>::Zero();
     path_ = T(0);
     crumbs_ = 0;
@@ -337,13 +342,25 @@ class GoalController {
     circulation_time_ += dt;
     if ((rho_g < d_hit_ - p.leave_margin && goal_ray_free(pose, g, rho_g, scan)) ||
         circulation_time_ > p.circulation_timeout) {
-      if (circulation_time_ > p.circulation_timeout) {
+      const bool timeout = circulation_time_ > p.circulation_timeout;
+      if (timeout) {
         info_.circulation_failed = true;
       }
-      circulating_ = false;
-      history_count_ = 0;
-      history_head_ = 0;
+      end_episode(pose, timeout);
       return false;
+    }
+    if (stalled(pose, dt)) {
+      if (stalls_ == 1) {
+        // standing at a gap it cannot pass: go back along the boundary with the other hand
+        hand_ = static_cast<std::int8_t>(-hand_);
+        last_tangent_ = -last_tangent_;
+        crumbs_ = 0;
+        crumb_spacing_ = p.loop_radius;
+      } else {
+        // stalled both ways: hand back to the reactive law
+        end_episode(pose, true);
+        return false;
+      }
     }
     a = Vec2<T>::Zero();
     const int f = followed_cluster(obs);
@@ -368,6 +385,12 @@ class GoalController {
       o = T(0.5) * p.v_max * rotate(t, -T(hand_) * kPi<T> / T(4));
       track_loop(pose);
     }
+    // turned back at a stall and still closer than c_stop to anything (not only ahead): creep,
+    // as the safety layer does ahead. Its sector misses obstacles beside the robot, and the
+    // turn at the tight spot swings the robot's side into them.
+    if (stalls_ > 0 && info_.clearance_static < p.c_stop) {
+      o *= std::min(T(1), T(0.1) * p.v_max / std::max(o.norm(), std::numeric_limits<T>::min()));
+    }
     return true;
   }
 
@@ -390,11 +413,47 @@ class GoalController {
     }
     ++episodes_;
     hit_point_ = x;
+    stall_point_ = x;
+    stall_time_ = T(0);
+    stalls_ = 0;
     last_tangent_ = unit(pose.theta);
     last_position_ = x;
     path_ = T(0);
     crumbs_ = 0;
     crumb_spacing_ = p.loop_radius;
+  }
+
+  // Ends the episode; `failed`: its hand did not get out (loop, stall, timeout).
+  void end_episode(const Pose2<T>& pose, bool failed) noexcept {
+    circulating_ = false;
+    history_count_ = 0;
+    history_head_ = 0;
+    end_point_ = pose.position();
+    hand_failed_ = failed;
+  }
+
+  // No-progress check: the loop check only sees the robot come back onto its path, and trap
+  // detection is paused, so a robot the boundary follower holds still (a gap narrower than
+  // it can pass, both walls pushing) would wait until T_circ. True once per stall_time spent
+  // within c_ref of one point; counts the stalls of this episode.
+  bool stalled(const Pose2<T>& pose, T dt) noexcept {
+    const Params<T>& p = params_;
+    if (!(p.stall_time > T(0))) {
+      return false;
+    }
+    const Vec2<T> x = pose.position();
+    if ((x - stall_point_).norm() > p.c_ref) {
+      stall_point_ = x;
+      stall_time_ = T(0);
+      return false;
+    }
+    stall_time_ += dt;
+    if (stall_time_ <= p.stall_time) {
+      return false;
+    }
+    stall_time_ = T(0);
+    ++stalls_;
+    return true;
   }
 
   Vec2<T> hand_tangent(const detail::Cluster<T>& cl) const noexcept {
@@ -435,9 +494,7 @@ class GoalController {
       if (path_ - crumb_path_[iu] > T(8) * p.loop_radius &&
           (x - crumb_pos_[iu]).norm() < p.loop_radius &&
           crumb_dir_[iu].dot(last_tangent_) > T(0.5)) {
-        circulating_ = false;
-        history_count_ = 0;
-        history_head_ = 0;
+        end_episode(pose, true);
         return;
       }
     }
@@ -562,6 +619,12 @@ class GoalController {
   std::int8_t hand_ = 1;  // +1: tangent R(+pi/2) N, for the whole episode
   int episodes_ = 0;
   Vec2<T> hit_point_ = Vec2<T>::Zero();  // where the last episode began
+  Vec2<T> end_point_ = Vec2<T>::Zero();  // where the last episode ended
+  bool hand_failed_ = false;             // ... by the loop check, a stall or T_circ
+  // no-progress check
+  Vec2<T> stall_point_ = Vec2<T>::Zero();
+  T stall_time_ = T(0);
+  int stalls_ = 0;
   Vec2<T> last_position_ = Vec2<T>::Zero();
   T path_ = T(0);  // path length of this episode [m]
   // breadcrumbs of this episode's path for the loop check

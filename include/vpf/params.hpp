@@ -88,6 +88,9 @@ struct Params {
   T circulation_timeout = T(200);  ///< T_circ [s], > 0
   T loop_radius = T(0.3);          ///< back on the episode's own path within this: a loop, the
                            ///< episode ends and the next takes the other hand [m]; >= 0 (0 = off)
+  T stall_time = T(20);  ///< circulating without moving c_ref for this long: stalled (a gap it
+                         ///< cannot pass); the episode takes the other hand, the second time it
+                         ///< ends [s]; >= 0 (0 = off)
   // APF baseline (§6.1)
   T apf_d_star = T(1.0);  ///< conic/quadratic switch distance [m], > 0
   T apf_rho0 = T(0.8);    ///< repulsion range [m], > 0
@@ -153,10 +156,10 @@ template <class T>
       positive(p.trap_window) && p.trap_window > p.control_period && positive(p.trap_progress) &&
       p.trap_progress < T(1) && non_negative(p.leave_margin) && positive(p.c_ref) &&
       non_negative(p.k_c) && positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
-      positive(p.apf_d_star) && positive(p.apf_rho0) && non_negative(p.apf_eta) &&
-      positive(p.offset_d) && positive(p.a1) && positive(p.a2) && positive(p.est_alpha) &&
-      p.est_alpha <= T(1) && non_negative(p.est_v_threshold) && positive(p.est_window) &&
-      non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
+      non_negative(p.stall_time) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
+      non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) && positive(p.a2) &&
+      positive(p.est_alpha) && p.est_alpha <= T(1) && non_negative(p.est_v_threshold) &&
+      positive(p.est_window) && non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
       non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
