@@ -200,6 +200,7 @@ class GoalController {
     hit_point_ = Vec2<T>::Zero();
     end_point_ = Vec2<T>::Zero();
     hand_failed_ = false;
+    margin_ = T(0);
     stall_point_ = Vec2<T>::Zero();
     stall_time_ = T(0);
     stalls_ = 0;
@@ -340,7 +341,7 @@ class GoalController {
       return false;
     }
     circulation_time_ += dt;
-    if ((rho_g < d_hit_ - p.leave_margin && goal_ray_free(pose, g, rho_g, scan)) ||
+    if ((rho_g < d_hit_ - margin_ && goal_ray_free(pose, g, rho_g, scan)) ||
         circulation_time_ > p.circulation_timeout) {
       const bool timeout = circulation_time_ > p.circulation_timeout;
       if (timeout) {
@@ -404,15 +405,23 @@ class GoalController {
     // the closest cluster with its own sign hops between clusters of a pocket whose signs
     // differ and loops in the free space between them (method.md §7). Trapped again where
     // the last episode began: that hand did not get out, take the other (Bug2's switch).
+    // Trapped again where the last one left (it ended next to an obstacle whose own latched
+    // sign sends the robot back): the same boundary goes on, keep the hand and the hit point,
+    // else the episodes alternate between mirrored corners.
     const Vec2<T> x = pose.position();
     const bool again = episodes_ > 0 && (x - hit_point_).norm() < p.rho_or;
+    const bool goes_on = episodes_ > 0 && !hand_failed_ && (x - end_point_).norm() < p.loop_radius;
     if (again) {
       hand_ = static_cast<std::int8_t>(-hand_);
-    } else {
+    } else if (!goes_on) {
       hand_ = obs.closest >= 0 ? field_.cluster(obs.closest).sign : std::int8_t{1};
     }
     ++episodes_;
-    hit_point_ = x;
+    if (!goes_on || again) {
+      hit_point_ = x;
+    }
+    // ... and go on further before leaving again: there the reactive law turned back
+    margin_ = goes_on && !again ? T(2) * std::max(margin_, p.leave_margin) : p.leave_margin;
     stall_point_ = x;
     stall_time_ = T(0);
     stalls_ = 0;
@@ -621,6 +630,7 @@ class GoalController {
   Vec2<T> hit_point_ = Vec2<T>::Zero();  // where the last episode began
   Vec2<T> end_point_ = Vec2<T>::Zero();  // where the last episode ended
   bool hand_failed_ = false;             // ... by the loop check, a stall or T_circ
+  T margin_ = T(0);                      // this episode's leave margin
   // no-progress check
   Vec2<T> stall_point_ = Vec2<T>::Zero();
   T stall_time_ = T(0);
