@@ -33,6 +33,7 @@ struct Episode {
   double start = 0;
   double end = -1;  ///< -1: still circulating when the run ended
   double x0 = 0, y0 = 0;
+  double x1 = 0, y1 = 0;  ///< where it ended
   double swept = 0;
   int number = 0;  ///< info().circulation_episodes while it ran
 };
@@ -74,6 +75,8 @@ Trace trace_run(const Params<T>& p, Pose2<double> pose, Vec2<double> goal,
       tr.episodes.back().swept += std::remainder(angle - prev_angle, 2 * M_PI);
     } else if (!circ && in) {
       tr.episodes.back().end = t;
+      tr.episodes.back().x1 = pose.x;
+      tr.episodes.back().y1 = pose.y;
     }
     in = circ;
     prev_angle = angle;
@@ -238,6 +241,16 @@ void expect_escape_needed(const std::vector<Segment>& world, double t_max, int e
   EXPECT_FALSE(run(reactive, world, 240).delivered);
 }
 
+// ... and needs the check `check` (a Params field; 0 turns it off): without it, no delivery.
+template <class T>
+void expect_escape_needs(const std::vector<Segment>& world, double t_max, int episodes,
+                         T Params<T>::*check) {
+  expect_escape_needed<T>(world, t_max, episodes);
+  Params<T> off = default_params<T>();
+  off.*check = T(0);
+  EXPECT_FALSE(run(off, world, 240).delivered);
+}
+
 // one hand for the whole episode gets out (64 s, 1 episode); following each cluster with its
 // own latched sign (before ece75db) hops between the box and the U and does not in 240 s
 TYPED_TEST(EscapeTyped, UTrapWithABoxInsideIsEscaped) {
@@ -248,17 +261,61 @@ TYPED_TEST(EscapeTyped, UTrapWithABoxInsideIsEscaped) {
 // check ends it after 20 s and the next episode gets out (90 s, 2 episodes). With the loop
 // check off the first episode keeps circling there until T_circ (200 s).
 TYPED_TEST(EscapeTyped, UTrapWithABoxNeedsTheLoopCheck) {
-  using T = TypeParam;
-  const auto world = u_with_box(4.79, -0.45, 0.34, 0.48);
-  expect_escape_needed<T>(world, 180, 2);
-  Params<T> no_loop = default_params<T>();
-  no_loop.loop_radius = T(0);
-  EXPECT_FALSE(run(no_loop, world, 240).delivered);
+  expect_escape_needs<TypeParam>(u_with_box(4.79, -0.45, 0.34, 0.48), 180, 2,
+                                 &Params<TypeParam>::loop_radius);
 }
 
 // a wall with a box on either side, 0.55 m and 0.45 m from its ends (50 s, 1 episode)
 TYPED_TEST(EscapeTyped, WallBetweenTwoBoxesIsEscaped) {
   expect_escape_needed<TypeParam>(wall_and_two_boxes(), 150, 1);
+}
+
+// Regression (review of ece75db): a small box leaves a 0.54 m gap to the bottom wall of the
+// U, narrower than the robot can pass (2r + 2 c_stop); the episode's hand leads into it and
+// the boundary follower holds the robot still there. Neither the loop check nor trap
+// detection (paused in an episode) ended that: it waited until T_circ. The no-progress check
+// (Params::stall_time, 20 s) turns it back with the other hand (delivered in 145 s, 2 episodes).
+TYPED_TEST(EscapeTyped, StallAtAGapTooNarrowTurnsBack) {
+  using T = TypeParam;
+  const auto world = u_with_box(4.01, -0.71, 0.16, 0.25);
+  expect_escape_needs<T>(world, 200, 2, &Params<T>::stall_time);
+  Params<T> no_stall = default_params<T>();
+  no_stall.stall_time = T(0);
+  EXPECT_TRUE(trace_run(no_stall, kTrapStart, kTrapGoal, world, 4.5, 0.0, 240).failed);  // T_circ
+}
+
+// Regression (review of ece75db): the first episode leaves by the normal leave condition just
+// outside the top outer corner of the U, where the reactive law turns the robot back; trapped
+// again within loop_radius of where that episode ended (far from where it began), the next episode
+// took the closest cluster's latched hand, back the way it came, and the episodes alternated
+// between the two outer corners until the run ended. Now it keeps the hand and goes on
+// round the corner (delivered in 83 s, 2 episodes).
+TYPED_TEST(EscapeTyped, TrappedWhereTheLastEpisodeLeftKeepsTheHand) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  const auto world = u_with_box(5.52, -0.30, 0.25, 0.31);
+  expect_escape_needed<T>(world, 130, 2);
+  const Trace tr = trace_run(p, kTrapStart, kTrapGoal, world, 4.5, 0.0, 130);
+  EXPECT_TRUE(tr.delivered);
+  ASSERT_GE(tr.episodes.size(), 2u);
+  const Episode& a = tr.episodes[0];
+  const Episode& b = tr.episodes[1];
+  ASSERT_GE(a.end, 0.0);
+  // the premise: a leaves above the top wall, and b starts near there, far from where a began
+  ASSERT_GT(a.y1, 1.5);
+  ASSERT_LT(std::hypot(b.x0 - a.x1, b.y0 - a.y1), double(p.rho_or));
+  ASSERT_GT(std::hypot(b.x0 - a.x0, b.y0 - a.y0), double(p.rho_or));
+  // b goes on round the outer corner (east), not back along the top wall (west)
+  ASSERT_GE(b.end, 0.0);
+  EXPECT_GT(b.x1, b.x0 + 0.25);
+  EXPECT_GT(b.y1, 1.5);  // (it went round the U to the bottom outer corner)
+  EXPECT_GT(tr.min_clearance, 0.02);
+}
+
+// another layout from the review, a larger box nearer the back of the U: ece75db ran into
+// T_circ; now the episode stalls, turns back with the other hand and gets out (81 s, 1 episode)
+TYPED_TEST(EscapeTyped, LargerBoxNearTheBackOfTheUIsEscaped) {
+  expect_escape_needed<TypeParam>(u_with_box(5.37, -0.40, 0.34, 0.48), 150, 1);
 }
 
 }  // namespace
