@@ -383,6 +383,7 @@ const std::vector<ParamField>& param_fields() {
       {"loop_radius", &P::loop_radius, Range::kNonNegative},
       {"traffic_clearance", &P::traffic_clearance, Range::kNonNegative},
       {"stationary_time", &P::stationary_time, Range::kNonNegative},
+      {"stall_time", &P::stall_time, Range::kNonNegative},
       {"apf_d_star", &P::apf_d_star, Range::kPositive},
       {"apf_rho0", &P::apf_rho0, Range::kPositive},
       {"apf_eta", &P::apf_eta, Range::kNonNegative},

@@ -199,6 +199,12 @@ class GoalController {
     hand_ = 1;
     episodes_ = 0;
     hit_point_ = Vec2<T>::Zero();
+    end_point_ = Vec2<T>::Zero();
+    hand_failed_ = false;
+    margin_ = T(0);
+    stall_point_ = Vec2<T>::Zero();
+    stall_time_ = T(0);
+    stalls_ = 0;
     last_position_ = Vec2<T>::Zero();
     path_ = T(0);
     crumbs_ = 0;
@@ -346,15 +352,27 @@ class GoalController {
       return false;
     }
     circulation_time_ += dt;
-    if ((rho_g < d_hit_ - p.leave_margin && goal_ray_free(pose, g, rho_g, scan)) ||
+    if ((rho_g < d_hit_ - margin_ && goal_ray_free(pose, g, rho_g, scan)) ||
         circulation_time_ > p.circulation_timeout) {
-      if (circulation_time_ > p.circulation_timeout) {
+      const bool timeout = circulation_time_ > p.circulation_timeout;
+      if (timeout) {
         info_.circulation_failed = true;
       }
-      circulating_ = false;
-      history_count_ = 0;
-      history_head_ = 0;
+      end_episode(pose, timeout);
       return false;
+    }
+    if (stalled(pose, dt)) {
+      if (stalls_ == 1) {
+        // standing at a gap it cannot pass: go back along the boundary with the other hand
+        hand_ = static_cast<std::int8_t>(-hand_);
+        last_tangent_ = -last_tangent_;
+        crumbs_ = 0;
+        crumb_spacing_ = p.loop_radius;
+      } else {
+        // stalled both ways: hand back to the reactive law
+        end_episode(pose, true);
+        return false;
+      }
     }
     a = Vec2<T>::Zero();
     const int f = followed_cluster(obs);
@@ -379,6 +397,12 @@ class GoalController {
       o = T(0.5) * p.v_max * rotate(t, -T(hand_) * kPi<T> / T(4));
       track_loop(pose);
     }
+    // turned back at a stall and still closer than c_stop to anything (not only ahead): creep,
+    // as the safety layer does ahead. Its sector misses obstacles beside the robot, and the
+    // turn at the tight spot swings the robot's side into them.
+    if (stalls_ > 0 && info_.clearance_static < p.c_stop) {
+      o *= std::min(T(1), T(0.1) * p.v_max / std::max(o.norm(), std::numeric_limits<T>::min()));
+    }
     return true;
   }
 
@@ -392,20 +416,64 @@ class GoalController {
     // the closest cluster with its own sign hops between clusters of a pocket whose signs
     // differ and loops in the free space between them (method.md §7). Trapped again where
     // the last episode began: that hand did not get out, take the other (Bug2's switch).
+    // Trapped again where the last one left (it ended next to an obstacle whose own latched
+    // sign sends the robot back): the same boundary goes on, keep the hand and the hit point,
+    // else the episodes alternate between mirrored corners.
     const Vec2<T> x = pose.position();
     const bool again = episodes_ > 0 && (x - hit_point_).norm() < p.rho_or;
+    const bool goes_on = episodes_ > 0 && !hand_failed_ && (x - end_point_).norm() < p.loop_radius;
     if (again) {
       hand_ = static_cast<std::int8_t>(-hand_);
-    } else {
+    } else if (!goes_on) {
       hand_ = obs.closest >= 0 ? field_.cluster(obs.closest).sign : std::int8_t{1};
     }
     ++episodes_;
-    hit_point_ = x;
+    if (!goes_on || again) {
+      hit_point_ = x;
+    }
+    // ... and go on further before leaving again: there the reactive law turned back
+    margin_ = goes_on && !again ? T(2) * std::max(margin_, p.leave_margin) : p.leave_margin;
+    stall_point_ = x;
+    stall_time_ = T(0);
+    stalls_ = 0;
     last_tangent_ = unit(pose.theta);
     last_position_ = x;
     path_ = T(0);
     crumbs_ = 0;
     crumb_spacing_ = p.loop_radius;
+  }
+
+  // Ends the episode; `failed`: its hand did not get out (loop, stall, timeout).
+  void end_episode(const Pose2<T>& pose, bool failed) noexcept {
+    circulating_ = false;
+    history_count_ = 0;
+    history_head_ = 0;
+    end_point_ = pose.position();
+    hand_failed_ = failed;
+  }
+
+  // No-progress check: the loop check only sees the robot come back onto its path, and trap
+  // detection is paused, so a robot the boundary follower holds still (a gap narrower than
+  // it can pass, both walls pushing) would wait until T_circ. True once per stall_time spent
+  // within c_ref of one point; counts the stalls of this episode.
+  bool stalled(const Pose2<T>& pose, T dt) noexcept {
+    const Params<T>& p = params_;
+    if (!(p.stall_time > T(0))) {
+      return false;
+    }
+    const Vec2<T> x = pose.position();
+    if ((x - stall_point_).norm() > p.c_ref) {
+      stall_point_ = x;
+      stall_time_ = T(0);
+      return false;
+    }
+    stall_time_ += dt;
+    if (stall_time_ <= p.stall_time) {
+      return false;
+    }
+    stall_time_ = T(0);
+    ++stalls_;
+    return true;
   }
 
   Vec2<T> hand_tangent(const detail::Cluster<T>& cl) const noexcept {
@@ -446,9 +514,7 @@ class GoalController {
       if (path_ - crumb_path_[iu] > T(8) * p.loop_radius &&
           (x - crumb_pos_[iu]).norm() < p.loop_radius &&
           crumb_dir_[iu].dot(last_tangent_) > T(0.5)) {
-        circulating_ = false;
-        history_count_ = 0;
-        history_head_ = 0;
+        end_episode(pose, true);
         return;
       }
     }
@@ -574,6 +640,13 @@ class GoalController {
   std::int8_t hand_ = 1;  // +1: tangent R(+pi/2) N, for the whole episode
   int episodes_ = 0;
   Vec2<T> hit_point_ = Vec2<T>::Zero();  // where the last episode began
+  Vec2<T> end_point_ = Vec2<T>::Zero();  // where the last episode ended
+  bool hand_failed_ = false;             // ... by the loop check, a stall or T_circ
+  T margin_ = T(0);                      // this episode's leave margin
+  // no-progress check
+  Vec2<T> stall_point_ = Vec2<T>::Zero();
+  T stall_time_ = T(0);
+  int stalls_ = 0;
   Vec2<T> last_position_ = Vec2<T>::Zero();
   T path_ = T(0);  // path length of this episode [m]
   // breadcrumbs of this episode's path for the loop check
