@@ -659,7 +659,8 @@ TEST(RunnerTest, StreamedManifestHasTheBytesOfTheJsonTree) {
   vpfsim::Json extra = vpfsim::Json::object();
   extra.set("counts", vpfsim::Json::integer(5));
   for (const std::size_t n : {std::size_t{0}, std::size_t{1}, seeds.size()}) {
-    const std::vector<vpfsim::SeedRecord> recs(r.records.begin(), r.records.begin() + n);
+    const std::vector<vpfsim::SeedRecord> recs(r.records.begin(),
+                                               r.records.begin() + static_cast<std::ptrdiff_t>(n));
     vpfsim::Json tree = vpfsim::manifest_head(plan, "complete", "S", "F", 1.5, extra);
     vpfsim::Json entries = vpfsim::Json::array();
     for (const auto& rec : recs) {
