@@ -3002,7 +3002,8 @@ std::vector<std::string> read_lines(const std::string& path) {
 constexpr std::string_view kTrajectoryHeader =
     "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
     "formation_error_m,formation_error_rad";
-constexpr std::string_view kRobotsHeader =
+// robots.csv of vpfsim before issue #8 appended waiting_time_s and blocked: still drawn
+constexpr std::string_view kRobotsHeaderBefore8 =
     "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
     "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
     "formation_max_psi_rad,circulation_episodes,pallets_delivered";
@@ -3067,11 +3068,13 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::string& path) {
 
 std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t seed) {
   const std::vector<std::string> lines = read_lines(path);
-  if (lines.empty() || lines[0] != kRobotsHeader) {
+  if (lines.empty() || (lines[0] != kRobotsHeaderBefore8 && lines[0] != kRobotsCsvHeader)) {
     csv_fail(path, 1,
              "unexpected header '" + (lines.empty() ? std::string() : lines[0]) + "' (expected '" +
-                 std::string(kRobotsHeader) + "')");
+                 std::string(kRobotsCsvHeader) + "')");
   }
+  const bool with_waiting = lines[0] == kRobotsCsvHeader;
+  const std::size_t columns = with_waiting ? 18 : 16;
   std::vector<RobotResult> out;
   std::vector<std::string> f;
   for (std::size_t k = 1; k < lines.size(); ++k) {
@@ -3082,8 +3085,10 @@ std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t 
     if (!split_csv(lines[k], f)) {
       csv_fail(path, ln, "unterminated quote");
     }
-    if (f.size() != 16) {
-      csv_fail(path, ln, "expected 16 columns, found " + std::to_string(f.size()));
+    if (f.size() != columns) {
+      csv_fail(
+          path, ln,
+          "expected " + std::to_string(columns) + " columns, found " + std::to_string(f.size()));
     }
     std::uint64_t s = 0;
     const auto r = std::from_chars(f[0].data(), f[0].data() + f[0].size(), s);
@@ -3112,6 +3117,10 @@ std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t 
         static_cast<int>(parse_integer(f[14], path, ln, "circulation_episodes", true));
     rr.pallets_delivered =
         static_cast<int>(parse_integer(f[15], path, ln, "pallets_delivered", true));
+    if (with_waiting) {
+      rr.waiting_time_s = parse_num(f[16], path, ln, "waiting_time_s", true);
+      rr.blocked = parse_integer(f[17], path, ln, "blocked", true) != 0;
+    }
     out.push_back(std::move(rr));
   }
   return out;

@@ -33,10 +33,7 @@ inline constexpr std::string_view kSummaryHeader =
     "crash_reason,waiting_time_s,robots_blocked";
 inline constexpr std::size_t kSummaryColumns = 16;
 
-inline constexpr std::string_view kRobotsHeader =
-    "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
-    "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
-    "formation_max_psi_rad,circulation_episodes,pallets_delivered,waiting_time_s,blocked";
+inline constexpr std::string_view kRobotsHeader = vpf::sim::kRobotsCsvHeader;
 inline constexpr std::size_t kRobotsColumns = 18;
 
 inline constexpr std::string_view kTrajectoryHeader =

@@ -724,6 +724,17 @@ TEST_F(VpfsimE2E, SlurmScriptIsValidBash) {
   EXPECT_EQ(std::system(check.c_str()), 0);
 }
 
+// Every plain run draws its first seed (issue #7); the picture reads the run's own robots.csv, so
+// a column added to it must not silently cost the pictures.
+TEST_F(VpfsimE2E, PlainRunDrawsItsFirstSeed) {
+  const Result r = run(cat(kShort, {"--seeds", "0:2", "--out", "run"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  const fs::path svg = dir_ / "run" / "pictures" / "seed_000000.svg";  // the first seed
+  ASSERT_TRUE(fs::exists(svg)) << svg;
+  EXPECT_NE(slurp(svg).find("</svg>"), std::string::npos);
+}
+
 TEST_F(VpfsimE2E, DefaultOutputDirectoryAndLatestLink) {
   const auto args = cat(kShort, {"--seeds", "0:2", "--no-trajectories"});
   const Result a = run(args, dir_);

@@ -788,5 +788,22 @@ TEST(RenderCsvTest, ReadsTheRowsOfOneSeedFromRobotsCsv) {
   EXPECT_EQ(read_robots_csv(p.string(), 0).size(), 1U);
 }
 
+TEST(RenderCsvTest, ReadsRobotsCsvWithTheWaitingColumnsOfIssue8) {
+  const std::string header = std::string(kRobotsCsvHeader) + "\n";
+  const fs::path p = write_file("robots8.csv", header +
+                                                   "0,0,A,single,timeout,200,3,0.4,0.6,0,0,0,0,0,0,"
+                                                   "0,180.5,1\n"
+                                                   "0,1,F1,follower,crashed,,,,,,,,,,,,,\n");
+  const auto r = read_robots_csv(p.string(), 0);
+  ASSERT_EQ(r.size(), 2U);
+  EXPECT_DOUBLE_EQ(r[0].waiting_time_s, 180.5);
+  EXPECT_TRUE(r[0].blocked);
+  EXPECT_FALSE(r[1].blocked);
+  // 16 columns under the 18-column header are a broken file, not an old one
+  const fs::path q =
+      write_file("robots8_short.csv", header + "0,0,A,single,success,1,1,1,1,0,0,0,0,0,0,1\n");
+  EXPECT_THROW((void)read_robots_csv(q.string(), 0), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace vpf::sim

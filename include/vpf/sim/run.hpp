@@ -9,10 +9,19 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 namespace vpf::sim {
+
+/// The header of robots.csv, one column per RobotResult field. A public contract (issues
+/// #5/#6): columns are only ever appended (waiting_time_s, blocked: issue #8). vpfsim writes
+/// it; the renderer reads it back for pictures.
+inline constexpr std::string_view kRobotsCsvHeader =
+    "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
+    "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
+    "formation_max_psi_rad,circulation_episodes,pallets_delivered,waiting_time_s,blocked";
 
 /// A bad scenario file or override. what() is "file:line:col: message" (key named in message).
 class ScenarioError : public std::runtime_error {
