@@ -793,13 +793,17 @@ void draw_legend(Writer& w, double x, double y, const Scenario& sc,
                     {"stroke-width", "1"}});
     row("pallet (on a loaded robot; bold: delivered)");
   }
-  w.leaf("rect", {{"x", num(c.x)},
-                  {"y", num(c.y - 8)},
-                  {"width", "28"},
-                  {"height", "16"},
-                  {"fill", kStationStyle.fill},
-                  {"stroke", kStationStyle.stroke},
-                  {"stroke-width", "1.6"}});
+  // a 28 x 16 swatch of a static shape's style, beside its legend row
+  const auto swatch = [&](const char* fill, const char* stroke, const char* width) {
+    w.leaf("rect", {{"x", num(c.x)},
+                    {"y", num(c.y - 8)},
+                    {"width", "28"},
+                    {"height", "16"},
+                    {"fill", fill},
+                    {"stroke", stroke},
+                    {"stroke-width", width}});
+  };
+  swatch(kStationStyle.fill, kStationStyle.stroke, "1.6");
   row("assembly station");
   {
     const double a = 5, x0 = fx, y0 = c.y;
@@ -810,13 +814,7 @@ void draw_legend(Writer& w, double x, double y, const Scenario& sc,
         {{"d", d.str()}, {"fill", "#ffffff"}, {"stroke", kStationText}, {"stroke-width", "1.4"}});
     row("delivery point");
   }
-  w.leaf("rect", {{"x", num(c.x)},
-                  {"y", num(c.y - 8)},
-                  {"width", "28"},
-                  {"height", "16"},
-                  {"fill", kObstacleStyle.fill},
-                  {"stroke", kObstacleStyle.stroke},
-                  {"stroke-width", "1.2"}});
+  swatch(kObstacleStyle.fill, kObstacleStyle.stroke, "1.2");
   row("obstacle");
   if (!sc.events.empty()) {
     w.leaf("rect", {{"x", num(c.x)},
