@@ -382,6 +382,7 @@ const std::vector<ParamField>& param_fields() {
       {"circulation_timeout", &P::circulation_timeout, Range::kPositive},
       {"loop_radius", &P::loop_radius, Range::kNonNegative},
       {"traffic_clearance", &P::traffic_clearance, Range::kNonNegative},
+      {"traffic_patience", &P::traffic_patience, Range::kNonNegative},
       {"stationary_time", &P::stationary_time, Range::kNonNegative},
       {"stall_time", &P::stall_time, Range::kNonNegative},
       {"apf_d_star", &P::apf_d_star, Range::kPositive},

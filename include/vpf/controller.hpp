@@ -188,6 +188,7 @@ class GoalController {
   void reset() noexcept {
     field_.reset();
     stationary_.reset();
+    standing_wait_ = T(0);
     info_ = StepInfo<T>{};
     delivered_ = false;
     history_count_ = 0;
@@ -302,8 +303,7 @@ class GoalController {
       o *= r * r;
       w_o *= r * r;
     }
-    // a robot close ahead holds this one back: waiting in traffic is not a trap (§2.7)
-    const bool traffic = robot.clearance_ahead < p.traffic_clearance;
+    const bool traffic = in_traffic(robot, dt);
     if (p.escape && circulation(pose, g, rho_g, f_g, scan, obs, traffic, dt, a, o)) {
       mode = Mode::kCirculate;
     } else if (w_o > T(0) || robot.weight > T(0)) {
@@ -326,6 +326,25 @@ class GoalController {
       cmd.v = std::min(p.v_max, v_r.norm());
     }
     return cmd;
+  }
+
+  // A robot close ahead holds this one back: waiting in traffic is not a trap (§2.7). A moving
+  // one always counts. One that stands (static geometry by now) counts for traffic_patience:
+  // in a jam the queue ahead stands for seconds at a time, and boundary following around it
+  // takes the robot out of its lane into the crossing flows (warehouse_1000: most of the
+  // robot-time was circulation); a robot parked for good ahead is an obstacle like any other.
+  bool in_traffic(const detail::RobotTerm<T>& robot, T dt) noexcept {
+    const Params<T>& p = params_;
+    if (robot.clearance_ahead < p.traffic_clearance) {
+      standing_wait_ = T(0);
+      return true;
+    }
+    if (!(stationary_.standing_ahead() < p.traffic_clearance)) {
+      standing_wait_ = T(0);
+      return false;
+    }
+    standing_wait_ += dt;
+    return standing_wait_ < p.traffic_patience;
   }
 
   // §2.7: detect a trap from missing progress, then follow the boundary until the goal is
@@ -625,6 +644,7 @@ class GoalController {
   StepInfo<T> info_{};
   detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
   detail::StationaryRobots<T, MaxRays> stationary_{};
+  T standing_wait_ = T(0);  // how long a standing robot has been the traffic ahead [s]
   bool delivered_ = false;
   // trap detection history (ring of the last T_p/T_c ticks)
   int history_len_ = 1;

@@ -94,6 +94,10 @@ struct Params {
   T traffic_clearance = T(0.5);  ///< a robot ahead (|alpha| < 90 deg) closer than this is
                                  ///< traffic: the tick does not count toward trap detection
                                  ///< [m], >= 0 (0 = off, the method's §2.7 as written)
+  T traffic_patience = T(10);    ///< a robot standing within traffic_clearance ahead (one seen
+                                 ///< as static geometry, stationary_time) is traffic too, for
+                                 ///< this long; then waiting for it counts toward trap detection
+                                 ///< (it may be parked for good) [s], >= 0 (0 = never traffic)
   T stall_time = T(20);  ///< circulating without moving c_ref for this long: stalled (a gap it
                          ///< cannot pass); the episode takes the other hand, the second time it
                          ///< ends [s]; >= 0 (0 = off)
@@ -162,12 +166,12 @@ template <class T>
       positive(p.trap_window) && p.trap_window > p.control_period && positive(p.trap_progress) &&
       p.trap_progress < T(1) && non_negative(p.leave_margin) && positive(p.c_ref) &&
       non_negative(p.k_c) && positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
-      non_negative(p.traffic_clearance) && non_negative(p.stationary_time) &&
-      non_negative(p.stall_time) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
-      non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) && positive(p.a2) &&
-      positive(p.est_alpha) && p.est_alpha <= T(1) && non_negative(p.est_v_threshold) &&
-      positive(p.est_window) && non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
-      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.traffic_clearance) && non_negative(p.traffic_patience) &&
+      non_negative(p.stationary_time) && non_negative(p.stall_time) && positive(p.apf_d_star) &&
+      positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
+      positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
+      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
+      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;

@@ -288,6 +288,50 @@ TEST(ControllerRobots, StandingRobotIsStaticMovingOneIsNot) {
   }
 }
 
+// First tick in circulation of a robot held in place before a wall at x = 1 (clearance 0.75 m,
+// engaged) with a disc ahead that `disc_at(t)` places; -1 if none within t_max.
+template <class DiscAt>
+double first_circulation(const Params<double>& p, DiscAt disc_at, double t_max) {
+  GoalController<double, 360> ctl(p);
+  const Pose2<double> me{0, 0, 0};
+  const std::vector<Segment> wall = {{1.0, -3, 1.0, 3}};
+  RayScan<double, 360> scan;
+  Command<double> cmd;
+  for (int k = 0; 0.1 * k < t_max; ++k) {
+    scan_at(me, wall, {disc_at(0.1 * k)}, scan);
+    EXPECT_EQ(ctl.step(me, Vec2<double>(10, 0), scan, 0.1, cmd), Status::kOk);
+    if (ctl.info().mode == Mode::kCirculate) {
+      return 0.1 * k;
+    }
+  }
+  return -1;
+}
+
+TEST(ControllerRobots, StandingRobotAheadIsTrafficForTrafficPatience) {
+  // no progress for trap_window (8 s) of ticks that are not traffic starts an episode. A robot
+  // standing 0.2 m ahead becomes static geometry after stationary_time (2 s); it counts as
+  // traffic for traffic_patience more, then the wait counts as it would for a wall
+  using testing::Disc;
+  Params<double> p = default_params<double>();
+  const auto standing = [](double) {
+    return Disc{0.7, 0, 0.25, 1};
+  };
+  const auto far_away = [](double) {
+    return Disc{-50, 0, 0.25, 1};
+  };
+  const double wall_only = first_circulation(p, far_away, 60);
+  EXPECT_NEAR(wall_only, p.trap_window, 0.25);
+  const double patient = first_circulation(p, standing, 60);
+  EXPECT_NEAR(patient, p.stationary_time + p.traffic_patience + p.trap_window, 0.35);
+  p.traffic_patience = 0;
+  const double impatient = first_circulation(p, standing, 60);
+  EXPECT_NEAR(impatient, p.stationary_time + p.trap_window, 0.35);
+  // a robot return that is never taken for standing (stationary_time = 0: every robot is
+  // one that moves) is traffic for good
+  p.stationary_time = 0;
+  EXPECT_EQ(first_circulation(p, standing, 60), -1);
+}
+
 TEST(ControllerGoal, GoalNextToWallIsReachedWithGnron) {
   // goal 0.45 m in front of a wall (§8 GNRON test)
   const std::vector<Segment> wall = {{5.45, -3, 5.45, 3}};

@@ -372,11 +372,11 @@ route = [[1, 3], [4, 3]]
 TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size
-  EXPECT_EQ(sizeof(Params<double>), 448u) << "vpf::Params changed: map the new field";
+  EXPECT_EQ(sizeof(Params<double>), 456u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
   for (const char* k : {"radius", "v_max", "k_t", "safety_sector", "est_window", "slot_seek_time",
                         "slot_seek_near", "dead_reckon_time", "agv_lookahead", "agv_safety_sector",
-                        "escape", "omega_mode", "control_period"}) {
+                        "traffic_patience", "escape", "omega_mode", "control_period"}) {
     EXPECT_NE(canon.find(std::string("\n") + k + " = "), std::string::npos) << k;
   }
 }

@@ -172,6 +172,7 @@ class StationaryRobots {
  public:
   void reset() noexcept {
     clock_ = T(0);
+    standing_ahead_ = std::numeric_limits<T>::infinity();
     old_.valid = false;
     new_.valid = false;
   }
@@ -181,6 +182,7 @@ class StationaryRobots {
                                       const Params<T>& p, T dt) noexcept {
     out_ = scan;
     clock_ += dt;
+    standing_ahead_ = std::numeric_limits<T>::infinity();
     if (!(p.stationary_time > T(0))) {
       return out_;
     }
@@ -214,7 +216,13 @@ class StationaryRobots {
         ++end;
       }
       for (int j = k; j < end && any; ++j) {
-        out_.hit[static_cast<std::size_t>(j)] = HitClass::kStatic;
+        const auto ju = static_cast<std::size_t>(j);
+        out_.hit[ju] = HitClass::kStatic;
+        T r;
+        bool has_return;
+        if (std::abs(wrap(scan.angle[ju])) < kPi<T> / T(2) && ray_range(scan, j, r, has_return)) {
+          standing_ahead_ = std::min(standing_ahead_, r - p.radius);
+        }
       }
       k = end;
     }
@@ -233,6 +241,10 @@ class StationaryRobots {
     }
     return out_;
   }
+
+  /// Clearance to the closest return of the last classify() that it marked static and that
+  /// lies in the front half-plane (|alpha| < pi/2), like RobotTerm::clearance_ahead [m].
+  T standing_ahead() const noexcept { return standing_ahead_; }
 
  private:
   struct Snapshot {
@@ -271,6 +283,7 @@ class StationaryRobots {
   }
 
   T clock_ = T(0);
+  T standing_ahead_ = std::numeric_limits<T>::infinity();
   Snapshot old_{};
   Snapshot new_{};
   RayScan<T, MaxRays> out_{};
