@@ -101,6 +101,12 @@ def main():
         "fov_deg = 360",
         "range_max = 5",
         "noise_sigma = 0.02",
+        "",
+        "[controller]",
+        "# A traffic rule: every robot passes every station the same way round (turning right, as",
+        "# it does at a robot). Each taking its own goal's side, the four flows met head-on at the",
+        "# station corners and jammed the centre (data/scenarios/README.md, warehouse_1000).",
+        'vortex_sign = "ccw"',
     ]
     for name, cx, cy, pts in sts:
         lines += ["", "[[stations]]", f'name = "{name}"',

@@ -6,6 +6,7 @@
 /// documented key by key in data/scenarios/README.md.
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -453,6 +454,11 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   if (auto it = tab.get("obstacle_mode")) {
     p.obstacle_mode = it->choice({"all_clusters", "closest"}) == 0 ? vpf::ObstacleMode::kAllClusters
                                                                    : vpf::ObstacleMode::kClosest;
+  }
+  if (auto it = tab.get("vortex_sign")) {
+    constexpr std::array<vpf::VortexSign, 3> kSigns{
+        vpf::VortexSign::kGoal, vpf::VortexSign::kCounterClockwise, vpf::VortexSign::kClockwise};
+    p.vortex_sign = kSigns[it->choice({"goal", "ccw", "cw"})];
   }
   if (auto it = tab.get("omega_mode")) {
     p.omega_mode = it->choice({"resultant", "paper_sum"}) == 0 ? vpf::OmegaMode::kResultant
@@ -1913,6 +1919,9 @@ void emit_params(Emitter& e, const vpf::Params<double>& p) {
   e.boolean("escape", p.escape);
   e.str("obstacle_mode",
         p.obstacle_mode == vpf::ObstacleMode::kClosest ? "closest" : "all_clusters");
+  e.str("vortex_sign", p.vortex_sign == vpf::VortexSign::kCounterClockwise ? "ccw"
+                       : p.vortex_sign == vpf::VortexSign::kClockwise      ? "cw"
+                                                                           : "goal");
   e.str("omega_mode", p.omega_mode == vpf::OmegaMode::kPaperSum ? "paper_sum" : "resultant");
   e.str("speed_mode", p.speed_mode == vpf::SpeedMode::kMagnitude ? "magnitude" : "projection");
 }

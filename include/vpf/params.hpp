@@ -29,6 +29,13 @@ enum class ObstacleMode : std::uint8_t {
   kClosest = 1,      ///< only the cluster holding the closest return (the paper's single ray)
 };
 
+/// Which way a spiral vortex turns around a newly seen obstacle cluster (s_C, method.md §2.4).
+enum class VortexSign : std::uint8_t {
+  kGoal = 0,              ///< the side of the goal, free space on a tie (§2.4; default)
+  kCounterClockwise = 1,  ///< always +1: every robot turns right at an obstacle, as at a robot
+  kClockwise = 2,         ///< always -1: every robot turns left
+};
+
 /// Which law drives a goal-seeking robot.
 enum class Method : std::uint8_t {
   kVelocityPotential = 0,  ///< uniform flow + spiral vortices (the paper)
@@ -61,6 +68,8 @@ struct Params {
   T tau_tie = T(0.1);     ///< |tangent . goal| below this is a tie, in [0, 1)
   bool gap_close = true;  ///< merge clusters across see-through sub-robot gaps (§2.2 2b)
   ObstacleMode obstacle_mode = ObstacleMode::kAllClusters;  ///< cluster combination
+  VortexSign vortex_sign = VortexSign::kGoal;  ///< the vortex's sense around a new cluster: a
+                                               ///< fixed one is a traffic rule for crowds
   T release_factor = T(1.2);  ///< engagement drops beyond release_factor*rho_OR ...
   T release_time = T(1.0);    ///< ... for this long [s]
   // heading law (§2.6)

@@ -108,6 +108,31 @@ TYPED_TEST(ControllerTyped, ExactTieIsBrokenTheSameWayEveryTime) {
   EXPECT_EQ(c1.omega, c2.omega);
 }
 
+TYPED_TEST(ControllerTyped, FixedVortexSignTurnsTheSameWayWhateverTheGoalSide) {
+  using T = TypeParam;
+  // a wall 0.45 m ahead across the heading; the goal lies beyond it, once to the left and once to
+  // the right
+  const std::vector<Segment> wall = {{0.7, -1.0, 0.7, 1.5}};
+  RayScan<T, 360> s;
+  scan_at(Pose2<T>{}, wall, {}, s);
+  const auto first_omega = [&s](VortexSign sign, T goal_y) {
+    Params<T> p = default_params<T>();
+    p.vortex_sign = sign;
+    GoalController<T, 360> ctl(p);
+    Command<T> cmd;
+    EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), goal_y), s, T(0.1), cmd), Status::kOk);
+    return cmd.omega;
+  };
+  // §2.4: toward the goal's side
+  EXPECT_GT(first_omega(VortexSign::kGoal, T(0.8)), T(0.1));
+  EXPECT_LT(first_omega(VortexSign::kGoal, T(-0.8)), T(-0.1));
+  // s = +1 everywhere: the tangent R(+pi/2) N points to -y, a right turn, as at a robot
+  EXPECT_LT(first_omega(VortexSign::kCounterClockwise, T(0.8)), T(-0.1));
+  EXPECT_LT(first_omega(VortexSign::kCounterClockwise, T(-0.8)), T(-0.1));
+  EXPECT_GT(first_omega(VortexSign::kClockwise, T(0.8)), T(0.1));
+  EXPECT_GT(first_omega(VortexSign::kClockwise, T(-0.8)), T(0.1));
+}
+
 TYPED_TEST(ControllerTyped, CorridorWallsCancel) {
   using T = TypeParam;
   // 1.4 m corridor along x; robot on the centre line, goal ahead

@@ -374,11 +374,43 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // data/scenarios/README.md; then update this size
   EXPECT_EQ(sizeof(Params<double>), 456u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
-  for (const char* k : {"radius", "v_max", "k_t", "safety_sector", "est_window", "slot_seek_time",
-                        "slot_seek_near", "dead_reckon_time", "agv_lookahead", "agv_safety_sector",
-                        "traffic_patience", "escape", "omega_mode", "control_period"}) {
+  for (const char* k :
+       {"radius", "v_max", "k_t", "safety_sector", "est_window", "slot_seek_time", "slot_seek_near",
+        "dead_reckon_time", "agv_lookahead", "agv_safety_sector", "traffic_patience", "escape",
+        "omega_mode", "vortex_sign", "control_period"}) {
     EXPECT_NE(canon.find(std::string("\n") + k + " = "), std::string::npos) << k;
   }
+}
+
+TEST(ScenarioTest, VortexSignIsTheWarehouseTrafficRuleAndGoalElsewhere) {
+  const Scenario wh = sim::load_scenario("warehouse_1000");
+  ASSERT_FALSE(wh.robots.empty());
+  for (const auto& r : wh.robots) {
+    ASSERT_EQ(r.params.vortex_sign, VortexSign::kCounterClockwise) << r.name;
+  }
+  EXPECT_NE(sim::canonical_text(wh).find("\nvortex_sign = \"ccw\"\n"), std::string::npos);
+  const Scenario np = sim::load_scenario("narrow_passage");
+  for (const auto& r : np.robots) {
+    EXPECT_EQ(r.params.vortex_sign, VortexSign::kGoal) << r.name;
+  }
+  TempDir dir;
+  const std::string path = dir.write("cw.toml", R"(description = "cw"
+
+[world]
+min = [0, 0]
+max = [10, 10]
+
+[controller]
+vortex_sign = "cw"
+
+[[robots]]
+name = "R0"
+start = { x = 1, y = 1, theta_deg = 0 }
+goal = [8, 8]
+)");
+  const Scenario cw = sim::load_scenario(path);
+  EXPECT_EQ(cw.robots[0].params.vortex_sign, VortexSign::kClockwise);
+  EXPECT_NE(sim::canonical_text(cw).find("\nvortex_sign = \"cw\"\n"), std::string::npos);
 }
 
 TEST(ScenarioTest, ControllerTablesLayerAndFileControllerNameApplies) {
@@ -734,6 +766,9 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        ":14:1: ", "robots[0].controller.safety_sector: angles are given in degrees"},
       {"bad enum", m + "\n[robots.controller]\nomega_mode = \"paper\"\n",
        ":14:14: ", "robots[0].controller.omega_mode: unknown value \"paper\""},
+      {"bad vortex sign", m + "\n[robots.controller]\nvortex_sign = \"right\"\n", ":14:15: ",
+       "robots[0].controller.vortex_sign: unknown value \"right\" (expected one of \"goal\", "
+       "\"ccw\", \"cw\")"},
       {"world inverted", "description = \"x\"\n[world]\nmin = [0, 0]\nmax = [0, 10]\n",
        ":4:7: ", "world.max: world max must exceed min"},
       {"world min not a pair", "description = \"x\"\n[world]\nmin = [0]\nmax = [1, 1]\n",

@@ -598,6 +598,14 @@ class ObstacleField {
         continue;
       }
       cl.is_new = true;
+      // A fixed sense is a traffic rule: where four flows cross between stations (warehouse_1000)
+      // robots that each took their goal's side met head-on at every station corner; with one
+      // sense for all, as the inter-robot term's keep-right already is, the flows go round.
+      if (p.vortex_sign == VortexSign::kCounterClockwise ||
+          p.vortex_sign == VortexSign::kClockwise) {
+        cl.sign = p.vortex_sign == VortexSign::kCounterClockwise ? 1 : -1;
+        continue;
+      }
       const Vec2<T> t_plus = perp(cl.normal);
       const T tau = t_plus.dot(g_ref);
       if (std::abs(tau) > p.tau_tie) {
