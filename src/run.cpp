@@ -22,8 +22,9 @@
 ///   an obstacle for the others. Every contact onset counts in `collisions`, also for robots
 ///   already done (a robot-robot contact counts once for each robot).
 /// - stuck: not done, not circulating, and it stayed within stuck_distance of one point for
-///   stuck_time (default 20 s: longer than the 8 s trap window plus the time the escape mode
-///   needs to start moving); it is stopped.
+///   stuck_time (default 20 s: longer than the escape mode can take to start, 18 s at worst
+///   with the default parameters: stationary_time 2 s before a robot that stopped ahead is
+///   static, traffic_patience 8 s of waiting for it, then the 8 s trap window); it is stopped.
 ///   An AGV in its safety stop (Mode::kWaiting) is never stuck: it waits for the way to clear,
 ///   as a plant's vehicle does (its waiting time and `blocked` say what that cost).
 /// - timeout: none of the above by t_max. In `paper` termination the run ends when the first

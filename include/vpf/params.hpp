@@ -103,10 +103,13 @@ struct Params {
   T traffic_clearance = T(0.5);  ///< a robot ahead (|alpha| < 90 deg) closer than this is
                                  ///< traffic: the tick does not count toward trap detection
                                  ///< [m], >= 0 (0 = off, the method's §2.7 as written)
-  T traffic_patience = T(10);    ///< a robot standing within traffic_clearance ahead (one seen
+  T traffic_patience = T(8);     ///< a robot standing within traffic_clearance ahead (one seen
                                  ///< as static geometry, stationary_time) is traffic too, for
                                  ///< this long; then waiting for it counts toward trap detection
-                                 ///< (it may be parked for good) [s], >= 0 (0 = never traffic)
+                                 ///< (it may be parked for good) [s], >= 0 (0 = never traffic).
+                                 ///< stationary_time + this + trap_window (18 s) is how long the
+                                 ///< escape can take to start: keep it under the simulator's
+                                 ///< stuck_time (20 s)
   T stall_time = T(20);  ///< circulating without moving c_ref for this long: stalled (a gap it
                          ///< cannot pass); the episode takes the other hand, the second time it
                          ///< ends [s]; >= 0 (0 = off)

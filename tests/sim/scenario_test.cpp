@@ -135,6 +135,13 @@ TEST(ScenarioTest, EveryShippedScenarioLoadsAndKeepsTheInvariants) {
       EXPECT_LT(r.params.v_max * s.control_period, 2.0);
       EXPECT_LE(r.params.v_max * s.control_period / s.substeps, r.params.radius / 4 + 1e-12);
       EXPECT_DOUBLE_EQ(r.params.control_period, s.control_period);
+      // "stuck" means the escape mode had its chance: waiting behind a robot that stopped for
+      // good, the escape starts after stationary_time + traffic_patience + trap_window at worst
+      if (r.params.escape) {
+        EXPECT_LT(r.params.stationary_time + r.params.traffic_patience + r.params.trap_window,
+                  s.termination.stuck_time)
+            << r.name;
+      }
       EXPECT_GE(r.sensor.rays, 1);
       EXPECT_LE(r.sensor.rays, sim::kMaxRays);
       // the noise of issue #5 on every scenario
