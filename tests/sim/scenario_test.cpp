@@ -401,20 +401,8 @@ TEST(ScenarioTest, VortexSignIsTheWarehouseTrafficRuleAndGoalElsewhere) {
     EXPECT_EQ(r.params.vortex_sign, VortexSign::kGoal) << r.name;
   }
   TempDir dir;
-  const std::string path = dir.write("cw.toml", R"(description = "cw"
-
-[world]
-min = [0, 0]
-max = [10, 10]
-
-[controller]
-vortex_sign = "cw"
-
-[[robots]]
-name = "R0"
-start = { x = 1, y = 1, theta_deg = 0 }
-goal = [8, 8]
-)");
+  const std::string path =
+      dir.write("cw.toml", std::string(kMinimal) + "[robots.controller]\nvortex_sign = \"cw\"\n");
   const Scenario cw = sim::load_scenario(path);
   EXPECT_EQ(cw.robots[0].params.vortex_sign, VortexSign::kClockwise);
   EXPECT_NE(sim::canonical_text(cw).find("\nvortex_sign = \"cw\"\n"), std::string::npos);
