@@ -14,6 +14,7 @@ set -euo pipefail
 #   libfcl-dev libccd-dev       broad-phase and primitive clearance queries
 #   libtomlplusplus-dev         scenario files (best diagnostics, strict about duplicate keys)
 #   libcli11-dev                vpfsim command line
+#   libssl-dev                  SHA-256 of outputs and of the executable (manifest.json, resume)
 #   libgtest-dev libgmock-dev   unit tests
 #   libbenchmark-dev            benchmarks registered in ctest
 #   clang-format                format check in CI
@@ -22,7 +23,7 @@ set -euo pipefail
 #   slurm-wlm munge python3     the cluster test runs a real single-node Slurm
 #   time                        the soak test reads peak memory from GNU time
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
-  libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
+  libtomlplusplus-dev libcli11-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   librsvg2-bin libxml2-utils gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
   slurm-wlm munge python3 time)
 if [[ "${1:-}" == "--full" ]]; then

@@ -608,7 +608,7 @@ struct Simulation::Impl {
 
   /// Trajectory: the state at the start of the tick with the command computed from it.
   void record() {
-    if (!options.record_trajectory) {
+    if (!options.record_trajectory && !options.on_sample) {
       return;
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -628,7 +628,11 @@ struct Simulation::Impl {
       s.formation_error_m = b.leader >= 0 ? b.err_l : 0.0;
       s.formation_error_rad = b.leader >= 0 ? b.err_psi : 0.0;
       s.target = b.leader >= 0 ? b.target : -1;
-      trajectory.push_back(std::move(s));
+      if (options.on_sample) {
+        options.on_sample(s);
+      } else {
+        trajectory.push_back(std::move(s));
+      }
     }
   }
 

@@ -45,6 +45,7 @@ if(VPF_BUILD_SIM)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
       ${PROJECT_SOURCE_DIR}/apps/vpfsim)
+    target_link_libraries(app_tests PRIVATE OpenSSL::Crypto)
   endif()
 endif()
 

@@ -258,63 +258,100 @@ inline bool is_missing_or_empty(const fs::path& dir) {
   return fs::is_directory(dir, ec) && fs::is_empty(dir, ec);
 }
 
-/// An exclusive advisory lock on `<dir>/.lock` (flock), held for the life of the object and
-/// inherited by forked workers: two vpfsim processes never write one directory.
+/// The lock file of a run directory.
+inline constexpr const char* kLockName = ".lock";
+
 /// The lock's descriptor, for forked workers to close at once: a worker holding it would keep
 /// the directory locked after its parent was killed, until the kernel reaps the worker.
 inline int g_lock_fd = -1;
 
+/// An exclusive advisory lock on `<dir>/.lock` (flock; a file rather than the directory itself,
+/// since NFS emulates flock with POSIX locks, which need a file open for writing), held for the
+/// life of the object: two vpfsim processes never write one directory. The file is removed on
+/// release, so a finished run leaves none behind; a waiter that locked the removed file notices
+/// (its inode is no longer the path's) and tries again on the new one.
 class DirLock {
  public:
   DirLock() = default;
   DirLock(const DirLock&) = delete;
   DirLock& operator=(const DirLock&) = delete;
 
-  ~DirLock() {
-    if (fd_ >= 0) {
-      ::close(fd_);
-      g_lock_fd = -1;
-    }
-  }
+  ~DirLock() { release(remove_on_release_); }
 
   /// Takes the lock, waiting up to 3 s; false (with `holder` set to the recorded pid, if any)
   /// when another process still has it. Throws IoError when the lock file cannot be created.
   bool acquire(const fs::path& dir, std::string& holder) {
-    const fs::path path = dir / ".lock";
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) {
-      throw IoError("cannot create " + path.string() + ": " + errno_text(errno));
-    }
+    path_ = dir / kLockName;
     // workers of a run killed a moment ago still hold the lock until the kernel has reaped
     // them (PR_SET_PDEATHSIG is asynchronous): give them a few seconds before refusing
-    bool locked = false;
-    for (int attempt = 0; attempt < 60 && !locked; ++attempt) {
-      locked = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
-      if (!locked) {
-        ::usleep(50000);
+    for (int attempt = 0; attempt < 60; ++attempt) {
+      created_ = false;
+      fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+      if (fd_ >= 0) {
+        created_ = true;
+      } else if (errno == EEXIST) {
+        fd_ = ::open(path_.c_str(), O_RDWR | O_CLOEXEC);
       }
-    }
-    if (!locked) {
-      holder = read_file(path).value_or("");
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) {
-        holder.pop_back();
+      if (fd_ < 0) {
+        if (errno == ENOENT) {
+          continue;  // removed by its holder between our two opens
+        }
+        throw IoError("cannot create " + path_.string() + ": " + errno_text(errno));
+      }
+      if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) {
+        struct stat mine {};
+
+        struct stat now {};
+
+        if (::fstat(fd_, &mine) == 0 && ::stat(path_.c_str(), &now) == 0 &&
+            mine.st_ino == now.st_ino && mine.st_dev == now.st_dev) {
+          g_lock_fd = fd_;
+          remove_on_release_ = created_;
+          // record who holds it (informational only)
+          if (::ftruncate(fd_, 0) == 0) {
+            const std::string pid = std::to_string(::getpid()) + "\n";
+            const ssize_t written = ::pwrite(fd_, pid.data(), pid.size(), 0);
+            (void)written;
+          }
+          return true;
+        }
+        // we locked a file its holder had just removed: not the lock any more
       }
       ::close(fd_);
       fd_ = -1;
-      return false;
+      ::usleep(50000);
     }
-    g_lock_fd = fd_;
-    // record who holds it (informational only)
-    if (::ftruncate(fd_, 0) == 0) {
-      const std::string pid = std::to_string(::getpid()) + "\n";
-      const ssize_t written = ::pwrite(fd_, pid.data(), pid.size(), 0);
-      (void)written;
+    holder = read_file(path_).value_or("");
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) {
+      holder.pop_back();
     }
-    return true;
+    return false;
+  }
+
+  /// Whether the destructor removes the lock file: by default only when acquire() made it (a
+  /// directory of someone else's keeps no trace of a refused run); a run sets it once the
+  /// directory is known to be a vpfsim run directory.
+  void remove_on_release(bool remove) { remove_on_release_ = remove; }
+
+  /// Unlocks; with `remove_file` the lock file goes first (while still locked, so no other
+  /// process can hold it at that moment).
+  void release(bool remove_file) {
+    if (fd_ < 0) {
+      return;
+    }
+    if (remove_file) {
+      ::unlink(path_.c_str());
+    }
+    ::close(fd_);
+    fd_ = -1;
+    g_lock_fd = -1;
   }
 
  private:
+  fs::path path_;
   int fd_ = -1;
+  bool created_ = false;
+  bool remove_on_release_ = false;
 };
 
 /// Files in `dir` whose names start with `prefix` and end with `suffix`, sorted.

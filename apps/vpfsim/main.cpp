@@ -19,6 +19,7 @@
 #include "compare.hpp"
 #include "deps.hpp"
 #include "fsutil.hpp"
+#include "identity.hpp"
 #include "merge.hpp"
 #include "render.hpp"
 #include "report.hpp"
@@ -182,14 +183,9 @@ Loaded load(const RunArgs& a, const std::vector<std::string>& argv) {
   p.trajectories = !a.no_trajectories;
   p.argv = argv;
   p.vpf_version = VPF_VERSION_STRING;
+  p.binary = vpfsim::self_identity();
   p.dependencies = vpfsim::dependency_versions();
   return l;
-}
-
-bool looks_like_run_dir(const path& dir) {
-  std::error_code ec;
-  return vpfsim::fs::exists(dir / "manifest.json", ec) || vpfsim::fs::exists(dir / "seeds", ec) ||
-         vpfsim::fs::exists(dir / ".lock", ec);
 }
 
 std::string shell_words(const std::vector<std::string>& argv) {
@@ -225,6 +221,7 @@ struct MainOptions {
   bool overwrite = false;
   std::string shard;
   bool quiet = false;
+  bool out_given = false;  ///< --out was on the command line (an empty one is an error)
 };
 
 int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::string>& argv) {
@@ -252,29 +249,20 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   p.resume = m.resume;
   p.overwrite = m.overwrite;
 
-  // the output directory, checked before anything is written
+  // the output directory; whether it may be used is checked by execute() once it holds the
+  // directory's lock (two runs started at once must not both find it empty)
   bool new_default_dir = false;
   const path runs_dir = path("runs") / p.scenario_name;
+  if (m.out_given && m.out.empty()) {
+    throw vpfsim::UsageError(
+        "--out: the directory name is empty (omit --out for the default "
+        "runs/<scenario>/<time>/)");
+  }
   if (!m.out.empty()) {
     p.out = m.out;
     std::error_code ec;
     if (vpfsim::fs::exists(p.out, ec) && !vpfsim::fs::is_directory(p.out, ec)) {
       throw vpfsim::UsageError("--out " + m.out + " exists and is not a directory");
-    }
-    if (!vpfsim::is_missing_or_empty(p.out)) {
-      if (m.resume) {
-        vpfsim::check_resumable(p);
-      } else if (m.overwrite) {
-        if (!looks_like_run_dir(p.out)) {
-          throw vpfsim::UsageError("--overwrite: " + m.out +
-                                   " does not look like a vpfsim output directory; refusing to "
-                                   "delete anything in it");
-        }
-      } else {
-        throw vpfsim::UsageError("--out " + m.out +
-                                 " exists and is not empty; use --resume to continue that run, "
-                                 "--overwrite to replace it, or another directory");
-      }
     }
   } else if (m.resume) {
     // continue the most recent run of this scenario
@@ -288,7 +276,6 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
     if (ec) {
       p.out = latest;
     }
-    vpfsim::check_resumable(p);
   } else if (m.overwrite) {
     throw vpfsim::UsageError("--overwrite needs --out DIR");
   } else {
@@ -317,9 +304,10 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
 
   const vpf::sim::Scenario& sc = l.scenario;
-  const vpfsim::SeedFn fn = [&sc](std::uint64_t seed, bool traj) {
+  const vpfsim::SeedFn fn = [&sc](std::uint64_t seed, const vpf::sim::SampleSink& sink) {
     vpf::sim::RunOptions o;
-    o.record_trajectory = traj;
+    o.record_trajectory = false;
+    o.on_sample = sink;
     return vpf::sim::run_seed(sc, seed, o);
   };
   const vpfsim::RunReport r = vpfsim::execute(p, fn);
@@ -396,7 +384,7 @@ int merge_command(const std::vector<std::string>& dirs, const std::string& out, 
     throw vpfsim::UsageError("merge: --out DIR is required");
   }
   std::vector<path> inputs(dirs.begin(), dirs.end());
-  const auto res = vpfsim::merge_runs(inputs, out, argv, VPF_VERSION_STRING);
+  const auto res = vpfsim::merge_runs(inputs, out, argv, vpfsim::self_identity());
   // the same picture a single-machine run draws (merged runs are whole runs)
   if (res.plan.trajectories && !res.plan.all_seeds.empty() && res.report.crashed == 0) {
     write_first_picture(scenario_of_run(out), out, res.plan.all_seeds.front());
@@ -770,10 +758,11 @@ int vpfsim_main(int argc, char** argv) {
                  "Seeds run in parallel, one worker process each (default: the usable cores, or "
                  "SLURM_CPUS_PER_TASK)")
       ->type_name("J");
-  app.add_option("--out,-o", mo.out,
-                 "Output directory (default: runs/<scenario>/<UTC timestamp>/); must be new or "
-                 "empty unless --resume or --overwrite")
-      ->type_name("DIR");
+  CLI::Option* out_option =
+      app.add_option("--out,-o", mo.out,
+                     "Output directory (default: runs/<scenario>/<UTC timestamp>/); must be new or "
+                     "empty unless --resume or --overwrite")
+          ->type_name("DIR");
   app.add_flag("--resume", mo.resume,
                "Continue an interrupted run in --out DIR (or runs/<scenario>/latest): skip seeds "
                "already done, redo the rest; refused if the scenario or options differ");
@@ -898,6 +887,7 @@ int vpfsim_main(int argc, char** argv) {
     return fail(kExitUsage, std::string(e.what()) + " (see vpfsim --help)");
   }
 
+  mo.out_given = out_option->count() > 0;
   try {
     const bool run_opts_given =
         !run.scenario.empty() || !run.seeds.empty() || !run.controller.empty() ||

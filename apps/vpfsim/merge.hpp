@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "fsutil.hpp"
+#include "identity.hpp"
 #include "json.hpp"
 #include "records.hpp"
 #include "runner.hpp"
@@ -33,21 +34,15 @@ class MergeError : public std::runtime_error {
 /// files); throws UsageError when it is missing or not ours.
 inline Json read_manifest(const fs::path& dir) {
   const fs::path path = dir / "manifest.json";
-  const auto text = read_file(path);
-  if (!text) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
     throw UsageError(dir.string() + " is not a vpfsim run directory (no manifest.json)");
   }
-  auto m = Json::parse(*text, "seed_status");
-  if (!m || !m->is_object() ||
-      m->get_string("format") != std::optional<std::string>("vpfsim-run") ||
-      m->get("identity") == nullptr) {
+  auto m = read_vpfsim_manifest(dir);
+  if (!m) {
     throw UsageError(path.string() + " is not a vpfsim manifest");
   }
   return *m;
-}
-
-inline std::vector<std::uint64_t> seeds_from_text(const std::string& compact) {
-  return compact.empty() ? std::vector<std::uint64_t>{} : parse_seed_spec(compact);
 }
 
 /// The plan fields a manifest records (for the merged manifest).
@@ -74,6 +69,9 @@ inline RunPlan plan_from_manifest(const Json& m) {
   }
   p.trajectories = m.get_bool("trajectories").value_or(true);
   p.vpf_version = m.get_string("vpf_version").value_or("unknown");
+  if (const auto b = BinaryIdentity::from_json(m.get("binary"))) {
+    p.binary = *b;
+  }
   if (const Json* d = m.get("dependencies"); d != nullptr) {
     p.dependencies = *d;
   }
@@ -85,9 +83,11 @@ struct MergeResult {
   RunPlan plan;
 };
 
-/// Merges `inputs` into `out`. Throws UsageError (exit 2) or MergeError (exit 1).
+/// Merges `inputs` into `out`. Throws UsageError (exit 2) or MergeError (exit 1). `merger` is
+/// the binary doing the merge (recorded as `merged_by`; the merged run's `binary` is the one
+/// that ran the seeds, which every input must share).
 inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::path& out,
-                              const std::vector<std::string>& argv, const std::string& version) {
+                              const std::vector<std::string>& argv, const BinaryIdentity& merger) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = utc_now();
   if (inputs.empty()) {
@@ -100,16 +100,28 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
     manifests.push_back(read_manifest(d));
   }
   RunPlan plan = plan_from_manifest(manifests.front());
+  if (plan.binary.sha256.empty()) {
+    throw UsageError("merge: " + inputs.front().string() +
+                     " was made by an older vpfsim that did not record its binary; re-run it");
+  }
   std::set<std::uint64_t> expected;
   std::string spec = plan.seeds_spec;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Json* id = manifests[i].get("identity");
     const Json* id0 = manifests[0].get("identity");
-    for (const char* key : {"scenario_hash", "controller", "trajectories"}) {
+    for (const char* key : {"scenario_hash", "controller", "trajectories", "executable_sha256"}) {
       const Json* a = id->get(key);
       const Json* b = id0->get(key);
       const bool same = a != nullptr && b != nullptr && a->type() == b->type() &&
                         a->text() == b->text() && a->as_bool() == b->as_bool();
+      if (!same && std::string_view(key) == "executable_sha256") {
+        const auto bi = BinaryIdentity::from_json(manifests[i].get("binary"));
+        throw UsageError("merge: " + inputs[i].string() + " was made by another vpfsim binary (" +
+                         (bi ? bi->describe() : std::string("unknown")) + ") than " +
+                         inputs[0].string() + " (" + plan.binary.describe() +
+                         "); outputs are only byte-identical from one binary: re-run that "
+                         "shard with the same binary");
+      }
       if (!same) {
         throw UsageError("merge: " + inputs[i].string() + " and " + inputs[0].string() +
                          " differ in " + key + "; only runs of one configuration can be merged");
@@ -141,11 +153,14 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
       }
       const auto text = read_file(p.seeds / name);
       const auto rec = text ? parse_record(*text) : std::nullopt;
-      if (!rec || rec->seed != *seed || rec->hash != plan.hash) {
+      if (!rec || rec->seed != *seed || rec->hash != plan.hash ||
+          rec->executable_sha256 != plan.binary.sha256) {
         continue;
       }
-      std::error_code ec;
-      if (plan.trajectories && !rec->crashed() && !fs::exists(p.trajectory(*seed), ec)) {
+      // a trajectory counts only with the bytes its record names (not one that merely exists)
+      if (plan.trajectories && !rec->crashed() &&
+          (rec->trajectory_sha256.empty() ||
+           sha256_file(p.trajectory(*seed)) != rec->trajectory_sha256)) {
         continue;
       }
       const auto it = found.find(*seed);
@@ -172,25 +187,14 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
                      " (re-run those shards with --resume, then merge again); nothing written");
   }
 
-  // the output directory must be empty, unrelated, or a run of the same configuration
+  // the output directory: locked first, then checked (empty, or a run of the same
+  // configuration), so that a run or merge starting at the same moment cannot slip in between
   const RunPaths op(out);
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
     throw UsageError("merge: --out " + out.string() + " exists and is not a directory");
   }
-  if (fs::exists(out / "manifest.json", ec)) {
-    const Json om = read_manifest(out);
-    const Json* id = om.get("identity");
-    if (id->get_string("scenario_hash") != std::optional<std::string>(plan.hash) ||
-        id->get_string("controller") != std::optional<std::string>(plan.controller)) {
-      throw UsageError("merge: --out " + out.string() + " holds a run of another configuration");
-    }
-  } else if (fs::exists(out / "summary.csv", ec) || fs::exists(op.seeds, ec) ||
-             fs::exists(op.trajectories, ec)) {
-    throw UsageError("merge: --out " + out.string() +
-                     " holds vpfsim outputs without a manifest; refusing to mix them");
-  }
-
+  const bool existed = fs::exists(out, ec);
   fs::create_directories(out);
   DirLock lock;
   std::string holder;
@@ -198,6 +202,27 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
     throw UsageError(out.string() + " is in use by another vpfsim" +
                      (holder.empty() ? std::string() : " (pid " + holder + ")"));
   }
+  try {
+    if (fs::exists(out / "manifest.json", ec)) {
+      const Json om = read_manifest(out);
+      const Json* id = om.get("identity");
+      if (id->get_string("scenario_hash") != std::optional<std::string>(plan.hash) ||
+          id->get_string("controller") != std::optional<std::string>(plan.controller)) {
+        throw UsageError("merge: --out " + out.string() + " holds a run of another configuration");
+      }
+    } else if (fs::exists(out / "summary.csv", ec) || fs::exists(op.seeds, ec) ||
+               fs::exists(op.trajectories, ec)) {
+      throw UsageError("merge: --out " + out.string() +
+                       " holds vpfsim outputs without a manifest; refusing to mix them");
+    }
+  } catch (const UsageError&) {
+    if (!existed) {
+      lock.release(true);
+      fs::remove(out, ec);
+    }
+    throw;
+  }
+  lock.remove_on_release(true);
   remove_tmp_files(out);
   remove_tmp_files(op.seeds);
   remove_tmp_files(op.trajectories);
@@ -254,7 +279,8 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
     from.push(Json::string(fs::absolute(d, ec).string()));
   }
   extra.set("merged_from", from);
-  extra.set("merged_by_vpf_version", Json::string(version));
+  extra.set("merged_by_vpf_version", Json::string(merger.version));
+  extra.set("merged_by", merger.to_json());
   // the tables and the manifest all or none, as a run writes them
   const auto manifest =
       manifest_file(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),

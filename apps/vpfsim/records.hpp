@@ -5,17 +5,22 @@
 /// The deterministic output files of vpfsim and the per-seed record that marks a seed done.
 ///
 /// seeds/seed_NNNNNN.csv (the record, written atomically and last for its seed):
-///   line 1   `# vpfsim seed record v1 scenario_hash=<hash>`
+///   line 1   `# vpfsim seed record v2 scenario_hash=<hash> executable_sha256=<sha256:…|none>
+///            trajectory_sha256=<sha256:…|none>` (one line): the scenario, the binary that ran
+///            the seed, and the content hash of its trajectory file (none without one), so that
+///            --resume and merge never trust a file that merely exists (issue #16)
 ///   line 2   the summary.csv header, line 3 this seed's summary row
 ///   line 4   the robots.csv header, then one row per robot (as many as the `robots` column)
 ///   last     `# end`
 /// summary.csv and robots.csv are the headers plus these rows concatenated in seed order, so
 /// they are byte-identical however the seeds were scheduled, sharded, resumed or merged.
 
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <vpf/sim/run.hpp>
@@ -40,8 +45,60 @@ inline constexpr std::string_view kTrajectoryHeader =
     "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
     "formation_error_m,formation_error_rad,target";
 
-inline constexpr std::string_view kRecordMagic = "# vpfsim seed record v1 scenario_hash=";
+inline constexpr std::string_view kRecordMagic = "# vpfsim seed record v2 ";
 inline constexpr std::string_view kRecordEnd = "# end";
+
+/// What a record says about where its rows come from (its first line).
+struct RecordKeys {
+  std::string scenario_hash;      ///< fnv1a64 of the canonical scenario text
+  std::string executable_sha256;  ///< the binary that ran the seed ("" = unknown: `none`)
+  std::string trajectory_sha256;  ///< its trajectory file's bytes ("" = no trajectory: `none`)
+};
+
+/// `# vpfsim seed record v2 scenario_hash=… executable_sha256=… trajectory_sha256=…`.
+inline std::string record_head(const RecordKeys& k) {
+  const auto value = [](const std::string& v) {
+    return v.empty() ? std::string("none") : v;
+  };
+  std::string out(kRecordMagic);
+  out.append("scenario_hash=").append(k.scenario_hash);
+  out.append(" executable_sha256=").append(value(k.executable_sha256));
+  out.append(" trajectory_sha256=").append(value(k.trajectory_sha256));
+  return out;
+}
+
+/// The keys of a record's first line; nullopt unless it is exactly what record_head() writes.
+inline std::optional<RecordKeys> parse_record_head(std::string_view line) {
+  if (line.substr(0, kRecordMagic.size()) != kRecordMagic) {
+    return std::nullopt;
+  }
+  line.remove_prefix(kRecordMagic.size());
+  RecordKeys k;
+  for (const auto& [name, field] :
+       {std::pair<std::string_view, std::string*>{"scenario_hash=", &k.scenario_hash},
+        {"executable_sha256=", &k.executable_sha256},
+        {"trajectory_sha256=", &k.trajectory_sha256}}) {
+    if (line.substr(0, name.size()) != name) {
+      return std::nullopt;
+    }
+    line.remove_prefix(name.size());
+    const std::size_t end = std::min(line.find(' '), line.size());
+    *field = std::string(line.substr(0, end));
+    line.remove_prefix(end == line.size() ? end : end + 1);
+    if (field->empty() || field->find_first_of("\t\r,") != std::string::npos) {
+      return std::nullopt;
+    }
+  }
+  if (!line.empty() || k.scenario_hash == "none") {
+    return std::nullopt;
+  }
+  for (std::string* f : {&k.executable_sha256, &k.trajectory_sha256}) {
+    if (*f == "none") {
+      f->clear();
+    }
+  }
+  return k;
+}
 
 /// FNV-1a 64 of `text` as `fnv1a64:<16 hex digits>`.
 inline std::string fnv1a64(std::string_view text) {
@@ -119,9 +176,9 @@ inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb
 }
 
 /// The record of a finished seed.
-inline std::string make_record(const std::string& hash, const vpf::sim::SeedResult& r) {
-  std::string out;
-  out.append(kRecordMagic).append(hash).append("\n");
+inline std::string make_record(const RecordKeys& keys, const vpf::sim::SeedResult& r) {
+  std::string out = record_head(keys);
+  out.append("\n");
   out.append(kSummaryHeader).append("\n").append(summary_row(r)).append("\n");
   out.append(kRobotsHeader).append("\n");
   for (const auto& rb : r.robots) {
@@ -133,14 +190,14 @@ inline std::string make_record(const std::string& hash, const vpf::sim::SeedResu
 
 /// The record of a seed whose worker died (`reason`: SIGSEGV, exit_1, ...): outcome `crashed`,
 /// metrics empty, one `crashed` row per robot.
-inline std::string make_crash_record(const std::string& hash, std::uint64_t seed,
+inline std::string make_crash_record(const RecordKeys& keys, std::uint64_t seed,
                                      const std::vector<RobotLabel>& robots,
                                      const std::string& reason) {
   CsvRow s;
   s.integer(seed).str("crashed").empty().empty().empty().empty().empty().integer(robots.size());
   s.empty().empty().empty().empty().empty().str(reason).empty().empty();
-  std::string out;
-  out.append(kRecordMagic).append(hash).append("\n");
+  std::string out = record_head(keys);
+  out.append("\n");
   out.append(kSummaryHeader).append("\n").append(s.line()).append("\n");
   out.append(kRobotsHeader).append("\n");
   for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -158,7 +215,9 @@ inline std::string make_crash_record(const std::string& hash, std::uint64_t seed
 /// A record read back: the text of its rows and the fields the end-of-run table needs.
 struct SeedRecord {
   std::uint64_t seed = 0;
-  std::string hash;
+  std::string hash;  ///< the scenario's (RecordKeys::scenario_hash)
+  std::string executable_sha256;
+  std::string trajectory_sha256;
   std::string summary_line;
   std::vector<std::string> robot_lines;
   std::string outcome;
@@ -179,12 +238,14 @@ inline std::optional<SeedRecord> parse_record(std::string_view text) {
     return std::nullopt;
   }
   SeedRecord rec;
-  if (lines[0].substr(0, kRecordMagic.size()) != kRecordMagic) {
+  const auto keys = parse_record_head(lines[0]);
+  if (!keys) {
     return std::nullopt;
   }
-  rec.hash = std::string(lines[0].substr(kRecordMagic.size()));
-  if (rec.hash.empty() || lines[1] != kSummaryHeader || lines[3] != kRobotsHeader ||
-      lines.back() != kRecordEnd) {
+  rec.hash = keys->scenario_hash;
+  rec.executable_sha256 = keys->executable_sha256;
+  rec.trajectory_sha256 = keys->trajectory_sha256;
+  if (lines[1] != kSummaryHeader || lines[3] != kRobotsHeader || lines.back() != kRecordEnd) {
     return std::nullopt;
   }
   const auto fields = split_csv_line(lines[2]);
@@ -235,29 +296,35 @@ inline std::string assemble_robots(const std::vector<SeedRecord>& records) {
   return out;
 }
 
-/// trajectories/seed_NNNNNN.csv: one row per (tick, robot), in the order the run recorded them.
-/// `target` (an extension of the issue's columns, last so readers by name or position keep
-/// working) is the robot a follower follows that tick, -1 for other robots.
+/// One row of trajectories/seed_NNNNNN.csv (without the newline). `target` (an extension of the
+/// issue's columns, last so readers by name or position keep working) is the robot a follower
+/// follows that tick, -1 for other robots.
+inline std::string trajectory_row(const vpf::sim::TrajectorySample& s) {
+  CsvRow row;
+  row.num(s.time_s)
+      .integer(s.robot)
+      .num(s.x_m)
+      .num(s.y_m)
+      .num(s.theta_rad)
+      .num(s.v_mps)
+      .num(s.omega_radps)
+      .str(s.mode)
+      .str(s.status)
+      .num(s.clearance_m)
+      .num(s.formation_error_m)
+      .num(s.formation_error_rad)
+      .integer(s.target);
+  return row.line();
+}
+
+/// trajectories/seed_NNNNNN.csv: the header, then one row per (tick, robot) in the order the
+/// run recorded them. vpfsim streams the same rows to disk as the seed runs (runner.hpp).
 inline std::string trajectory_csv(const std::vector<vpf::sim::TrajectorySample>& samples) {
   std::string out(kTrajectoryHeader);
   out += '\n';
   out.reserve(samples.size() * 120 + out.size());
   for (const auto& s : samples) {
-    CsvRow row;
-    row.num(s.time_s)
-        .integer(s.robot)
-        .num(s.x_m)
-        .num(s.y_m)
-        .num(s.theta_rad)
-        .num(s.v_mps)
-        .num(s.omega_radps)
-        .str(s.mode)
-        .str(s.status)
-        .num(s.clearance_m)
-        .num(s.formation_error_m)
-        .num(s.formation_error_rad)
-        .integer(s.target);
-    out.append(row.line()).append("\n");
+    out.append(trajectory_row(s)).append("\n");
   }
   return out;
 }

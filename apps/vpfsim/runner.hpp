@@ -21,9 +21,11 @@
 #include <cstring>
 #include <ctime>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -34,6 +36,7 @@
 #include <vpf/sim/run.hpp>
 
 #include "fsutil.hpp"
+#include "identity.hpp"
 #include "json.hpp"
 #include "records.hpp"
 #include "seeds.hpp"
@@ -45,8 +48,11 @@
 
 namespace vpfsim {
 
-/// Runs one seed (the real one calls vpf::sim::run_seed; tests may pass a fake).
-using SeedFn = std::function<vpf::sim::SeedResult(std::uint64_t seed, bool record_trajectory)>;
+/// Runs one seed (the real one calls vpf::sim::run_seed; tests may pass a fake). `on_sample` is
+/// set when the run writes trajectories: the samples stream through it to the file as the seed
+/// runs. Samples left in SeedResult::trajectory (a fake that ignores the sink) are written too.
+using SeedFn =
+    std::function<vpf::sim::SeedResult(std::uint64_t seed, const vpf::sim::SampleSink& on_sample)>;
 
 /// Everything a run needs, validated before anything is written.
 struct RunPlan {
@@ -72,6 +78,7 @@ struct RunPlan {
   std::vector<std::string> argv;
   Json dependencies = Json::object();
   std::string vpf_version = "unknown";
+  BinaryIdentity binary;  ///< who runs it (self_identity() in vpfsim; tests set their own)
 };
 
 /// What a run did, for the end-of-run table.
@@ -133,7 +140,13 @@ inline Json identity_json(const RunPlan& plan) {
   j.set("shard", plan.shard ? Json::string(format_int(plan.shard->index) + "/" +
                                            format_int(plan.shard->count))
                             : Json::null());
+  j.set("executable_sha256", Json::string(plan.binary.sha256));
   return j;
+}
+
+/// The record keys of `plan`'s seeds (a trajectory hash is added per seed).
+inline RecordKeys record_keys(const RunPlan& plan, std::string trajectory_sha256 = {}) {
+  return RecordKeys{plan.hash, plan.binary.sha256, std::move(trajectory_sha256)};
 }
 
 /// manifest.json without its per-seed entries: every key in file order, `seed_status` last and
@@ -146,6 +159,7 @@ inline Json manifest_head(const RunPlan& plan, const std::string& status,
   m.set("format_version", Json::integer(1));
   m.set("status", Json::string(status));
   m.set("vpf_version", Json::string(plan.vpf_version));
+  m.set("binary", plan.binary.to_json());
   m.set("dependencies", plan.dependencies);
   Json sc = Json::object();
   sc.set("name", Json::string(plan.scenario_name));
@@ -294,53 +308,104 @@ inline SeedRecord table_fields(SeedRecord rec) {
   std::string().swap(rec.summary_line);
   std::vector<std::string>().swap(rec.robot_lines);
   std::string().swap(rec.hash);
+  std::string().swap(rec.executable_sha256);
+  std::string().swap(rec.trajectory_sha256);
   return rec;
+}
+
+/// The seeds of a compact seed list as manifest.json writes it ("" = none).
+inline std::vector<std::uint64_t> seeds_from_text(const std::string& compact) {
+  return compact.empty() ? std::vector<std::uint64_t>{} : parse_seed_spec(compact);
+}
+
+/// DIR/manifest.json without its per-seed entries, if it is a vpfsim manifest (its `format` and
+/// `identity`); nullopt when it is missing, unreadable or someone else's.
+inline std::optional<Json> read_vpfsim_manifest(const fs::path& dir) {
+  const auto text = read_file(dir / "manifest.json");
+  auto m = text ? Json::parse(*text, "seed_status") : std::nullopt;
+  if (!m || !m->is_object() ||
+      m->get_string("format") != std::optional<std::string>("vpfsim-run") ||
+      m->get("identity") == nullptr || !m->get("identity")->is_object()) {
+    return std::nullopt;
+  }
+  return m;
+}
+
+/// True when `dir` does not exist or holds nothing but our lock file.
+inline bool is_missing_or_fresh(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    return true;
+  }
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().filename() != kLockName) {
+      return false;
+    }
+  }
+  return !ec;
 }
 
 /// Checks that an existing DIR may be resumed with `plan`; throws UsageError otherwise. Reads
 /// only. An absent or empty DIR is fine (a fresh start).
 inline void check_resumable(const RunPlan& plan) {
   const RunPaths paths(plan.out);
-  if (is_missing_or_empty(plan.out)) {
+  if (is_missing_or_fresh(plan.out)) {
     return;
   }
   const fs::path manifest = plan.out / "manifest.json";
+  const auto binary_differs = [&](const std::string& there) {
+    return UsageError("--resume: the run in " + plan.out.string() +
+                      " was made by another vpfsim binary (executable " +
+                      (there.empty() ? std::string("unknown") : there) + ", now " +
+                      plan.binary.describe() +
+                      "); outputs are only byte-identical from one binary: resume with that "
+                      "binary, or start a new --out");
+  };
   std::error_code ec;
   if (fs::exists(manifest, ec)) {
-    const auto text = read_file(manifest);
-    const auto m = text ? Json::parse(*text, "seed_status") : std::nullopt;
-    const Json* id = m ? m->get("identity") : nullptr;
-    if (id == nullptr || !id->is_object()) {
+    const auto m = read_vpfsim_manifest(plan.out);
+    if (!m) {
       throw UsageError("--resume: " + manifest.string() +
                        " is not a vpfsim manifest (unreadable or wrong format)");
     }
+    const Json* id = m->get("identity");
     const Json want = identity_json(plan);
-    const auto diff = [&](const char* key, const std::string& what) {
-      const Json* a = id->get(key);
-      const Json* b = want.get(key);
-      const std::string av = a == nullptr                     ? "?"
-                             : a->is_bool()                   ? (a->as_bool() ? "true" : "false")
-                             : a->type() == Json::Type::kNull ? "none"
-                                                              : a->text();
-      const std::string bv = b->is_bool()                     ? (b->as_bool() ? "true" : "false")
-                             : b->type() == Json::Type::kNull ? "none"
-                                                              : b->text();
-      if (av != bv) {
+    // how a value reads on the command line: the option, not the manifest's field
+    using Show = std::string (*)(const Json*);
+    const Show plain = [](const Json* v) -> std::string {
+      return v == nullptr                     ? "?"
+             : v->type() == Json::Type::kNull ? "none"
+             : v->text().empty()              ? "the scenario's own"
+                                              : v->text();
+    };
+    const Show trajectories = [](const Json* v) -> std::string {
+      return v == nullptr || !v->is_bool() ? "?"
+             : v->as_bool()                ? "with trajectories"
+                                           : "--no-trajectories";
+    };
+    const auto diff = [&](const char* key, const std::string& what, Show show) {
+      const std::string there = show(id->get(key));
+      const std::string now = show(want.get(key));
+      if (there != now) {
         throw UsageError("--resume: " + what + " differs from the run in " + plan.out.string() +
-                         " (there: " + (av.empty() ? "scenario's own" : av) +
-                         ", now: " + (bv.empty() ? "scenario's own" : bv) +
+                         " (there: " + there + ", now: " + now +
                          "); use the same options or a new --out");
       }
     };
-    diff("scenario_hash", "the scenario (after --set overrides; canonical-text hash)");
-    diff("controller", "--controller");
-    diff("trajectories", "--no-trajectories");
-    diff("all_seeds", "--seeds");
-    diff("shard", "--shard");
+    diff("scenario_hash", "the scenario (after --set overrides; canonical-text hash)", plain);
+    diff("controller", "--controller", plain);
+    diff("trajectories", "--no-trajectories", trajectories);
+    diff("all_seeds", "--seeds", plain);
+    diff("shard", "--shard", plain);
+    const auto there = BinaryIdentity::from_json(m->get("binary"));
+    if (!there || !there->same_binary(plan.binary)) {
+      throw binary_differs(there ? there->describe() : std::string("unknown (an older vpfsim)"));
+    }
     return;
   }
-  // killed before the manifest existed: the records carry the scenario hash
-  bool ours = fs::exists(paths.seeds, ec) || fs::exists(plan.out / ".lock", ec);
+  // killed before the manifest existed: the records carry the scenario hash and the binary
+  // (the lock file proves nothing: this run has just made it)
+  const bool ours = fs::is_directory(paths.seeds, ec);
   for (const auto& name : list_names(paths.seeds, "seed_", ".csv")) {
     const auto text = read_file(paths.seeds / name);
     const auto rec = text ? parse_record(*text) : std::nullopt;
@@ -349,11 +414,60 @@ inline void check_resumable(const RunPlan& plan) {
                        " were made with another scenario (hash " + rec->hash + ", now " +
                        plan.hash + "); use the same options or a new --out");
     }
+    if (rec && rec->executable_sha256 != plan.binary.sha256) {
+      throw binary_differs(rec->executable_sha256);
+    }
   }
   if (!ours) {
     throw UsageError("--resume: " + plan.out.string() +
                      " is not empty and does not look like a vpfsim output directory");
   }
+}
+
+/// Checks that --overwrite may clear DIR: it must hold a vpfsim manifest. Throws UsageError.
+inline Json check_overwritable(const RunPlan& plan) {
+  auto m = read_vpfsim_manifest(plan.out);
+  if (!m) {
+    throw UsageError("--overwrite: " + plan.out.string() +
+                     " has no vpfsim manifest.json, so it is not (or no longer) a vpfsim run; "
+                     "refusing to delete anything in it");
+  }
+  return *m;
+}
+
+/// Removes what an earlier vpfsim run recorded in `manifest` wrote to DIR, and nothing else:
+/// the tables, and in seeds/, trajectories/ and pictures/ only the files named after one of
+/// that run's seeds (and our temporaries). A folder is removed only when that leaves it empty,
+/// so a file a user put there survives --overwrite (issue #16).
+inline void remove_recorded_outputs(const fs::path& dir, const Json& manifest) {
+  const Json* seeds = manifest.get("seeds");
+  const auto list = seeds_from_text(seeds != nullptr ? seeds->get_string("run").value_or("") : "");
+  const std::set<std::uint64_t> ran(list.begin(), list.end());
+  std::error_code ec;
+  for (const char* name : {"summary.csv", "robots.csv"}) {
+    fs::remove(dir / name, ec);
+  }
+  const RunPaths paths(dir);
+  const auto clear = [&](const fs::path& sub, std::initializer_list<const char*> suffixes) {
+    if (!fs::is_directory(sub, ec)) {
+      return;
+    }
+    remove_tmp_files(sub);
+    for (const char* suffix : suffixes) {
+      for (const auto& name : list_names(sub, "seed_", suffix)) {
+        const auto seed = parse_seed_file_name(name, suffix);
+        if (seed && ran.count(*seed) != 0) {
+          fs::remove(sub / name, ec);
+        }
+      }
+    }
+    if (fs::is_empty(sub, ec)) {
+      fs::remove(sub, ec);
+    }
+  };
+  clear(paths.seeds, {".csv", ".json"});
+  clear(paths.trajectories, {".csv"});
+  clear(dir / "pictures", {".svg"});
 }
 
 /// Progress bar on stderr (only used when stderr is a terminal and not --quiet).
@@ -465,10 +579,33 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
       std::raise(SIGSEGV);
     }
     const auto t0 = std::chrono::steady_clock::now();
-    vpf::sim::SeedResult r = fn(seed, plan.trajectories);
-    r.seed = seed;
+    // the trajectory streams to its file as the seed runs (memory stays flat however long the
+    // seed), hashed on the way for the record
+    std::optional<AtomicFile> trajectory;
+    Sha256 trajectory_hash;
+    const auto put = [&](std::string_view text) {
+      trajectory->write(text);
+      trajectory_hash.update(text);
+    };
+    vpf::sim::SampleSink sink;
     if (plan.trajectories) {
-      atomic_write(paths.trajectory(seed), trajectory_csv(r.trajectory));
+      trajectory.emplace(paths.trajectory(seed));
+      put(std::string(kTrajectoryHeader) + "\n");
+      sink = [&put, line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
+        line = trajectory_row(sample);
+        line += '\n';
+        put(line);
+      };
+    }
+    vpf::sim::SeedResult r = fn(seed, sink);
+    r.seed = seed;
+    std::string trajectory_sha256;
+    if (trajectory) {
+      for (const auto& sample : r.trajectory) {
+        sink(sample);
+      }
+      trajectory->commit();
+      trajectory_sha256 = trajectory_hash.hex();
     }
     if (const char* d = std::getenv("VPFSIM_TEST_SEED_DELAY_MS"); d != nullptr) {
       if (const auto ms = parse_u64(d)) {
@@ -486,7 +623,7 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     meta.set("finished_utc", Json::string(utc_now()));
     atomic_write(paths.meta(seed), meta.dump());
     // the record last: its presence means the seed is done
-    atomic_write(paths.record(seed), make_record(plan.hash, r));
+    atomic_write(paths.record(seed), make_record(record_keys(plan, trajectory_sha256), r));
   } catch (const IoError& e) {
     // not the seed's fault (disk full, permissions): the parent stops the whole run
     std::fprintf(stderr, "vpfsim: seed %llu: error: %s\n", static_cast<unsigned long long>(seed),
@@ -509,23 +646,53 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
 
 }  // namespace detail
 
-/// Prepares DIR (creates it, locks it, cleans stale temporaries; --overwrite removes our old
-/// outputs) and writes the `running` manifest. Throws UsageError if another vpfsim holds DIR.
+/// Whether DIR may be used by `plan`: new or empty; with --resume a run of the same
+/// configuration and binary; with --overwrite a vpfsim run (its manifest is returned, for
+/// remove_recorded_outputs). Throws UsageError. Called with DIR locked.
+inline std::optional<Json> check_out_dir(const RunPlan& plan) {
+  if (is_missing_or_fresh(plan.out)) {
+    return std::nullopt;
+  }
+  if (plan.resume) {
+    check_resumable(plan);
+    return std::nullopt;
+  }
+  if (plan.overwrite) {
+    return check_overwritable(plan);
+  }
+  throw UsageError("--out " + plan.out.string() +
+                   " exists and is not empty; use --resume to continue that run, "
+                   "--overwrite to replace it, or another directory");
+}
+
+/// Takes DIR for this run: creates it, locks it, and only then checks that it may be used
+/// (check_out_dir), so that two runs started at once on one new DIR cannot both pass the check
+/// (issue #16). Then --overwrite removes the old run's recorded outputs, stale temporaries go,
+/// and the `running` manifest is written. Throws UsageError with nothing written: a directory
+/// it created is removed again, a lock file it created too.
 inline void prepare_dir(const RunPlan& plan, DirLock& lock, const std::string& started) {
   const RunPaths paths(plan.out);
+  std::error_code ec;
+  const bool existed = fs::exists(plan.out, ec);
   fs::create_directories(plan.out);
   std::string holder;
   if (!lock.acquire(plan.out, holder)) {
     throw UsageError(plan.out.string() + " is in use by another vpfsim" +
                      (holder.empty() ? std::string() : " (pid " + holder + ")"));
   }
-  if (plan.overwrite) {
-    for (const char* name : {"summary.csv", "robots.csv", "manifest.json"}) {
-      fs::remove(plan.out / name);
+  std::optional<Json> old;
+  try {
+    old = check_out_dir(plan);
+  } catch (const UsageError&) {
+    if (!existed) {
+      lock.release(true);
+      fs::remove(plan.out, ec);
     }
-    fs::remove_all(paths.seeds);
-    fs::remove_all(paths.trajectories);
-    fs::remove_all(plan.out / "pictures");
+    throw;
+  }
+  lock.remove_on_release(true);  // a vpfsim run directory from here on
+  if (old) {
+    remove_recorded_outputs(plan.out, *old);
   }
   remove_tmp_files(plan.out);
   remove_tmp_files(paths.seeds);
@@ -631,16 +798,21 @@ class Workers {
 };
 
 /// The seeds of the plan still to run. A seed is done when it has a complete record of this
-/// scenario that is not `crashed` (and its trajectory, when trajectories are on); anything else
-/// of it is removed so that it is redone from scratch.
+/// scenario and binary that is not `crashed`, and, when trajectories are on, a trajectory file
+/// whose SHA-256 is the one its record names (a truncated or edited file is not trusted);
+/// anything else of it is removed so that it is redone from scratch.
 inline std::vector<std::uint64_t> pending_seeds(const RunPlan& plan, const RunPaths& paths,
                                                 RunReport& report) {
   std::vector<std::uint64_t> pending;
   for (const std::uint64_t s : plan.seeds) {
     const auto rec = load_record(paths, s);
     std::error_code ec;
-    const bool traj_ok = !plan.trajectories || fs::exists(paths.trajectory(s), ec);
-    if (rec && rec->hash == plan.hash && !rec->crashed() && traj_ok) {
+    const bool done =
+        rec && rec->hash == plan.hash && !rec->crashed() &&
+        rec->executable_sha256 == plan.binary.sha256 &&
+        (!plan.trajectories || (!rec->trajectory_sha256.empty() &&
+                                sha256_file(paths.trajectory(s)) == rec->trajectory_sha256));
+    if (done) {
       ++report.resumed;
       continue;
     }
@@ -668,7 +840,8 @@ inline void record_crash(const RunPlan& plan, const RunPaths& paths, pid_t pid, 
   meta.set("pid", Json::integer(static_cast<long>(pid)));
   meta.set("finished_utc", Json::string(utc_now()));
   atomic_write(paths.meta(r.seed), meta.dump());
-  atomic_write(paths.record(r.seed), make_crash_record(plan.hash, r.seed, plan.robots, reason));
+  atomic_write(paths.record(r.seed),
+               make_crash_record(record_keys(plan), r.seed, plan.robots, reason));
   if (plan.progress) {
     std::fputs("\r\033[K", stderr);
   }
@@ -817,10 +990,30 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
     return report;
   }
   // all three or none: a full disk must not leave a new summary.csv beside an old robots.csv
-  // or a manifest still saying "running" (scripts take a summary.csv for a finished run)
-  const auto manifest = manifest_file(plan, report.crashed > 0 ? "crashed" : "complete", started,
-                                      utc_now(), report.wall_s, extra, report.records);
-  commit_together({&*summary, &*robots, manifest.get()});
+  // (scripts take a summary.csv for a finished run)
+  std::string failure;
+  try {
+    const auto manifest = manifest_file(plan, report.crashed > 0 ? "crashed" : "complete", started,
+                                        utc_now(), report.wall_s, extra, report.records);
+    commit_together({&*summary, &*robots, manifest.get()});
+  } catch (const IoError& e) {
+    failure = e.what();
+  }
+  if (!failure.empty()) {
+    // the tables' temporaries are gone now, which frees the space a full disk needs for a
+    // manifest that says so rather than one still saying "running"
+    summary.reset();
+    robots.reset();
+    extra.set("error", Json::string(failure));
+    try {
+      write_manifest(plan, "failed", started, utc_now(), report.wall_s, extra, report.records);
+    } catch (const IoError&) {
+      // the disk is still full: the old "running" manifest stays, resumable all the same
+    }
+    throw IoError(failure + "; every seed is kept in " + paths.seeds.string() +
+                  ": free some space and continue with --resume");
+  }
+  lock.remove_on_release(true);
   return report;
 }
 

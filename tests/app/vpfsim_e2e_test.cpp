@@ -433,9 +433,10 @@ TEST_F(VpfsimE2E, RepeatedKillsAtRandomMomentsThenResume) {
 TEST_F(VpfsimE2E, TwoRunsNeverShareADirectory) {
   const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories", "--out", "run"});
   ASSERT_EQ(run(args, dir_).status, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "run" / ".lock"));  // a finished run leaves no lock behind
   const auto before = outputs(dir_ / "run");
   // another vpfsim holds the directory (its lock)
-  const int fd = ::open((dir_ / "run" / ".lock").c_str(), O_RDWR);
+  const int fd = ::open((dir_ / "run" / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX), 0);
   const Result r = run(cat(args, {"--resume"}), dir_);
@@ -443,6 +444,61 @@ TEST_F(VpfsimE2E, TwoRunsNeverShareADirectory) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("in use by another vpfsim"), std::string::npos) << r.err;
   EXPECT_EQ(outputs(dir_ / "run"), before);
+}
+
+// Two runs started at the same moment on one new --out: the directory is checked only once its
+// lock is held, so one of them runs and the other is refused (before, both found it empty, and
+// the second ran inside the first one's finished directory, replacing its results; issue #16).
+TEST_F(VpfsimE2E, TwoFreshRunsOnOneNewDirectoryNeverBothRun) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  for (int round = 0; round < 5; ++round) {
+    const std::string out = "run" + std::to_string(round);
+    const Proc a = spawn(cat(args, {"--out", out}), dir_);
+    const Proc b = spawn(cat(args, {"--out", out}), dir_);
+    const Result ra = wait_for(a);
+    const Result rb = wait_for(b);
+    EXPECT_EQ((ra.status == 0 ? 1 : 0) + (rb.status == 0 ? 1 : 0), 1)
+        << ra.status << " " << ra.err << "\n"
+        << rb.status << " " << rb.err;
+    const Result& refused = ra.status == 0 ? rb : ra;
+    EXPECT_EQ(refused.status, 2) << refused.err;
+    EXPECT_TRUE(refused.err.find("exists and is not empty") != std::string::npos ||
+                refused.err.find("in use by another vpfsim") != std::string::npos)
+        << refused.err;
+    EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / out));
+  }
+}
+
+// The red-team reproduction: files of the user's in folders named like ours survive
+// --overwrite; a directory whose manifest is not vpfsim's is refused outright.
+TEST_F(VpfsimE2E, OverwriteDeletesOnlyWhatVpfsimWrote) {
+  const fs::path p = dir_ / "p";
+  fs::create_directories(p / "seeds");
+  fs::create_directories(p / "trajectories");
+  fs::create_directories(p / "pictures");
+  std::ofstream(p / "seeds" / "mine.txt") << "42";
+  std::ofstream(p / "trajectories" / "gps.csv") << "x";
+  const auto args = cat(kShort, {"--seeds", "0:3", "-q", "--out", "p", "--overwrite"});
+  const Result refused = run(args, dir_);
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("no vpfsim manifest.json"), std::string::npos) << refused.err;
+  std::ofstream(p / "manifest.json") << "{\"format\": \"my-gps-logger\", \"identity\": {}}";
+  EXPECT_EQ(run(args, dir_).status, 2);
+  EXPECT_EQ(slurp(p / "seeds" / "mine.txt"), "42");
+  EXPECT_EQ(slurp(p / "trajectories" / "gps.csv"), "x");
+  EXPECT_FALSE(fs::exists(p / ".lock"));
+  // over a real run of ours, with the user's files added afterwards
+  const fs::path q = dir_ / "q";
+  ASSERT_EQ(run(cat(kShort, {"--seeds", "0:3", "-q", "--out", "q"}), dir_).status, 0);
+  std::ofstream(q / "seeds" / "mine.txt") << "42";
+  std::ofstream(q / "trajectories" / "gps.csv") << "x";
+  const Result r = run(cat(kShort, {"--seeds", "1:2", "-q", "--out", "q", "--overwrite"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(slurp(q / "seeds" / "mine.txt"), "42");
+  EXPECT_EQ(slurp(q / "trajectories" / "gps.csv"), "x");
+  EXPECT_FALSE(fs::exists(q / "trajectories" / "seed_000000.csv"));
+  EXPECT_TRUE(fs::exists(q / "trajectories" / "seed_000001.csv"));
 }
 
 TEST_F(VpfsimE2E, OverwriteReplacesTheOldRun) {
@@ -504,8 +560,11 @@ TEST_F(VpfsimE2E, DiskFullOnTheFinalFilesLeavesNoneAndResumes) {
   // and the manifest still says the run is not complete
   EXPECT_FALSE(fs::exists(dir_ / "run" / "summary.csv"));
   EXPECT_FALSE(fs::exists(dir_ / "run" / "robots.csv"));
-  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("\"status\": \"running\""),
-            std::string::npos);
+  // the manifest says the run failed, and why (it said "running" before issue #16)
+  const std::string manifest_text = slurp(dir_ / "run" / "manifest.json");
+  EXPECT_NE(manifest_text.find("\"status\": \"failed\""), std::string::npos) << manifest_text;
+  EXPECT_NE(manifest_text.find("File too large"), std::string::npos);
+  EXPECT_NE(r.err.find("continue with --resume"), std::string::npos) << r.err;
   EXPECT_EQ(count_tmp(dir_ / "run"), 0);
   EXPECT_EQ(count_files(dir_ / "run" / "seeds", ".csv"), 40);  // the work is kept
   const Result again = run(cat(args, {"--out", "run", "--resume"}), dir_);
@@ -570,6 +629,9 @@ TEST_F(VpfsimE2E, ResumeRefusesAnotherConfiguration) {
   // trajectories on where the run had them off
   const Result t = run(cat(kShort, {"--seeds", "0:2", "--out", "run", "--resume"}), dir_);
   EXPECT_EQ(t.status, 2) << t.err;
+  // said as the options read, not inverted (it printed "there: false, now: true")
+  EXPECT_NE(t.err.find("(there: --no-trajectories, now: with trajectories)"), std::string::npos)
+      << t.err;
   EXPECT_EQ(outputs(dir_ / "run"), before);
   EXPECT_EQ(slurp(dir_ / "run" / "manifest.json"), manifest);
 }
@@ -626,6 +688,7 @@ TEST_F(VpfsimE2E, BadUsageExitsTwoAndWritesNothing) {
       {"--scenario", "narrow_passage", "--out", "x", "--resume", "--overwrite"},
       {"--scenario", "narrow_passage", "--resume"},
       {"--scenario", "narrow_passage", "--overwrite"},
+      {"--scenario", "narrow_passage", "--out", ""},
       {"merge", "--out", "m"},
       {"merge", "existing", "--out", "m"},
       {"slurm", "--scenario", "narrow_passage"},

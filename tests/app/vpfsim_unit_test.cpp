@@ -396,11 +396,14 @@ sim::SeedResult fake_result(std::uint64_t seed) {
 }
 
 TEST(RecordTest, RoundTripsAndHasExactHeaders) {
-  const std::string rec_text = vpfsim::make_record("fnv1a64:0123456789abcdef", fake_result(42));
+  const std::string rec_text = vpfsim::make_record(
+      {"fnv1a64:0123456789abcdef", "sha256:exe", "sha256:traj"}, fake_result(42));
   const auto rec = vpfsim::parse_record(rec_text);
   ASSERT_TRUE(rec.has_value());
   EXPECT_EQ(rec->seed, 42U);
   EXPECT_EQ(rec->hash, "fnv1a64:0123456789abcdef");
+  EXPECT_EQ(rec->executable_sha256, "sha256:exe");
+  EXPECT_EQ(rec->trajectory_sha256, "sha256:traj");
   EXPECT_EQ(rec->outcome, "success");
   EXPECT_EQ(rec->robot_lines.size(), 2U);
   EXPECT_EQ(rec->time_s, 10.0 + 42 * 0.1);
@@ -424,7 +427,8 @@ TEST(RecordTest, RoundTripsAndHasExactHeaders) {
 }
 
 TEST(RecordTest, EveryTruncationIsRejected) {
-  const std::string text = vpfsim::make_record("fnv1a64:0000000000000000", fake_result(7));
+  const std::string text =
+      vpfsim::make_record({"fnv1a64:0000000000000000", "sha256:e", ""}, fake_result(7));
   ASSERT_TRUE(vpfsim::parse_record(text).has_value());
   for (std::size_t n = 0; n < text.size(); ++n) {
     EXPECT_FALSE(vpfsim::parse_record(text.substr(0, n)).has_value()) << "prefix " << n;
@@ -436,9 +440,32 @@ TEST(RecordTest, EveryTruncationIsRejected) {
   EXPECT_FALSE(vpfsim::parse_record(dropped).has_value());
 }
 
+TEST(RecordTest, HeadNamesScenarioBinaryAndTrajectoryExactly) {
+  const vpfsim::RecordKeys k{"fnv1a64:00ff", "sha256:ab", ""};
+  EXPECT_EQ(vpfsim::record_head(k),
+            "# vpfsim seed record v2 scenario_hash=fnv1a64:00ff executable_sha256=sha256:ab "
+            "trajectory_sha256=none");
+  const auto back = vpfsim::parse_record_head(vpfsim::record_head(k));
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->scenario_hash, k.scenario_hash);
+  EXPECT_EQ(back->executable_sha256, k.executable_sha256);
+  EXPECT_EQ(back->trajectory_sha256, "");
+  // a record of an older vpfsim (v1, no binary) and malformed heads are not trusted
+  for (const char* bad :
+       {"# vpfsim seed record v1 scenario_hash=fnv1a64:00ff",
+        "# vpfsim seed record v2 scenario_hash=h executable_sha256=e",
+        "# vpfsim seed record v2 scenario_hash=h executable_sha256=e trajectory_sha256=t x=1",
+        "# vpfsim seed record v2 executable_sha256=e scenario_hash=h trajectory_sha256=t",
+        "# vpfsim seed record v2 scenario_hash= executable_sha256=e trajectory_sha256=t",
+        "# vpfsim seed record v2 scenario_hash=none executable_sha256=e trajectory_sha256=t",
+        "# vpfsim seed record v2 scenario_hash=h,x executable_sha256=e trajectory_sha256=t"}) {
+    EXPECT_FALSE(vpfsim::parse_record_head(bad).has_value()) << bad;
+  }
+}
+
 TEST(RecordTest, CrashRecordIsCompleteAndMarksEveryRobot) {
-  const std::string text =
-      vpfsim::make_crash_record("fnv1a64:1", 5, {{"L", "leader"}, {"F", "follower"}}, "SIGSEGV");
+  const std::string text = vpfsim::make_crash_record(
+      {"fnv1a64:1", "sha256:e", ""}, 5, {{"L", "leader"}, {"F", "follower"}}, "SIGSEGV");
   const auto rec = vpfsim::parse_record(text);
   ASSERT_TRUE(rec.has_value());
   EXPECT_TRUE(rec->crashed());
@@ -453,7 +480,7 @@ TEST(RecordTest, CrashRecordIsCompleteAndMarksEveryRobot) {
 TEST(RecordTest, AssembledFilesAreHeaderPlusRowsInOrder) {
   std::vector<vpfsim::SeedRecord> recs;
   for (const std::uint64_t s : {1ULL, 2ULL}) {
-    recs.push_back(*vpfsim::parse_record(vpfsim::make_record("h", fake_result(s))));
+    recs.push_back(*vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, fake_result(s))));
   }
   const std::string summary = vpfsim::assemble_summary(recs);
   bool term = false;
@@ -537,7 +564,7 @@ TEST(ReportTest, PercentileAndTable) {
   EXPECT_TRUE(std::isnan(vpfsim::percentile({}, 95)));
   std::vector<vpfsim::SeedRecord> recs;
   for (const std::uint64_t s : {0ULL, 1ULL, 3ULL}) {
-    recs.push_back(*vpfsim::parse_record(vpfsim::make_record("h", fake_result(s))));
+    recs.push_back(*vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, fake_result(s))));
   }
   vpfsim::TableInput in;
   in.title = "t";
@@ -599,10 +626,11 @@ vpfsim::RunPlan fake_plan(const fs::path& out, const Seeds& seeds, int jobs) {
   p.robots = {{"L", "leader"}, {"F,1", "follower"}};
   p.jobs = jobs;
   p.out = out;
+  p.binary.sha256 = "sha256:fake-binary";
   return p;
 }
 
-sim::SeedResult fake_run(std::uint64_t seed, bool /*record_trajectory*/) {
+sim::SeedResult fake_run(std::uint64_t seed, const sim::SampleSink& /*on_sample*/) {
   if (seed == 13) {
     std::abort();  // a dependency aborting inside one seed
   }
@@ -613,12 +641,53 @@ std::map<std::string, std::string> tree(const fs::path& d) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::recursive_directory_iterator(d)) {
     const std::string rel = fs::relative(e.path(), d).string();
-    if (e.is_regular_file() && rel != "manifest.json" && rel != ".lock" &&
-        e.path().extension() != ".json") {
+    if (e.is_regular_file() && rel != "manifest.json" && e.path().extension() != ".json") {
       out[rel] = slurp(e.path());
     }
   }
   return out;
+}
+
+// A sink-streaming fake: the samples go through the runner's sink as a real seed's do.
+sim::SeedResult streaming_run(std::uint64_t seed, const sim::SampleSink& on_sample) {
+  sim::SeedResult r = fake_result(seed);
+  if (on_sample) {
+    for (const auto& s : r.trajectory) {
+      on_sample(s);
+    }
+  }
+  r.trajectory.clear();
+  return r;
+}
+
+TEST(RunnerTest, StreamedTrajectoriesEqualTheBufferedOnesAndTheRecordNamesTheirHash) {
+  const fs::path a = fresh_dir("stream_a");
+  const fs::path b = fresh_dir("stream_b");
+  const Seeds seeds{1, 2};
+  (void)vpfsim::execute(fake_plan(a, seeds, 1), fake_run);
+  (void)vpfsim::execute(fake_plan(b, seeds, 2), streaming_run);
+  EXPECT_EQ(tree(a), tree(b));
+  const std::string traj = slurp(b / "trajectories" / "seed_000002.csv");
+  EXPECT_EQ(traj, vpfsim::trajectory_csv(fake_result(2).trajectory));
+  const auto rec = vpfsim::parse_record(slurp(b / "seeds" / "seed_000002.csv"));
+  ASSERT_TRUE(rec.has_value());
+  EXPECT_EQ(rec->trajectory_sha256, vpfsim::sha256_hex(traj));
+  EXPECT_EQ(rec->executable_sha256, "sha256:fake-binary");
+  // a finished run leaves no lock file behind
+  EXPECT_FALSE(fs::exists(b / ".lock"));
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(RunnerTest, Sha256MatchesTheStandardVectors) {
+  EXPECT_EQ(vpfsim::sha256_hex(""),
+            "sha256:e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(vpfsim::sha256_hex("abc"),
+            "sha256:ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  vpfsim::Sha256 pieces;
+  pieces.update("a");
+  pieces.update("bc");
+  EXPECT_EQ(pieces.hex(), vpfsim::sha256_hex("abc"));
 }
 
 TEST(RunnerTest, OutputsDoNotDependOnJobsAndAbortCostsOneSeed) {
@@ -690,7 +759,7 @@ TEST(RunnerTest, ResumeSkipsDoneSeedsAndRedoesPartialOnes) {
   fs::copy_file(ref / "seeds" / "seed_000001.csv", d / "seeds" / "seed_000001.csv");
   fs::copy_file(ref / "trajectories" / "seed_000001.csv", d / "trajectories" / "seed_000001.csv");
   vpfsim::atomic_write(d / "trajectories" / "seed_000002.csv", "stale partial");
-  vpfsim::atomic_write(d / "seeds" / "seed_000003.csv.tmp.999.0", "# vpfsim seed record v1");
+  vpfsim::atomic_write(d / "seeds" / "seed_000003.csv.tmp.999.0", "# vpfsim seed record v2");
   vpfsim::atomic_write(d / "summary.csv.tmp.999.1", "seed,");
   auto plan = fake_plan(d, seeds, 2);
   plan.resume = true;
@@ -709,6 +778,96 @@ TEST(RunnerTest, ResumeSkipsDoneSeedsAndRedoesPartialOnes) {
   fs::remove_all(d);
 }
 
+TEST(RunnerTest, ResumeRedoesATrajectoryThatIsNotTheOneItsRecordNames) {
+  const fs::path ref = fresh_dir("resume_hash_ref");
+  const fs::path d = fresh_dir("resume_hash");
+  const Seeds seeds{1, 2, 3};
+  (void)vpfsim::execute(fake_plan(ref, seeds, 2), fake_run);
+  (void)vpfsim::execute(fake_plan(d, seeds, 2), fake_run);
+  // a truncated trajectory (the disk, a copy cut short) and an edited one
+  const std::string t2 = slurp(d / "trajectories" / "seed_000002.csv");
+  vpfsim::atomic_write(d / "trajectories" / "seed_000002.csv", t2.substr(0, t2.size() / 2));
+  vpfsim::atomic_write(d / "trajectories" / "seed_000003.csv",
+                       slurp(d / "trajectories" / "seed_000001.csv"));
+  auto plan = fake_plan(d, seeds, 2);
+  plan.resume = true;
+  const auto r = vpfsim::execute(plan, fake_run);
+  EXPECT_EQ(r.resumed, 1);
+  EXPECT_EQ(r.ran, 2);
+  EXPECT_EQ(tree(d), tree(ref));
+  fs::remove_all(ref);
+  fs::remove_all(d);
+}
+
+TEST(RunnerTest, ResumeAndMergeRefuseAnotherBinary) {
+  const fs::path d = fresh_dir("other_binary");
+  const fs::path s1 = fresh_dir("other_binary_s1");
+  const Seeds seeds{1, 2};
+  auto shard0 = fake_plan(d, seeds, 1);
+  shard0.shard = Shard{0, 2};
+  shard0.seeds = vpfsim::shard_seeds(seeds, *shard0.shard);
+  (void)vpfsim::execute(shard0, fake_run);
+  auto rebuilt = shard0;
+  rebuilt.binary.sha256 = "sha256:rebuilt";
+  rebuilt.resume = true;
+  try {
+    vpfsim::check_resumable(rebuilt);
+    ADD_FAILURE() << "resumed with another binary";
+  } catch (const vpfsim::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("another vpfsim binary"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)vpfsim::execute(rebuilt, fake_run), vpfsim::UsageError);
+  // the other shard, from the rebuilt binary: merge refuses, writing nothing
+  auto shard1 = fake_plan(s1, seeds, 1);
+  shard1.shard = Shard{1, 2};
+  shard1.seeds = vpfsim::shard_seeds(seeds, *shard1.shard);
+  shard1.binary.sha256 = "sha256:rebuilt";
+  (void)vpfsim::execute(shard1, fake_run);
+  const fs::path out = d.parent_path() / (d.filename().string() + "_merged");
+  fs::remove_all(out);
+  try {
+    (void)vpfsim::merge_runs({d, s1}, out, {}, vpfsim::BinaryIdentity{});
+    ADD_FAILURE() << "merged shards of two binaries";
+  } catch (const vpfsim::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("another vpfsim binary"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(d);
+  fs::remove_all(s1);
+}
+
+TEST(RunnerTest, OverwriteRemovesOnlyWhatTheRunRecorded) {
+  const fs::path d = fresh_dir("overwrite_own");
+  (void)vpfsim::execute(fake_plan(d, Seeds{1, 2, 3}, 2), fake_run);
+  // a user's files beside the outputs, some named like ours but of no seed of the run
+  vpfsim::atomic_write(d / "seeds" / "mine.txt", "42");
+  vpfsim::atomic_write(d / "trajectories" / "gps.csv", "x");
+  vpfsim::atomic_write(d / "trajectories" / "seed_000009.csv", "not of this run");
+  vpfsim::atomic_write(d / "notes.md", "keep");
+  auto plan = fake_plan(d, Seeds{2}, 1);
+  plan.overwrite = true;
+  (void)vpfsim::execute(plan, fake_run);
+  EXPECT_EQ(slurp(d / "seeds" / "mine.txt"), "42");
+  EXPECT_EQ(slurp(d / "trajectories" / "gps.csv"), "x");
+  EXPECT_EQ(slurp(d / "trajectories" / "seed_000009.csv"), "not of this run");
+  EXPECT_EQ(slurp(d / "notes.md"), "keep");
+  EXPECT_FALSE(fs::exists(d / "seeds" / "seed_000001.csv"));
+  EXPECT_FALSE(fs::exists(d / "trajectories" / "seed_000003.csv"));
+  EXPECT_TRUE(fs::exists(d / "seeds" / "seed_000002.csv"));
+  // a directory without a vpfsim manifest is not cleared at all, whatever it holds
+  const fs::path foreign = fresh_dir("overwrite_foreign");
+  fs::create_directories(foreign / "seeds");
+  vpfsim::atomic_write(foreign / "seeds" / "seed_000001.csv", "mine");
+  vpfsim::atomic_write(foreign / "manifest.json", "{\"format\": \"someone-else\"}");
+  auto p2 = fake_plan(foreign, Seeds{1}, 1);
+  p2.overwrite = true;
+  EXPECT_THROW((void)vpfsim::execute(p2, fake_run), vpfsim::UsageError);
+  EXPECT_EQ(slurp(foreign / "seeds" / "seed_000001.csv"), "mine");
+  EXPECT_FALSE(fs::exists(foreign / ".lock"));  // a refused run leaves no trace
+  fs::remove_all(d);
+  fs::remove_all(foreign);
+}
+
 TEST(RunnerTest, ShardsMergeIntoTheSingleRun) {
   const fs::path whole = fresh_dir("merge_whole");
   const fs::path s0 = fresh_dir("merge_s0");
@@ -724,12 +883,13 @@ TEST(RunnerTest, ShardsMergeIntoTheSingleRun) {
   }
   // one shard alone is incomplete: refused, nothing written
   const fs::path none = out / "none";
-  EXPECT_THROW((void)vpfsim::merge_runs({s0}, none, {}, "t"), vpfsim::MergeError);
+  EXPECT_THROW((void)vpfsim::merge_runs({s0}, none, {}, vpfsim::BinaryIdentity{}),
+               vpfsim::MergeError);
   EXPECT_FALSE(fs::exists(none));
-  (void)vpfsim::merge_runs({s0, s1}, out, {}, "t");
+  (void)vpfsim::merge_runs({s0, s1}, out, {}, vpfsim::BinaryIdentity{});
   const auto first = tree(out);
   EXPECT_EQ(first, tree(whole));
-  (void)vpfsim::merge_runs({s1, s0}, out, {}, "t");  // idempotent, order-independent
+  (void)vpfsim::merge_runs({s1, s0}, out, {}, vpfsim::BinaryIdentity{});  // idempotent
   EXPECT_EQ(tree(out), first);
   // the merged manifest describes the whole campaign, so it resumes like a single run
   auto p = fake_plan(out, seeds, 1);

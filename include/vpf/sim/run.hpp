@@ -7,6 +7,7 @@
 /// through these functions; scenario setup lives only in src/scenario.cpp.
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -109,9 +110,15 @@ struct SeedResult {
   std::vector<TrajectorySample> trajectory;  ///< empty unless RunOptions::record_trajectory
 };
 
+/// Receives each trajectory sample as the run produces it (RunOptions::on_sample).
+using SampleSink = std::function<void(const TrajectorySample&)>;
+
 /// Options of one run that are not part of the scenario.
 struct RunOptions {
-  bool record_trajectory = true;
+  bool record_trajectory = true;  ///< keep the samples in SeedResult::trajectory
+  /// When set, every sample goes here instead (and SeedResult::trajectory stays empty): vpfsim
+  /// streams a long seed's trajectory to disk rather than holding it for the whole seed.
+  SampleSink on_sample;
 };
 
 /// Runs one seed to its end. Throws only for programmer errors; robot failures are data.
