@@ -825,6 +825,26 @@ SeedResult Simulation::take_result() {
   return impl_->result(true);
 }
 
+std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
+  // Measured (issue #16; 1 to 4,000 robots on a sparse floor, 2 Debian 12 builds): peak RSS is
+  // 12.7 MB + 235 kB per robot, and the address space a worker needs (ulimit -v) 20-30 MB more.
+  // The controllers, sized by their fixed capacities, are most of the per-robot figure; the
+  // rest (Box2D body and fixture, FCL object, indices, scan buffers, the robot's metrics) is
+  // kPerRobotRest. The estimate follows the controllers' sizes when they shrink.
+  constexpr std::uint64_t kBase = 48ULL << 20;         // process, libraries, empty world
+  constexpr std::uint64_t kPerRobotRest = 4ULL << 10;  // Box2D, FCL, scans, metrics
+  constexpr std::uint64_t kPerShape = 2ULL << 10;      // an obstacle or station in both engines
+  std::uint64_t bytes = kBase;
+  for (const RobotSpec& r : scenario.robots) {
+    bytes += sizeof(Bot) + kPerRobotRest;
+    bytes += r.controller == "agv"                  ? sizeof(AgvCtl)
+             : r.role == RobotSpec::Role::kFollower ? sizeof(FollowCtl)
+                                                    : sizeof(GoalCtl);
+  }
+  bytes += kPerShape * (scenario.obstacles.size() + scenario.stations.size());
+  return bytes;
+}
+
 SeedResult run_seed(const Scenario& scenario, std::uint64_t seed, const RunOptions& options) {
   Simulation sim(scenario, seed, options);
   while (sim.step()) {

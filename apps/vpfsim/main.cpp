@@ -23,6 +23,7 @@
 #include "merge.hpp"
 #include "render.hpp"
 #include "report.hpp"
+#include "resources.hpp"
 #include "runner.hpp"
 #include "seeds.hpp"
 #include "slurm.hpp"
@@ -244,6 +245,13 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   p.jobs = m.jobs > 0 ? m.jobs : default_jobs();
   p.jobs = static_cast<int>(std::max<std::size_t>(
       1, std::min<std::size_t>(static_cast<std::size_t>(p.jobs), p.seeds.size())));
+  // memory before anything is written: refuse a seed that cannot fit, cut jobs that cannot
+  std::string memory_note;
+  p.jobs = vpfsim::plan_workers(vpf::sim::estimate_seed_memory_bytes(l.scenario), p.jobs,
+                                vpfsim::MemoryLimits::of_this_process(), memory_note);
+  if (!memory_note.empty() && !m.quiet) {
+    std::cerr << "vpfsim: note: " << memory_note << "\n";
+  }
   p.quiet = m.quiet;
   p.progress = !m.quiet && ::isatty(STDERR_FILENO) != 0;
   p.resume = m.resume;

@@ -81,7 +81,7 @@ struct Proc {
 
 /// Starts vpfsim with `args` in `cwd`, stdout/stderr to files in `cwd`'s parent scratch dir.
 Proc spawn(const std::vector<std::string>& args, const fs::path& cwd, const Env& env = {},
-           rlim_t fsize_limit = RLIM_INFINITY) {
+           rlim_t fsize_limit = RLIM_INFINITY, rlim_t address_space_limit = RLIM_INFINITY) {
   const std::string tag = "p";
   static int counter = 0;
   Proc p;
@@ -112,6 +112,12 @@ Proc spawn(const std::vector<std::string>& args, const fs::path& cwd, const Env&
 
       rl.rlim_cur = rl.rlim_max = fsize_limit;
       ::setrlimit(RLIMIT_FSIZE, &rl);
+    }
+    if (address_space_limit != RLIM_INFINITY) {
+      struct rlimit rl {};
+
+      rl.rlim_cur = rl.rlim_max = address_space_limit;
+      ::setrlimit(RLIMIT_AS, &rl);
     }
     std::vector<char*> argv;
     std::string exe = VPFSIM_EXE;
@@ -499,6 +505,28 @@ TEST_F(VpfsimE2E, OverwriteDeletesOnlyWhatVpfsimWrote) {
   EXPECT_EQ(slurp(q / "trajectories" / "gps.csv"), "x");
   EXPECT_FALSE(fs::exists(q / "trajectories" / "seed_000000.csv"));
   EXPECT_TRUE(fs::exists(q / "trajectories" / "seed_000001.csv"));
+}
+
+// 20,000 robots need about 4.8 GB per seed: under `ulimit -v 3000000` that is refused before the
+// run, with the estimate, instead of bad_alloc in the worker and a `crashed` seed (issue #16).
+TEST_F(VpfsimE2E, ARunThatCannotFitInMemoryIsRefusedBeforeItStarts) {
+  std::ostringstream toml;
+  toml << "description = \"big\"\n[run]\ncontrol_period = 0.1\nseeds = [0, 1]\n[world]\nmin = [0, "
+          "0]\n"
+          "max = [600, 600]\n[termination]\nt_max = 2\n";
+  for (int i = 0; i < 20000; ++i) {
+    const double x = 5 + 4.0 * (i % 145);
+    const double y = 5 + 4.0 * (i / 145);
+    toml << "[[robots]]\nname = \"R" << i << "\"\nrole = \"single\"\nstart = { x = " << x
+         << ", y = " << y << ", theta_deg = 0 }\ngoal = [" << x + 1 << ", " << y << "]\n";
+  }
+  std::ofstream(dir_ / "big.toml") << toml.str();
+  const Result r = wait_for(spawn({"--scenario", "big.toml", "--seeds", "0", "--out", "big"}, dir_,
+                                  {}, RLIM_INFINITY, 3'000'000'000ULL));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("needs about 4."), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("ulimit -v"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "big"));
 }
 
 TEST_F(VpfsimE2E, OverwriteReplacesTheOldRun) {

@@ -25,6 +25,7 @@
 #include "merge.hpp"
 #include "records.hpp"
 #include "report.hpp"
+#include "resources.hpp"
 #include "runner.hpp"
 #include "seeds.hpp"
 #include "slurm.hpp"
@@ -688,6 +689,28 @@ TEST(RunnerTest, Sha256MatchesTheStandardVectors) {
   pieces.update("a");
   pieces.update("bc");
   EXPECT_EQ(pieces.hex(), vpfsim::sha256_hex("abc"));
+}
+
+TEST(ResourcesTest, RefusesASeedThatCannotFitAndCutsJobsThatCannot) {
+  std::string note;
+  vpfsim::MemoryLimits unlimited;
+  EXPECT_EQ(vpfsim::plan_workers(1ULL << 30, 8, unlimited, note), 8);
+  EXPECT_TRUE(note.empty());
+  vpfsim::MemoryLimits ulimit_v;
+  ulimit_v.address_space = 3'000'000'000ULL;
+  ulimit_v.physical = 24'000'000'000ULL;
+  try {
+    (void)vpfsim::plan_workers(4'800'000'000ULL, 1, ulimit_v, note);
+    ADD_FAILURE() << "a 4.8 GB seed accepted under a 3 GB limit";
+  } catch (const vpfsim::UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("about 4.8 GB"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("ulimit -v"), std::string::npos) << e.what();
+  }
+  vpfsim::MemoryLimits machine;
+  machine.physical = 24'000'000'000ULL;
+  EXPECT_THROW((void)vpfsim::plan_workers(30'000'000'000ULL, 1, machine, note), vpfsim::UsageError);
+  EXPECT_EQ(vpfsim::plan_workers(10'000'000'000ULL, 8, machine, note), 2);
+  EXPECT_NE(note.find("2 of the 8 jobs"), std::string::npos) << note;
 }
 
 TEST(RunnerTest, OutputsDoNotDependOnJobsAndAbortCostsOneSeed) {

@@ -178,6 +178,36 @@ TEST(RunTest, TrajectoryHasOneSamplePerTickAndRobot) {
   EXPECT_TRUE(b.trajectory.empty());
   EXPECT_EQ(a.outcome, b.outcome);
   EXPECT_EQ(a.time_s, b.time_s);
+  // streamed: the same samples, in the same order, and none held in the result (vpfsim writes
+  // them to disk as they come, so a long seed's memory stays flat; issue #16)
+  RunOptions streamed;
+  std::vector<TrajectorySample> got;
+  streamed.on_sample = [&got](const TrajectorySample& t) {
+    got.push_back(t);
+  };
+  const SeedResult c = run_seed(s, 3, streamed);
+  EXPECT_TRUE(c.trajectory.empty());
+  ASSERT_EQ(got.size(), a.trajectory.size());
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].time_s, a.trajectory[k].time_s);
+    EXPECT_EQ(got[k].x_m, a.trajectory[k].x_m);
+    EXPECT_EQ(got[k].mode, a.trajectory[k].mode);
+  }
+  EXPECT_EQ(c.time_s, a.time_s);
+}
+
+TEST(RunTest, MemoryEstimateGrowsWithRobotsAndCoversTheControllers) {
+  const Scenario one = busy();
+  Scenario many = one;
+  for (int k = 0; k < 97; ++k) {
+    many.robots.push_back(one.robots.front());
+  }
+  const auto a = estimate_seed_memory_bytes(one);
+  const auto b = estimate_seed_memory_bytes(many);
+  EXPECT_GT(a, 16ULL << 20);  // a process with its libraries, whatever the scene
+  // each robot costs at least its controller's fixed-capacity state (about 235 kB measured)
+  EXPECT_GT(b - a, 97ULL * (100ULL << 10));
+  EXPECT_LT(b - a, 97ULL * (1ULL << 20));
 }
 
 TEST(RunTest, SingleRobotInOpenSpaceIsDelivered) {

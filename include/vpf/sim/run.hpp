@@ -121,6 +121,11 @@ struct RunOptions {
   SampleSink on_sample;
 };
 
+/// A conservative estimate of the memory (address space) one seed of `scenario` needs, so that
+/// a run that cannot fit is refused before it starts rather than killed by the OOM killer or
+/// ended by bad_alloc in every worker (issue #16). Trajectories stream to disk and add nothing.
+std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario);
+
 /// Runs one seed to its end. Throws only for programmer errors; robot failures are data.
 SeedResult run_seed(const Scenario& scenario, std::uint64_t seed, const RunOptions& options = {});
 
