@@ -815,6 +815,80 @@ TEST_F(VpfsimE2E, SlurmScriptIsValidBash) {
   EXPECT_EQ(std::system(check.c_str()), 0);
 }
 
+/// Runs `bash script` in `cwd` with `env` added; its exit status.
+int run_bash(const fs::path& script, const fs::path& cwd, const Env& env) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::chdir(cwd.c_str()) != 0) {
+      ::_exit(126);
+    }
+    for (const auto& [k, v] : env) {
+      ::setenv(k.c_str(), v.c_str(), 1);
+    }
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::execlp("bash", "bash", script.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+// Hostile names (red team, issue #16): `$(...)`, backticks, `$`, `\`, quotes and `%` in the
+// scenario path, a --set value and --out. Nothing may run on the login node at `bash submit.sh`
+// or on a compute node, and every value must arrive byte for byte. sbatch is a stand-in that
+// records its arguments; the batch scripts it was given are then run as Slurm would run them.
+TEST_F(VpfsimE2E, SlurmScriptQuotesHostileNames) {
+  const std::string evil = "a $(touch PWNED1) `touch PWNED2` $HOME \\n 'q\" %j";
+  const fs::path scen_dir = dir_ / ("sc " + evil);
+  fs::create_directories(scen_dir);
+  std::ofstream(scen_dir / "np.toml")
+      << "description = \"x\"\n[run]\ncontrol_period = 0.1\nseeds = [0, 2]\n[world]\n"
+         "min = [0, 0]\nmax = [6, 4]\n[termination]\nt_max = 4\n[[robots]]\nname = \"R\"\n"
+         "role = \"single\"\nstart = { x = 1, y = 2, theta_deg = 0 }\ngoal = [3, 2]\n";
+  // a TOML basic string: its \\\\ is one backslash
+  const std::string description = "d $(touch PWNED3) `touch PWNED4` $HOME \\\\ ' %a";
+  const fs::path out = dir_ / ("out " + evil);
+  const Result r = run({"slurm", "--scenario", (scen_dir / "np.toml").string(), "--seeds", "0:2",
+                        "--tasks", "1", "--set", "description=\"" + description + "\"",
+                        "--partition", "p $(touch PWNED5)", "--out", out.string()},
+                       dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ofstream(dir_ / "submit.sh") << r.out;
+  fs::create_directories(dir_ / "bin");
+  std::ofstream(dir_ / "bin" / "sbatch")
+      << "#!/bin/bash\nprintf '%s\\n' \"$@\" >> \"$SBATCH_LOG\"\necho 4242\n";
+  fs::permissions(dir_ / "bin" / "sbatch", fs::perms::owner_all);
+  const std::string path = (dir_ / "bin").string() + ":" + std::getenv("PATH");
+  const fs::path log = dir_ / "sbatch.log";
+  ASSERT_EQ(run_bash(dir_ / "submit.sh", dir_, {{"PATH", path}, {"SBATCH_LOG", log.string()}}), 0);
+  const std::string args = slurp(log);
+  EXPECT_NE(args.find("--partition=p $(touch PWNED5)\n"), std::string::npos) << args;
+  // Slurm's % patterns: the directory's own % is escaped, the task index is not
+  std::string pattern = out.string();
+  pattern.replace(pattern.find("%j"), 2, "%%j");
+  EXPECT_NE(args.find("--output=" + pattern + "/logs/shard_%a.log\n"), std::string::npos) << args;
+  EXPECT_NE(args.find("--dependency=afterok:4242\n"), std::string::npos) << args;
+  // the compute nodes: the array task, then the merge
+  const Env task = {{"SLURM_ARRAY_TASK_ID", "0"},
+                    {"SLURM_ARRAY_TASK_MIN", "0"},
+                    {"SLURM_ARRAY_TASK_MAX", "0"},
+                    {"SLURM_ARRAY_TASK_COUNT", "1"},
+                    {"SLURM_CPUS_PER_TASK", "1"}};
+  EXPECT_EQ(run_bash(out / "logs" / "shard.sbatch", dir_, task), 0);
+  EXPECT_EQ(run_bash(out / "logs" / "merge.sbatch", dir_, {}), 0);
+  EXPECT_EQ(lines_of(slurp(out / "summary.csv")).size(), 3U) << slurp(out / "summary.csv");
+  // the --set value arrived intact (the canonical scenario text in the manifest holds it)
+  const std::string manifest = slurp(out / "manifest.json");
+  EXPECT_NE(manifest.find("d $(touch PWNED3) `touch PWNED4` $HOME "), std::string::npos)
+      << manifest;
+  EXPECT_NE(manifest.find(" ' %a"), std::string::npos) << manifest;
+  for (const auto& e : fs::recursive_directory_iterator(dir_)) {
+    EXPECT_NE(e.path().filename().string().rfind("PWNED", 0), 0U) << "ran: " << e.path();
+  }
+}
+
 // Every plain run draws its first seed (issue #7); the picture reads the run's own robots.csv, so
 // a column added to it must not silently cost the pictures.
 TEST_F(VpfsimE2E, PlainRunDrawsItsFirstSeed) {

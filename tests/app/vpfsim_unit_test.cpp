@@ -594,7 +594,7 @@ TEST(SlurmTest, ScriptStaysBelowMaxArraySizeAndChainsTheMerge) {
   o.max_running = 50;
   const std::string s = vpfsim::slurm_script(o);
   EXPECT_NE(s.find("#SBATCH --array=0-999%50\n"), std::string::npos) << s;
-  EXPECT_NE(s.find("--dependency=afterok:$ARRAY_JOB"), std::string::npos);
+  EXPECT_NE(s.find("--dependency=afterok:\"$ARRAY_JOB\""), std::string::npos);
   EXPECT_NE(s.find("merge \"$OUT\"/shards/* --out \"$OUT\""), std::string::npos);
   EXPECT_NE(s.find("--no-trajectories"), std::string::npos);
   EXPECT_NE(s.find("--set 'controller.k_t=0.3'"), std::string::npos);
