@@ -5,6 +5,7 @@
 // written), 3 some seeds crashed, 1 anything else.
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -639,7 +640,7 @@ std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uin
 
 struct RenderArgs {
   std::string run;
-  std::int64_t seed = -1;
+  std::string seed;  ///< "" = the first seed with a trajectory
   std::string out;
   bool animate = false;
   bool rays = false;
@@ -649,15 +650,26 @@ int render_command(const RenderArgs& a) {
   const path dir(a.run);
   const vpf::sim::Scenario sc = scenario_of_run(dir);
   std::uint64_t seed = 0;
-  if (a.seed >= 0) {
-    seed = static_cast<std::uint64_t>(a.seed);
+  if (!a.seed.empty()) {
+    const auto s = vpfsim::parse_u64(a.seed);
+    if (!s) {
+      throw vpfsim::UsageError("--seed '" + a.seed + "' is not a seed (a non-negative integer)");
+    }
+    seed = *s;
   } else {
-    // the first seed that has a trajectory
-    const auto names = vpfsim::list_names(dir / "trajectories", "seed_", ".csv");
-    if (names.empty()) {
+    // the smallest seed that has a trajectory (by number: seed_1000000 comes after
+    // seed_999999, and a seed of more than 6 digits keeps all of them)
+    std::optional<std::uint64_t> first;
+    for (const auto& name : vpfsim::list_names(dir / "trajectories", "seed_", ".csv")) {
+      const auto s = vpfsim::parse_seed_file_name(name, ".csv");
+      if (s && (!first || *s < *first)) {
+        first = s;
+      }
+    }
+    if (!first) {
       throw vpfsim::UsageError(a.run + " has no trajectories (run without --no-trajectories)");
     }
-    seed = std::stoull(names.front().substr(5, 6));
+    seed = *first;
   }
   std::string doc;
   if (a.animate) {
@@ -706,8 +718,11 @@ int field_command(const FieldArgs& a) {
     if (a.robot < 0 || a.robot >= static_cast<int>(sc.robots.size())) {
       throw vpfsim::UsageError("--robot must be in 0.." + std::to_string(sc.robots.size() - 1));
     }
-    if (!(a.cell_m > 0.01)) {
-      throw vpfsim::UsageError("--cell must be above 0.01 m");
+    if (!(a.cell_m > 0.01) || !std::isfinite(a.cell_m)) {
+      throw vpfsim::UsageError("--cell must be a finite spacing above 0.01 m");
+    }
+    if (!std::isfinite(a.time_s) || a.time_s < 0) {
+      throw vpfsim::UsageError("--time must be a finite time >= 0 s");
     }
     vpf::sim::FieldOptions o;
     o.cell_m = a.cell_m;
@@ -736,7 +751,9 @@ script; `vpfsim merge` combines shard directories into one run.
 
 Exit status: 0 every seed reached an outcome (robot failures are data), 2 bad usage or bad
 scenario (message on stderr, nothing written), 3 some seeds crashed (recorded as `crashed`),
-1 anything else (I/O errors, interrupted).
+1 anything else (I/O errors, a disk full). Stopped by SIGINT, SIGTERM or SIGHUP, vpfsim keeps
+what is done, says how to continue (--resume), and ends by that same signal, so the shell
+reports 128 + the signal: 130 (^C), 143 (kill), 129 (hang-up), and a script's loop stops too.
 
 Examples:
   vpfsim --scenario narrow_passage

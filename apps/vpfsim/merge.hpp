@@ -248,10 +248,7 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   // stream the records in seed order into the assembled files, as execute() does
   MergeResult result;
   result.report.records.reserve(found.size());
-  AtomicFile summary(out / "summary.csv");
-  AtomicFile robots(out / "robots.csv");
-  summary.write(std::string(kSummaryHeader) + "\n");
-  robots.write(std::string(kRobotsHeader) + "\n");
+  Tables tables(out);
   for (const auto& [seed, input] : found) {
     const RunPaths ip(inputs[input]);
     const auto text = read_file(ip.record(seed));
@@ -260,14 +257,18 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
       throw MergeError("merge: the record of seed " + std::to_string(seed) + " in " +
                        inputs[input].string() + " changed during the merge; merge again");
     }
-    if (plan.trajectories && fs::exists(ip.trajectory(seed), ec)) {
+    if (plan.trajectories && !rec->crashed()) {
+      if (sha256_file(ip.trajectory(seed)) != rec->trajectory_sha256) {
+        throw MergeError("merge: the trajectory of seed " + std::to_string(seed) + " in " +
+                         inputs[input].string() + " changed during the merge; merge again");
+      }
       copy_if_different(ip.trajectory(seed), op.trajectory(seed));
     }
     if (fs::exists(ip.meta(seed), ec)) {
       copy_if_different(ip.meta(seed), op.meta(seed));
     }
     copy_if_different(ip.record(seed), op.record(seed));
-    append_rows(summary, robots, *rec);
+    tables.append(*rec);
     result.report.crashed += rec->crashed() ? 1 : 0;
     result.report.records.push_back(table_fields(std::move(*rec)));
   }
@@ -281,11 +282,12 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   extra.set("merged_from", from);
   extra.set("merged_by_vpf_version", Json::string(merger.version));
   extra.set("merged_by", merger.to_json());
+  extra.set("outputs", tables.hashes());
   // the tables and the manifest all or none, as a run writes them
   const auto manifest =
       manifest_file(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),
                     result.report.wall_s, extra, result.report.records);
-  commit_together({&summary, &robots, manifest.get()});
+  commit_together({&tables.summary, &tables.robots, manifest.get()});
   result.plan = plan;
   return result;
 }

@@ -130,6 +130,10 @@ struct RunPaths {
   }
 };
 
+/// manifest.json's `format_version`: 2 since the seed records name their binary and trajectory
+/// hashes and the manifest its `binary` and `outputs` (issue #16). Fields are only added.
+inline constexpr int kManifestFormatVersion = 2;
+
 /// The identity of a run that --resume and merge compare.
 inline Json identity_json(const RunPlan& plan) {
   Json j = Json::object();
@@ -156,7 +160,7 @@ inline Json manifest_head(const RunPlan& plan, const std::string& status,
                           const Json& extra) {
   Json m = Json::object();
   m.set("format", Json::string("vpfsim-run"));
-  m.set("format_version", Json::integer(1));
+  m.set("format_version", Json::integer(kManifestFormatVersion));
   m.set("status", Json::string(status));
   m.set("vpf_version", Json::string(plan.vpf_version));
   m.set("binary", plan.binary.to_json());
@@ -234,6 +238,9 @@ inline Json seed_entry(const RunPaths& paths, const SeedRecord& r) {
   if (r.crashed()) {
     e.set("crash_reason", Json::string(r.crash_reason));
   }
+  if (!r.trajectory_sha256.empty()) {
+    e.set("trajectory_sha256", Json::string(r.trajectory_sha256));
+  }
   const auto meta_text = read_file(paths.meta(r.seed));
   const auto meta = meta_text ? Json::parse(*meta_text) : std::nullopt;
   if (meta && meta->is_object()) {
@@ -294,13 +301,41 @@ inline void write_manifest(const RunPlan& plan, const std::string& status,
   manifest_file(plan, status, started, finished, wall_s, extra, records)->commit();
 }
 
-/// Appends the rows of `rec` to the summary.csv and robots.csv being assembled.
-inline void append_rows(AtomicFile& summary, AtomicFile& robots, const SeedRecord& rec) {
-  summary.write(rec.summary_line + "\n");
-  for (const auto& l : rec.robot_lines) {
-    robots.write(l + "\n");
+/// summary.csv and robots.csv being assembled in DIR: the headers, then each record's rows in
+/// seed order; hashed as they are written, for manifest.json's `outputs`. Committed by the
+/// caller together with the manifest (commit_together).
+class Tables {
+ public:
+  explicit Tables(const fs::path& dir) : summary(dir / "summary.csv"), robots(dir / "robots.csv") {
+    put(summary, summary_hash_, std::string(kSummaryHeader) + "\n");
+    put(robots, robots_hash_, std::string(kRobotsHeader) + "\n");
   }
-}
+
+  void append(const SeedRecord& rec) {
+    put(summary, summary_hash_, rec.summary_line + "\n");
+    for (const auto& l : rec.robot_lines) {
+      put(robots, robots_hash_, l + "\n");
+    }
+  }
+
+  /// {"summary.csv": "sha256:…", "robots.csv": "sha256:…"}; call once, after the last append.
+  Json hashes() {
+    Json j = Json::object();
+    j.set("summary.csv", Json::string(summary_hash_.hex()));
+    j.set("robots.csv", Json::string(robots_hash_.hex()));
+    return j;
+  }
+
+  AtomicFile summary, robots;
+
+ private:
+  static void put(AtomicFile& f, Sha256& h, const std::string& text) {
+    f.write(text);
+    h.update(text);
+  }
+
+  Sha256 summary_hash_, robots_hash_;
+};
 
 /// `rec` without its row text and hash, which the end-of-run table does not use: a report then
 /// holds a fixed couple of hundred bytes per seed, so memory stays flat over a long campaign.
@@ -309,7 +344,6 @@ inline SeedRecord table_fields(SeedRecord rec) {
   std::vector<std::string>().swap(rec.robot_lines);
   std::string().swap(rec.hash);
   std::string().swap(rec.executable_sha256);
-  std::string().swap(rec.trajectory_sha256);
   return rec;
 }
 
@@ -957,19 +991,16 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
 
   // stream the records in seed order into the assembled files (written only when the run
   // is complete); the report keeps just the fields the table needs
-  std::optional<AtomicFile> summary, robots;
+  std::optional<Tables> tables;
   if (!report.interrupted) {
-    summary.emplace(plan.out / "summary.csv");
-    robots.emplace(plan.out / "robots.csv");
-    summary->write(std::string(kSummaryHeader) + "\n");
-    robots->write(std::string(kRobotsHeader) + "\n");
+    tables.emplace(plan.out);
   }
   report.records.reserve(plan.seeds.size());
   for (const std::uint64_t s : plan.seeds) {
     auto rec = load_record(paths, s);
     if (rec) {
-      if (summary) {
-        append_rows(*summary, *robots, *rec);
+      if (tables) {
+        tables->append(*rec);
       }
       report.records.push_back(table_fields(std::move(*rec)));
     } else if (!report.interrupted) {
@@ -993,17 +1024,18 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   // (scripts take a summary.csv for a finished run)
   std::string failure;
   try {
+    Json done = extra;
+    done.set("outputs", tables->hashes());
     const auto manifest = manifest_file(plan, report.crashed > 0 ? "crashed" : "complete", started,
-                                        utc_now(), report.wall_s, extra, report.records);
-    commit_together({&*summary, &*robots, manifest.get()});
+                                        utc_now(), report.wall_s, done, report.records);
+    commit_together({&tables->summary, &tables->robots, manifest.get()});
   } catch (const IoError& e) {
     failure = e.what();
   }
   if (!failure.empty()) {
     // the tables' temporaries are gone now, which frees the space a full disk needs for a
     // manifest that says so rather than one still saying "running"
-    summary.reset();
-    robots.reset();
+    tables.reset();
     extra.set("error", Json::string(failure));
     try {
       write_manifest(plan, "failed", started, utc_now(), report.wall_s, extra, report.records);

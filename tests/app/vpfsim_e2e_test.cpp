@@ -889,6 +889,31 @@ TEST_F(VpfsimE2E, SlurmScriptQuotesHostileNames) {
   }
 }
 
+// render picks the smallest seed with a trajectory by number, keeping all its digits (it took
+// the string-sorted first name and 6 digits of it: seed_1000000 became seed_100000); bad
+// --seed, --time and --cell values are usage errors (issue #16).
+TEST_F(VpfsimE2E, RenderAndFieldTakeOnlyValidSeedsAndNumbers) {
+  ASSERT_EQ(
+      run(cat(kShort, {"--seeds", "999999,1000000", "-q", "--out", "r", "--no-pictures"}), dir_)
+          .status,
+      0);
+  const Result r = run({"render", "--run", "r", "--out", "first.svg"}, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(dir_ / "first.svg").find("999999"), std::string::npos);
+  const Result big = run({"render", "--run", "r", "--seed", "1000000", "--out", "big.svg"}, dir_);
+  EXPECT_EQ(big.status, 0) << big.err;
+  for (const auto& bad : std::vector<std::vector<std::string>>{
+           {"render", "--run", "r", "--seed", "-5", "--out", "x.svg"},
+           {"render", "--run", "r", "--seed", "1e3", "--out", "x.svg"},
+           {"field", "--scenario", "narrow_passage", "--time", "nan", "--out", "x.svg"},
+           {"field", "--scenario", "narrow_passage", "--time", "-1", "--out", "x.svg"},
+           {"field", "--scenario", "narrow_passage", "--cell", "inf", "--out", "x.svg"}}) {
+    const Result b = run(bad, dir_);
+    EXPECT_EQ(b.status, 2) << bad[3] << " " << bad[4] << ": " << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / "x.svg"));
+  }
+}
+
 // Every plain run draws its first seed (issue #7); the picture reads the run's own robots.csv, so
 // a column added to it must not silently cost the pictures.
 TEST_F(VpfsimE2E, PlainRunDrawsItsFirstSeed) {

@@ -676,6 +676,16 @@ TEST(RunnerTest, StreamedTrajectoriesEqualTheBufferedOnesAndTheRecordNamesTheirH
   EXPECT_EQ(rec->executable_sha256, "sha256:fake-binary");
   // a finished run leaves no lock file behind
   EXPECT_FALSE(fs::exists(b / ".lock"));
+  // the manifest names the binary and the content hash of every output it lists
+  const auto m = vpfsim::Json::parse(slurp(b / "manifest.json"));
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->get("format_version")->text(), "2");
+  EXPECT_EQ(m->get("binary")->get_string("executable_sha256"),
+            std::optional<std::string>("sha256:fake-binary"));
+  EXPECT_EQ(m->get("outputs")->get_string("summary.csv"), vpfsim::sha256_file(b / "summary.csv"));
+  EXPECT_EQ(m->get("outputs")->get_string("robots.csv"), vpfsim::sha256_file(b / "robots.csv"));
+  EXPECT_EQ(m->get("seed_status")->at(1).get_string("trajectory_sha256"),
+            std::optional<std::string>(vpfsim::sha256_hex(traj)));
   fs::remove_all(a);
   fs::remove_all(b);
 }
