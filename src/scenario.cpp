@@ -31,6 +31,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "scenario_geometry.hpp"
+#include "shape_rules.hpp"
 
 // toml++ assertions can abort on hostile input in non-NDEBUG builds (dependencies.md §4.4); the
 // loader checks what it needs itself
@@ -514,6 +515,8 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
 Shape read_shape(Tab& t) {
   Shape s;
   std::size_t kind = 0;
+  // the key a problem with the built shape points at (the world's rules, shape_rules.hpp)
+  std::optional<Item> blame;
   if (auto it = t.get("shape")) {
     kind = it->choice({"box", "circle", "polygon", "segment"});
   }
@@ -532,6 +535,7 @@ Shape read_shape(Tab& t) {
         t.forbid("angle_deg", "a min/max box is axis-aligned; use center/half_extents/angle_deg");
         s.center = (lo + hi) / 2;
         s.half_extents = (hi - lo) / 2;
+        blame = hi_it;
       } else {
         s.center = t.need("center").vec2();
         const Item he = t.need("half_extents");
@@ -540,13 +544,15 @@ Shape read_shape(Tab& t) {
                    "half sizes must be > 0, got [" + fmt(s.half_extents.x()) + ", " +
                        fmt(s.half_extents.y()) + "]");
         s.angle = t.number("angle_deg", 0) * kDegToRad;
+        blame = he;
       }
       break;
     }
     case 1: {
       s.kind = Shape::Kind::kCircle;
       s.center = t.need("center").vec2();
-      s.radius = positive(t.need("radius"));
+      blame = t.need("radius");
+      s.radius = positive(*blame);
       break;
     }
     case 2: {
@@ -558,8 +564,7 @@ Shape read_shape(Tab& t) {
       for (std::size_t i = 0; i < n; ++i) {
         s.points.push_back(pts.at(i).vec2());
       }
-      const std::string problem = scenario_geom::polygon_problem(s.points);
-      pts.require(problem.empty(), problem);
+      blame = pts;
       break;
     }
     default: {
@@ -568,7 +573,7 @@ Shape read_shape(Tab& t) {
       const std::size_t n = pts.array().size();
       pts.require(n == 2, "a segment needs exactly 2 points, got " + std::to_string(n));
       s.points = {pts.at(0).vec2(), pts.at(1).vec2()};
-      pts.require((s.points[1] - s.points[0]).norm() > 1e-9, "segment has zero length");
+      blame = pts;
       break;
     }
   }
@@ -585,6 +590,8 @@ Shape read_shape(Tab& t) {
   } else {
     t.forbid("points", "only polygons and segments have points");
   }
+  const std::string problem = shape_problem(s);
+  blame->require(problem.empty(), problem);
   return s;
 }
 
@@ -842,6 +849,10 @@ struct Builder {
     hi.require(sc.world_max.x() > sc.world_min.x() && sc.world_max.y() > sc.world_min.y(),
                "world max must exceed min in x and y");
     sc.boundary_walls = t.boolean("boundary_walls", true);
+    if (sc.boundary_walls) {
+      const std::string problem = world_bounds_problem(sc.world_min, sc.world_max);
+      hi.require(problem.empty(), problem);
+    }
     t.finish();
   }
 
@@ -1463,6 +1474,11 @@ struct Builder {
     }
     if (auto d = t.get("box_half_min")) {
       c.box_half_min = positive(*d);
+      // every clutter box must be one the world builds (shape_rules.hpp)
+      d->require(c.box_half_min > kMinShapeSize, "must be > " + fmt(kMinShapeSize) +
+                                                     " m (the smallest box half size the "
+                                                     "world builds), got " +
+                                                     fmt(c.box_half_min));
     }
     std::optional<Item> bmax = t.get("box_half_max");
     if (bmax) {
@@ -1472,6 +1488,10 @@ struct Builder {
         .require(c.box_half_min <= c.box_half_max, "box_half_min must not exceed box_half_max");
     if (auto d = t.get("pillar_radius_min")) {
       c.pillar_radius_min = positive(*d);
+      d->require(c.pillar_radius_min > kMinShapeSize,
+                 "must be > " + fmt(kMinShapeSize) +
+                     " m (the smallest circle radius the world builds), got " +
+                     fmt(c.pillar_radius_min));
     }
     std::optional<Item> pmax = t.get("pillar_radius_max");
     if (pmax) {

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <box2d/box2d.h>
+
+#include "shape_rules.hpp"
 
 namespace vpf::sim {
 
@@ -61,40 +64,6 @@ class ClosestHit final : public b2RayCastCallback {
   std::uintptr_t ignore_;
 };
 
-Vec2d shape_centre(const Shape& s) {
-  if (s.kind == Shape::Kind::kBox || s.kind == Shape::Kind::kCircle) {
-    return s.center;
-  }
-  Vec2d sum(0, 0);
-  for (const auto& p : s.points) {
-    sum += p;
-  }
-  return s.points.empty() ? sum : Vec2d(sum / static_cast<double>(s.points.size()));
-}
-
-void check_polygon(const std::vector<Vec2d>& pts) {
-  if (pts.size() < 3 || pts.size() > static_cast<std::size_t>(b2_maxPolygonVertices)) {
-    throw std::invalid_argument("world: a polygon needs 3..8 vertices (Box2D's limit)");
-  }
-  const std::size_t n = pts.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec2d& a = pts[i];
-    const Vec2d& b = pts[(i + 1) % n];
-    const Vec2d& c = pts[(i + 2) % n];
-    if (!finite2(a)) {
-      throw std::invalid_argument("world: non-finite polygon vertex");
-    }
-    if ((b - a).norm() <= 4.0 * static_cast<double>(b2_linearSlop)) {
-      throw std::invalid_argument("world: polygon vertices closer than Box2D's weld distance");
-    }
-    const Vec2d e1 = b - a;
-    const Vec2d e2 = c - b;
-    if (e1.x() * e2.y() - e1.y() * e2.x() <= 1e-9 * e1.norm() * e2.norm()) {
-      throw std::invalid_argument("world: polygon not strictly convex and counter-clockwise");
-    }
-  }
-}
-
 }  // namespace
 
 World::World(const Scenario& scenario, const std::vector<Obstacle>& extra)
@@ -103,8 +72,9 @@ World::World(const Scenario& scenario, const std::vector<Obstacle>& extra)
   if (scenario.boundary_walls) {
     const Vec2d lo = scenario.world_min;
     const Vec2d hi = scenario.world_max;
-    if (!finite2(lo) || !finite2(hi) || hi.x() - lo.x() <= 0.01 || hi.y() - lo.y() <= 0.01) {
-      throw std::invalid_argument("world: degenerate world bounds");
+    // the loader's rule (shape_rules.hpp), checked again: CreateLoop would assert
+    if (const std::string problem = world_bounds_problem(lo, hi); !problem.empty()) {
+      throw std::invalid_argument("world: " + problem);
     }
     const Vec2d corners[4] = {lo, Vec2d(hi.x(), lo.y()), hi, Vec2d(lo.x(), hi.y())};
     b2Vec2 v[4];
@@ -178,7 +148,11 @@ World::World(const Scenario& scenario, const std::vector<Obstacle>& extra)
 World::~World() = default;
 
 b2Body* World::create_static(const Shape& shape) {
-  const Vec2d c = shape_centre(shape);
+  // the loader's rules (shape_rules.hpp), checked again: Box2D asserts where they fail
+  if (const std::string problem = shape_problem(shape); !problem.empty()) {
+    throw std::invalid_argument("world: " + problem);
+  }
+  const Vec2d c = body_origin(shape);
   b2BodyDef bd;
   bd.type = b2_staticBody;
   bd.position = to_b2(c);
@@ -187,9 +161,6 @@ b2Body* World::create_static(const Shape& shape) {
   fd.userData.pointer = kStaticTag;
   switch (shape.kind) {
     case Shape::Kind::kBox: {
-      if (!(shape.half_extents.x() > 0.001 && shape.half_extents.y() > 0.001)) {
-        throw std::invalid_argument("world: box half sizes must be > 1 mm");
-      }
       b2PolygonShape poly;
       poly.SetAsBox(to_f(shape.half_extents.x()), to_f(shape.half_extents.y()), b2Vec2(0, 0),
                     to_f(shape.angle));
@@ -199,9 +170,6 @@ b2Body* World::create_static(const Shape& shape) {
       break;
     }
     case Shape::Kind::kCircle: {
-      if (!(shape.radius > 0.001)) {
-        throw std::invalid_argument("world: circle radius must be > 1 mm");
-      }
       b2CircleShape circle;
       circle.m_radius = to_f(shape.radius);
       body = world_->CreateBody(&bd);
@@ -210,7 +178,6 @@ b2Body* World::create_static(const Shape& shape) {
       break;
     }
     case Shape::Kind::kPolygon: {
-      check_polygon(shape.points);
       b2Vec2 v[b2_maxPolygonVertices];
       for (std::size_t k = 0; k < shape.points.size(); ++k) {
         v[k] = to_b2(shape.points[k] - c);
@@ -223,9 +190,6 @@ b2Body* World::create_static(const Shape& shape) {
       break;
     }
     case Shape::Kind::kSegment: {
-      if (shape.points.size() != 2 || (shape.points[1] - shape.points[0]).norm() <= 0.001) {
-        throw std::invalid_argument("world: a segment needs two distinct end points");
-      }
       b2EdgeShape edge;
       edge.SetTwoSided(to_b2(shape.points[0] - c), to_b2(shape.points[1] - c));
       body = world_->CreateBody(&bd);
@@ -262,7 +226,7 @@ bool World::add_obstacle(const std::string& name, const Shape& shape) {
 
 Shape World::moved(const Shape& shape, const Vec2d& to) {
   Shape s = shape;
-  const Vec2d d = to - shape_centre(shape);
+  const Vec2d d = to - body_origin(shape);
   s.center += d;
   for (auto& p : s.points) {
     p += d;
@@ -277,7 +241,7 @@ bool World::move_obstacle(const std::string& name, const Vec2d& to) {
   }
   auto& n = named_[static_cast<std::size_t>(k)];
   n.shape = moved(n.shape, to);
-  n.body->SetTransform(to_b2(shape_centre(n.shape)), n.body->GetAngle());
+  n.body->SetTransform(to_b2(body_origin(n.shape)), n.body->GetAngle());
   geoms_[static_cast<std::size_t>(n.geom)] = make_geom(n.shape);
   index_.build(geoms_);
   fast_.update_static(geoms_, n.geom);

@@ -825,7 +825,7 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        ":10:8: ", "robots[0].goal: goal (8, 8) overlaps obstacle 'obstacle0' (clearance -0.15 m)"},
       {"zero-length segment",
        m + "\n[[obstacles]]\nshape = \"segment\"\npoints = [[5, 5], [5, 5]]\n",
-       ":15:10: ", "obstacles[0].points: segment has zero length"},
+       ":15:10: ", "obstacles[0].points: segment length 0 m"},
       {"radius on a box",
        m + "\n[[obstacles]]\ncenter = [5, 5]\nhalf_extents = [1, 1]\nradius = 1\n",
        ":16:10: ", "obstacles[0].radius: only circles have a radius"},
