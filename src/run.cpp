@@ -69,6 +69,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include <vpf/agv.hpp>
 #include <vpf/controller.hpp>
@@ -221,7 +222,14 @@ struct Simulation::Impl {
       throw std::invalid_argument("run_seed: control_period must be finite and > 0");
     }
     choose_substeps();
-    max_ticks = static_cast<long>(std::ceil(scenario.termination.t_max / tc - 1e-9));
+    // checked before the cast: a tick count beyond long is undefined behaviour, and it used to
+    // come out negative (zero ticks, a negative time_s) for control_period = 1e-17
+    const double ticks = ticks_per_seed(scenario.termination.t_max, tc);
+    if (!(ticks >= 0 && ticks <= static_cast<double>(kMaxTicksPerSeed))) {
+      throw std::invalid_argument("run_seed: ceil(t_max / control_period) must be 0.." +
+                                  std::to_string(kMaxTicksPerSeed) + " ticks");
+    }
+    max_ticks = static_cast<long>(ticks);
     build_world();
     build_robots();
     build_groups();

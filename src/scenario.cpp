@@ -794,6 +794,7 @@ struct Builder {
     read_run(top);
     read_world(top);
     read_termination(top);  // before events (their times are checked against t_max)
+    check_tick_count();
     read_randomization(top);
     std::set<std::string> shape_names;
     read_stations(top, shape_names);
@@ -834,6 +835,11 @@ struct Builder {
       s->require(first >= 0 && last > first, "needs 0 <= first < last, got [" +
                                                  std::to_string(first) + ", " +
                                                  std::to_string(last) + "]");
+      // the runner's limit, checked here so the message points at this key, not at a --seeds
+      // that was never given
+      s->require(static_cast<std::uint64_t>(last - first) <= kMaxSeedsPerRun,
+                 "the range holds " + std::to_string(last - first) + " seeds, more than the " +
+                     "maximum " + std::to_string(kMaxSeedsPerRun));
       sc.seeds_first = static_cast<std::uint64_t>(first);
       sc.seeds_last = static_cast<std::uint64_t>(last);
     }
@@ -868,6 +874,7 @@ struct Builder {
     }
     if (auto m = t.get("t_max")) {
       sc.termination.t_max = positive(*m);
+      t_max_item = m;
     }
     if (auto m = t.get("stuck_time")) {
       sc.termination.stuck_time = positive(*m);
@@ -879,6 +886,28 @@ struct Builder {
       sc.termination.park_time = positive(*m);
     }
     t.finish();
+  }
+
+  std::optional<Item> t_max_item;
+
+  /// ticks_per_seed() <= kMaxTicksPerSeed, blamed on the period if the file sets it (a tiny
+  /// period is the usual cause), else on t_max.
+  void check_tick_count() const {
+    const double ticks = ticks_per_seed(sc.termination.t_max, sc.control_period);
+    if (ticks <= static_cast<double>(kMaxTicksPerSeed)) {
+      return;
+    }
+    const std::string msg = "t_max / control_period = " + fmt(sc.termination.t_max) + " s / " +
+                            fmt(sc.control_period) + " s is " + fmt(ticks) +
+                            " control ticks per seed, more than the maximum " +
+                            std::to_string(kMaxTicksPerSeed);
+    if (run_period_item) {
+      run_period_item->fail(msg);
+    }
+    if (t_max_item) {
+      t_max_item->fail(msg);
+    }
+    throw ScenarioError(ctx.file + ":1:1: " + msg);
   }
 
   void read_randomization(Tab& top) {
@@ -1171,6 +1200,14 @@ struct Builder {
     blame("trap_window")
         .require(p.trap_window > sc.control_period, "trap_window must exceed the control period");
     blame("radius").require(p.radius <= 10, "must be <= 10 m, got " + fmt(p.radius));
+    // the sub-step rule of choose_substeps(), per robot so the message can point at the key
+    const double substeps_needed = std::ceil(p.v_max * sc.control_period / (p.radius / 4) - 1e-12);
+    blame(r.origins.count("radius") != 0 ? "radius" : "v_max")
+        .require(substeps_needed <= kMaxSubsteps,
+                 "robot '" + s.name + "' would need " + fmt(substeps_needed) +
+                     " sub-steps (v_max * control_period / (radius / 4)), more than " +
+                     std::to_string(kMaxSubsteps) + ": radius " + fmt(p.radius) +
+                     " m is too small for v_max " + fmt(p.v_max) + " m/s");
     if (s.sensor.range_min >= s.sensor.range_max) {
       sensor_blame(sensor_origins.count("range_min") != 0 ? "range_min" : "range_max")
           .fail("range_min (" + fmt(s.sensor.range_min) + ") must be < range_max (" +
@@ -1521,7 +1558,7 @@ struct Builder {
     for (const RobotSpec& r : sc.robots) {
       const double n =
           std::ceil(r.params.v_max * sc.control_period / (r.params.radius / 4) - 1e-12);
-      if (n > kMaxSubsteps) {
+      if (n > kMaxSubsteps) {  // read_robot() reports this at the robot's keys already
         throw ScenarioError(ctx.file + ":1:1: robots: robot '" + r.name + "' needs " + fmt(n) +
                             " sub-steps (v_max * control_period much larger than radius / 4)");
       }

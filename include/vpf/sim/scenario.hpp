@@ -6,6 +6,7 @@
 /// load_scenario() (src/scenario.cpp), which guarantees every invariant stated here; the
 /// runner may rely on them without re-checking. Units: SI and radians, world frame.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,9 +23,25 @@ using Pose2d = vpf::Pose2<double>;
 /// Most rays a laser of a scenario may have (the loader rejects more).
 inline constexpr int kMaxRays = 1024;
 
-/// A static or scripted shape. Invariants: finite numbers; box half sizes > 0; circle radius > 0;
-/// polygon convex, counter-clockwise, 3..8 vertices, no repeated or collinear vertex;
-/// segment of length > 0.
+/// Most control ticks one seed may take, ticks_per_seed(t_max, control_period) (the loader
+/// rejects more): 10^7 ticks are 11.6 simulated days at T_c = 0.1 s, and keep every tick
+/// counter, and t = tick * T_c, exact.
+inline constexpr std::int64_t kMaxTicksPerSeed = 10'000'000;
+
+/// Most seeds a scenario's default range `seeds` may hold (the loader rejects more); the same
+/// limit as vpfsim's --seeds (apps/vpfsim/seeds.hpp kMaxSeeds).
+inline constexpr std::uint64_t kMaxSeedsPerRun = 10'000'000;
+
+/// Control ticks of one seed: ceil(t_max / control_period), less 1e-9 so that 10 s at 0.1 s is
+/// 100 ticks, not 101. A double, because for a hostile period it may not fit any integer.
+inline double ticks_per_seed(double t_max, double control_period) {
+  return std::ceil(t_max / control_period - 1e-9);
+}
+
+/// A static or scripted shape. Invariants: those of src/shape_rules.hpp, which the world builder
+/// checks too: finite numbers; box half sizes, circle radius and segment length > 1 mm; polygon
+/// convex, counter-clockwise, 3..8 vertices, no repeated or collinear vertex, and one Box2D
+/// builds as given (no weld, no dropped vertex, area above b2_epsilon).
 struct Shape {
   enum class Kind : std::uint8_t { kBox, kCircle, kPolygon, kSegment };
   Kind kind = Kind::kBox;
