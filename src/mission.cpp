@@ -61,7 +61,41 @@ double shape_area(const Shape& s) {
   return 0;
 }
 
+/// The route grid's cell: `cell`, doubled until the grid has at most 4e6 cells.
+double route_cell(const Vec2d& span, double cell) {
+  double h = cell > 0 ? cell : 0.05;
+  while ((span.x() / h + 1) * (span.y() / h + 1) > 4e6) {
+    h *= 2;
+  }
+  return h;
+}
+
+/// The start-target pairs the clutter route check joins.
+std::vector<std::pair<Vec2d, Vec2d>> route_pairs(const Scenario& scenario,
+                                                 const std::vector<Pose2d>& starts) {
+  const std::vector<Vec2d> targets = route_targets(scenario);
+  std::vector<std::pair<Vec2d, Vec2d>> pairs;
+  for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
+    const Vec2d s = i < starts.size() ? starts[i].position() : scenario.robots[i].start.position();
+    if (std::isfinite(targets[i].x())) {
+      pairs.emplace_back(s, targets[i]);
+    }
+  }
+  return pairs;
+}
+
 }  // namespace
+
+double route_grid_cells(const Vec2d& lo, const Vec2d& hi, double cell) {
+  const Vec2d span = hi - lo;
+  const double h = route_cell(span, cell);
+  return std::max(1.0, std::ceil(span.x() / h)) * std::max(1.0, std::ceil(span.y() / h));
+}
+
+bool clutter_route_possible(const Scenario& scenario, const std::vector<Pose2d>& starts) {
+  return route_exists(scenario_geoms(scenario), scenario.world_min, scenario.world_max,
+                      route_pairs(scenario, starts), scenario.clutter.route_inflation);
+}
 
 vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period) {
   vpf::Params<double> p = spec.params;
@@ -173,10 +207,7 @@ bool route_exists(const std::vector<StaticGeom>& geoms, const Vec2d& lo, const V
     return true;
   }
   const Vec2d span = hi - lo;
-  double h = cell > 0 ? cell : 0.05;
-  while ((span.x() / h + 1) * (span.y() / h + 1) > 4e6) {
-    h *= 2;
-  }
+  const double h = route_cell(span, cell);
   const int nx = std::max(1, static_cast<int>(std::ceil(span.x() / h)));
   const int ny = std::max(1, static_cast<int>(std::ceil(span.y() / h)));
   StaticIndex index;
@@ -260,6 +291,11 @@ bool route_exists(const std::vector<StaticGeom>& geoms, const Vec2d& lo, const V
 
 std::vector<Obstacle> generate_clutter(const Scenario& scenario, const std::vector<Pose2d>& starts,
                                        std::uint64_t seed) {
+  return generate_clutter(scenario, starts, seed, kClutterWorkBudget);
+}
+
+std::vector<Obstacle> generate_clutter(const Scenario& scenario, const std::vector<Pose2d>& starts,
+                                       std::uint64_t seed, double work_budget) {
   const ClutterSpec& cs = scenario.clutter;
   if (!cs.enabled) {
     return {};
@@ -268,28 +304,42 @@ std::vector<Obstacle> generate_clutter(const Scenario& scenario, const std::vect
   const std::vector<Vec2d> targets = route_targets(scenario);
   // keep-clear points (starts and goals) with the body radius of their robot
   std::vector<std::pair<Vec2d, double>> keep;
-  std::vector<std::pair<Vec2d, Vec2d>> pairs;
   for (std::size_t i = 0; i < scenario.robots.size(); ++i) {
     const double r = scenario.robots[i].params.radius;
     const Vec2d s = i < starts.size() ? starts[i].position() : scenario.robots[i].start.position();
     keep.emplace_back(s, r);
     if (std::isfinite(targets[i].x())) {
       keep.emplace_back(targets[i], r);
-      pairs.emplace_back(s, targets[i]);
     }
   }
+  const std::vector<std::pair<Vec2d, Vec2d>> pairs = route_pairs(scenario, starts);
   const Vec2d amin = cs.area_min;
   const Vec2d amax = cs.area_max;
   const double area = std::max(0.0, (amax.x() - amin.x()) * (amax.y() - amin.y()));
   const double target_area = cs.density * area;
   const Vec2d wlo = scenario.world_min;
   const Vec2d whi = scenario.world_max;
+  // clutter only removes free cells: without a route on the bare geometry no draw can pass
+  // (the loader checks this at the nominal starts; here it is this seed's starts)
+  if (!route_exists(base, wlo, whi, pairs, cs.route_inflation)) {
+    throw std::runtime_error(
+        "clutter: no route for the inflated robot joins every start to its goal even without "
+        "clutter (route_inflation too large for the gaps?); no draw can succeed");
+  }
+  // a deterministic work budget (kClutterWorkBudget), so an unlucky or impossible layout
+  // fails within seconds, the same on every machine
+  const double route_work = route_grid_cells(wlo, whi);
+  const auto try_work = static_cast<double>(keep.size() + base.size() + 1);
+  double work = 0;
+  int attempts = 0;
   Rng rng(seed, kWorldStream, Purpose::kClutter);
-  for (int attempt = 0; attempt < std::max(cs.max_attempts, 1); ++attempt) {
+  for (int attempt = 0; attempt < std::max(cs.max_attempts, 1) && work <= work_budget; ++attempt) {
+    ++attempts;
     std::vector<Obstacle> out;
     std::vector<StaticGeom> all = base;
     double covered = 0;
     for (int tries = 0; covered < target_area && tries < 20000; ++tries) {
+      work += try_work;
       Shape s;
       const bool box = rng.u01() >= kPillarFraction;
       double ext = 0;
@@ -330,12 +380,19 @@ std::vector<Obstacle> generate_clutter(const Scenario& scenario, const std::vect
       all.push_back(g);
       out.push_back({"clutter_" + std::to_string(out.size()), s});
     }
+    work += route_work;
     if (route_exists(all, wlo, whi, pairs, cs.route_inflation)) {
       return out;
     }
   }
   throw std::runtime_error("clutter: no route joins every start to its goal after " +
-                           std::to_string(cs.max_attempts) + " attempts");
+                           std::to_string(attempts) + " attempts" +
+                           (attempts < cs.max_attempts
+                                ? " (the work budget of " +
+                                      std::to_string(static_cast<long long>(work_budget)) +
+                                      " geometry queries is spent; max_attempts is " +
+                                      std::to_string(cs.max_attempts) + ")"
+                                : std::string()));
 }
 
 bool apply_event(World& world, const WorldEvent& event, double margin) {

@@ -30,6 +30,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "mission.hpp"
 #include "scenario_geometry.hpp"
 #include "shape_rules.hpp"
 
@@ -53,6 +54,9 @@ constexpr std::size_t kMaxFileBytes = 64u << 20;  ///< larger files are rejected
 constexpr int kMaxSubsteps = 10000;
 constexpr int kMaxRobots = 100000;
 constexpr int kDefaultSubsteps = 5;  // method.md §1: dt_sim = T_c / 5
+/// Most clutter attempts: one attempt is ~13 ms in the shipped 12 x 10 m arena, so at most
+/// ~13 s per seed there (the work budget of generate_clutter() caps larger worlds).
+constexpr std::int64_t kMaxClutterAttempts = 1000;
 
 // ---- locations and errors ----
 
@@ -802,6 +806,7 @@ struct Builder {
     read_robots(top);
     read_events(top, shape_names);
     read_clutter(top);
+    check_clutter_route();
     top.forbid("name", "the scenario's name is its file name; remove this key");
     top.finish();
   }
@@ -1545,10 +1550,35 @@ struct Builder {
     }
     if (auto d = t.get("max_attempts")) {
       const std::int64_t n = d->integer();
-      d->require(n >= 1 && n <= 100000, "must be in 1..100000, got " + std::to_string(n));
+      d->require(
+          n >= 1 && n <= kMaxClutterAttempts,
+          "must be in 1.." + std::to_string(kMaxClutterAttempts) + ", got " + std::to_string(n));
       c.max_attempts = static_cast<int>(n);
     }
     t.finish();
+    clutter_item = it;
+    route_inflation_item = t.get("route_inflation");
+  }
+
+  std::optional<Item> clutter_item;
+  std::optional<Item> route_inflation_item;
+
+  /// With clutter: a route on the bare geometry at the nominal starts, else every draw fails.
+  void check_clutter_route() const {
+    if (!sc.clutter.enabled || !clutter_item) {
+      return;
+    }
+    std::vector<Pose2d> starts;
+    for (const RobotSpec& r : sc.robots) {
+      starts.push_back(r.start);
+    }
+    if (!clutter_route_possible(sc, starts)) {
+      (route_inflation_item ? *route_inflation_item : *clutter_item)
+          .fail(
+              "no route for a disc of radius route_inflation = " + fmt(sc.clutter.route_inflation) +
+              " m joins every start to its goal even without clutter, so every clutter draw "
+              "would fail its route check (smaller route_inflation, or wider gaps)");
+    }
   }
 
   /// Sub-steps: v_max * T_c / substeps <= radius / 4 for every robot (issue #4).

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -182,6 +184,52 @@ TEST(MissionTest, ClutterWithoutAnyRouteFailsLoudly) {
   s.clutter.density = 0.01;
   s.clutter.max_attempts = 3;
   EXPECT_THROW(generate_clutter(s, randomized_starts(s, 0), 0), std::runtime_error);
+}
+
+// issue #16: it used to retry max_attempts times (up to 100,000 of ~13 ms) before failing
+TEST(MissionTest, ClutterWithoutARouteOnTheBareGeometryFailsAtOnce) {
+  Scenario s = clutter_arena();
+  const std::vector<Pose2d> starts = randomized_starts(s, 0);
+  EXPECT_TRUE(clutter_route_possible(s, starts));
+  s.obstacles.push_back({"barrier", box(5, 0, 0.1, 5)});  // splits the arena
+  s.clutter.max_attempts = 1000;
+  EXPECT_FALSE(clutter_route_possible(s, starts));
+  try {
+    (void)generate_clutter(s, starts, 0);
+    ADD_FAILURE() << "clutter drawn in a split arena";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("even without clutter"), std::string::npos) << e.what();
+  }
+}
+
+// a layout that is only unlucky (a 2 m corridor half filled with boxes up to 1.8 m) stops at
+// the deterministic work budget, not after max_attempts
+TEST(MissionTest, ClutterStopsAtItsWorkBudget) {
+  Scenario s = clutter_arena();
+  s.world_min = Vec2d(-1, -1);
+  s.world_max = Vec2d(11, 1);
+  s.robots[0].start = Pose2d{0, 0, 0};
+  s.robots[0].goal = Vec2d(10, 0);
+  s.clutter.area_min = s.world_min;
+  s.clutter.area_max = s.world_max;
+  s.clutter.density = 0.5;
+  s.clutter.box_half_min = 0.5;
+  s.clutter.box_half_max = 0.9;
+  s.clutter.pillar_radius_min = 0.5;
+  s.clutter.pillar_radius_max = 0.9;
+  s.clutter.keep_clear = 0.3;
+  s.clutter.max_attempts = 1000;
+  const std::vector<Pose2d> starts = randomized_starts(s, 0);
+  ASSERT_TRUE(clutter_route_possible(s, starts));
+  const double per_attempt = route_grid_cells(s.world_min, s.world_max);
+  EXPECT_EQ(per_attempt, 240.0 * 40.0);
+  try {
+    (void)generate_clutter(s, starts, 0, 20 * per_attempt);
+    ADD_FAILURE() << "a route through a corridor half filled with large boxes";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(" attempts (the work budget"), std::string::npos) << what;
+  }
 }
 
 TEST(MissionTest, ClutteredRunIsCollisionFreeAndNeverOverlapsAtStart) {

@@ -864,7 +864,7 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
       {"clutter sizes inverted", m + "\n[clutter]\nbox_half_min = 0.6\n",
        ":13:1: ", "clutter: box_half_min must not exceed box_half_max"},
       {"clutter attempts", m + "\n[clutter]\nmax_attempts = 0\n",
-       ":14:16: ", "clutter.max_attempts: must be in 1..100000"},
+       ":14:16: ", "clutter.max_attempts: must be in 1..1000,"},
       {"y range inverted", m + "\n[randomization]\nstart_y_range = [0.5, 0.1]\n",
        ":14:17: ", "randomization.start_y_range: expected [y_lo, y_hi] with y_lo <= y_hi"},
       {"jitter pushes into a wall", m + "\n[[obstacles]]\nmin = [1.3, 0]\nmax = [2, 2]\n",

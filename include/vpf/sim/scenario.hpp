@@ -153,7 +153,7 @@ struct ClutterSpec {
   double pillar_radius_min = 0.15, pillar_radius_max = 0.4;  ///< [m]
   double keep_clear = 0.6;       ///< no obstacle within this of a start or a goal [m]
   double route_inflation = 0.3;  ///< route check: robot radius + margin [m]
-  int max_attempts = 200;        ///< resample this often until a route exists
+  int max_attempts = 200;        ///< resample this often until a route exists, 1..1000
 };
 
 /// Per-seed randomization (method.md §5, issue #5).
