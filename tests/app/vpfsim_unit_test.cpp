@@ -19,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include <vpf/sim/scenario.hpp>
+
 #include "csv.hpp"
 #include "fsutil.hpp"
 #include "json.hpp"
@@ -77,6 +79,9 @@ TEST(SeedSpecTest, RejectsBadSpecsWithTheSpecInTheMessage) {
     }
   }
 }
+
+// the loader holds a scenario's default seed range to the limit of --seeds (issue #16)
+static_assert(vpf::sim::kMaxSeedsPerRun == vpfsim::kMaxSeeds);
 
 TEST(SeedSpecTest, CompactFormatRoundTrips) {
   const Seeds s{0, 1, 2, 3, 7, 9, 10, 11, 100};
