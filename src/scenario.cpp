@@ -30,7 +30,9 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "mission.hpp"
 #include "scenario_geometry.hpp"
+#include "shape_rules.hpp"
 
 // toml++ assertions can abort on hostile input in non-NDEBUG builds (dependencies.md §4.4); the
 // loader checks what it needs itself
@@ -52,6 +54,9 @@ constexpr std::size_t kMaxFileBytes = 64u << 20;  ///< larger files are rejected
 constexpr int kMaxSubsteps = 10000;
 constexpr int kMaxRobots = 100000;
 constexpr int kDefaultSubsteps = 5;  // method.md §1: dt_sim = T_c / 5
+/// Most clutter attempts: one attempt is ~13 ms in the shipped 12 x 10 m arena, so at most
+/// ~13 s per seed there (the work budget of generate_clutter() caps larger worlds).
+constexpr std::int64_t kMaxClutterAttempts = 1000;
 
 // ---- locations and errors ----
 
@@ -514,6 +519,8 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
 Shape read_shape(Tab& t) {
   Shape s;
   std::size_t kind = 0;
+  // the key a problem with the built shape points at (the world's rules, shape_rules.hpp)
+  std::optional<Item> blame;
   if (auto it = t.get("shape")) {
     kind = it->choice({"box", "circle", "polygon", "segment"});
   }
@@ -532,6 +539,7 @@ Shape read_shape(Tab& t) {
         t.forbid("angle_deg", "a min/max box is axis-aligned; use center/half_extents/angle_deg");
         s.center = (lo + hi) / 2;
         s.half_extents = (hi - lo) / 2;
+        blame = hi_it;
       } else {
         s.center = t.need("center").vec2();
         const Item he = t.need("half_extents");
@@ -540,13 +548,15 @@ Shape read_shape(Tab& t) {
                    "half sizes must be > 0, got [" + fmt(s.half_extents.x()) + ", " +
                        fmt(s.half_extents.y()) + "]");
         s.angle = t.number("angle_deg", 0) * kDegToRad;
+        blame = he;
       }
       break;
     }
     case 1: {
       s.kind = Shape::Kind::kCircle;
       s.center = t.need("center").vec2();
-      s.radius = positive(t.need("radius"));
+      blame = t.need("radius");
+      s.radius = positive(*blame);
       break;
     }
     case 2: {
@@ -558,8 +568,7 @@ Shape read_shape(Tab& t) {
       for (std::size_t i = 0; i < n; ++i) {
         s.points.push_back(pts.at(i).vec2());
       }
-      const std::string problem = scenario_geom::polygon_problem(s.points);
-      pts.require(problem.empty(), problem);
+      blame = pts;
       break;
     }
     default: {
@@ -568,7 +577,7 @@ Shape read_shape(Tab& t) {
       const std::size_t n = pts.array().size();
       pts.require(n == 2, "a segment needs exactly 2 points, got " + std::to_string(n));
       s.points = {pts.at(0).vec2(), pts.at(1).vec2()};
-      pts.require((s.points[1] - s.points[0]).norm() > 1e-9, "segment has zero length");
+      blame = pts;
       break;
     }
   }
@@ -585,6 +594,8 @@ Shape read_shape(Tab& t) {
   } else {
     t.forbid("points", "only polygons and segments have points");
   }
+  const std::string problem = shape_problem(s);
+  blame->require(problem.empty(), problem);
   return s;
 }
 
@@ -787,6 +798,7 @@ struct Builder {
     read_run(top);
     read_world(top);
     read_termination(top);  // before events (their times are checked against t_max)
+    check_tick_count();
     read_randomization(top);
     std::set<std::string> shape_names;
     read_stations(top, shape_names);
@@ -794,6 +806,7 @@ struct Builder {
     read_robots(top);
     read_events(top, shape_names);
     read_clutter(top);
+    check_clutter_route();
     top.forbid("name", "the scenario's name is its file name; remove this key");
     top.finish();
   }
@@ -827,6 +840,11 @@ struct Builder {
       s->require(first >= 0 && last > first, "needs 0 <= first < last, got [" +
                                                  std::to_string(first) + ", " +
                                                  std::to_string(last) + "]");
+      // the runner's limit, checked here so the message points at this key, not at a --seeds
+      // that was never given
+      s->require(static_cast<std::uint64_t>(last - first) <= kMaxSeedsPerRun,
+                 "the range holds " + std::to_string(last - first) + " seeds, more than the " +
+                     "maximum " + std::to_string(kMaxSeedsPerRun));
       sc.seeds_first = static_cast<std::uint64_t>(first);
       sc.seeds_last = static_cast<std::uint64_t>(last);
     }
@@ -842,6 +860,10 @@ struct Builder {
     hi.require(sc.world_max.x() > sc.world_min.x() && sc.world_max.y() > sc.world_min.y(),
                "world max must exceed min in x and y");
     sc.boundary_walls = t.boolean("boundary_walls", true);
+    if (sc.boundary_walls) {
+      const std::string problem = world_bounds_problem(sc.world_min, sc.world_max);
+      hi.require(problem.empty(), problem);
+    }
     t.finish();
   }
 
@@ -857,6 +879,7 @@ struct Builder {
     }
     if (auto m = t.get("t_max")) {
       sc.termination.t_max = positive(*m);
+      t_max_item = m;
     }
     if (auto m = t.get("stuck_time")) {
       sc.termination.stuck_time = positive(*m);
@@ -868,6 +891,28 @@ struct Builder {
       sc.termination.park_time = positive(*m);
     }
     t.finish();
+  }
+
+  std::optional<Item> t_max_item;
+
+  /// ticks_per_seed() <= kMaxTicksPerSeed, blamed on the period if the file sets it (a tiny
+  /// period is the usual cause), else on t_max.
+  void check_tick_count() const {
+    const double ticks = ticks_per_seed(sc.termination.t_max, sc.control_period);
+    if (ticks <= static_cast<double>(kMaxTicksPerSeed)) {
+      return;
+    }
+    const std::string msg = "t_max / control_period = " + fmt(sc.termination.t_max) + " s / " +
+                            fmt(sc.control_period) + " s is " + fmt(ticks) +
+                            " control ticks per seed, more than the maximum " +
+                            std::to_string(kMaxTicksPerSeed);
+    if (run_period_item) {
+      run_period_item->fail(msg);
+    }
+    if (t_max_item) {
+      t_max_item->fail(msg);
+    }
+    throw ScenarioError(ctx.file + ":1:1: " + msg);
   }
 
   void read_randomization(Tab& top) {
@@ -1160,6 +1205,14 @@ struct Builder {
     blame("trap_window")
         .require(p.trap_window > sc.control_period, "trap_window must exceed the control period");
     blame("radius").require(p.radius <= 10, "must be <= 10 m, got " + fmt(p.radius));
+    // the sub-step rule of choose_substeps(), per robot so the message can point at the key
+    const double substeps_needed = std::ceil(p.v_max * sc.control_period / (p.radius / 4) - 1e-12);
+    blame(r.origins.count("radius") != 0 ? "radius" : "v_max")
+        .require(substeps_needed <= kMaxSubsteps,
+                 "robot '" + s.name + "' would need " + fmt(substeps_needed) +
+                     " sub-steps (v_max * control_period / (radius / 4)), more than " +
+                     std::to_string(kMaxSubsteps) + ": radius " + fmt(p.radius) +
+                     " m is too small for v_max " + fmt(p.v_max) + " m/s");
     if (s.sensor.range_min >= s.sensor.range_max) {
       sensor_blame(sensor_origins.count("range_min") != 0 ? "range_min" : "range_max")
           .fail("range_min (" + fmt(s.sensor.range_min) + ") must be < range_max (" +
@@ -1463,6 +1516,11 @@ struct Builder {
     }
     if (auto d = t.get("box_half_min")) {
       c.box_half_min = positive(*d);
+      // every clutter box must be one the world builds (shape_rules.hpp)
+      d->require(c.box_half_min > kMinShapeSize, "must be > " + fmt(kMinShapeSize) +
+                                                     " m (the smallest box half size the "
+                                                     "world builds), got " +
+                                                     fmt(c.box_half_min));
     }
     std::optional<Item> bmax = t.get("box_half_max");
     if (bmax) {
@@ -1472,6 +1530,10 @@ struct Builder {
         .require(c.box_half_min <= c.box_half_max, "box_half_min must not exceed box_half_max");
     if (auto d = t.get("pillar_radius_min")) {
       c.pillar_radius_min = positive(*d);
+      d->require(c.pillar_radius_min > kMinShapeSize,
+                 "must be > " + fmt(kMinShapeSize) +
+                     " m (the smallest circle radius the world builds), got " +
+                     fmt(c.pillar_radius_min));
     }
     std::optional<Item> pmax = t.get("pillar_radius_max");
     if (pmax) {
@@ -1488,10 +1550,35 @@ struct Builder {
     }
     if (auto d = t.get("max_attempts")) {
       const std::int64_t n = d->integer();
-      d->require(n >= 1 && n <= 100000, "must be in 1..100000, got " + std::to_string(n));
+      d->require(
+          n >= 1 && n <= kMaxClutterAttempts,
+          "must be in 1.." + std::to_string(kMaxClutterAttempts) + ", got " + std::to_string(n));
       c.max_attempts = static_cast<int>(n);
     }
     t.finish();
+    clutter_item = it;
+    route_inflation_item = t.get("route_inflation");
+  }
+
+  std::optional<Item> clutter_item;
+  std::optional<Item> route_inflation_item;
+
+  /// With clutter: a route on the bare geometry at the nominal starts, else every draw fails.
+  void check_clutter_route() const {
+    if (!sc.clutter.enabled || !clutter_item) {
+      return;
+    }
+    std::vector<Pose2d> starts;
+    for (const RobotSpec& r : sc.robots) {
+      starts.push_back(r.start);
+    }
+    if (!clutter_route_possible(sc, starts)) {
+      (route_inflation_item ? *route_inflation_item : *clutter_item)
+          .fail(
+              "no route for a disc of radius route_inflation = " + fmt(sc.clutter.route_inflation) +
+              " m joins every start to its goal even without clutter, so every clutter draw "
+              "would fail its route check (smaller route_inflation, or wider gaps)");
+    }
   }
 
   /// Sub-steps: v_max * T_c / substeps <= radius / 4 for every robot (issue #4).
@@ -1501,7 +1588,7 @@ struct Builder {
     for (const RobotSpec& r : sc.robots) {
       const double n =
           std::ceil(r.params.v_max * sc.control_period / (r.params.radius / 4) - 1e-12);
-      if (n > kMaxSubsteps) {
+      if (n > kMaxSubsteps) {  // read_robot() reports this at the robot's keys already
         throw ScenarioError(ctx.file + ":1:1: robots: robot '" + r.name + "' needs " + fmt(n) +
                             " sub-steps (v_max * control_period much larger than radius / 4)");
       }
