@@ -20,7 +20,8 @@ set -euo pipefail
 #   clang-format                format check in CI
 #   librsvg2-bin libxml2-utils  picture tests rasterize and parse the SVG we write
 #   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib   the core links into a Cortex-M4F image
-#   slurm-wlm munge python3     the cluster test runs a real single-node Slurm
+#   slurm-wlm munge python3     the cluster test runs a real single-node Slurm; python3 (3.11,
+#                               tomllib) also writes the hostile-scenario family of the app tests
 #   time                        the soak test reads peak memory from GNU time
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
   libtomlplusplus-dev libcli11-dev libssl-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format

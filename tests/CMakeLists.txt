@@ -36,6 +36,17 @@ if(VPF_BUILD_SIM)
   add_test(NAME soak.narrow_passage
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/soak_test.sh $<TARGET_FILE:vpfsim>)
   set_tests_properties(soak.narrow_passage PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
+  # broken and extreme scenarios (issue #16): each refused with file:line:col, or one seed run to
+  # an outcome within 60 s under ulimit -v 3000000; 80 in the fast suite, 400 in `full`
+  add_test(NAME app.hostile_scenarios
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/hostile_scenarios_test.sh $<TARGET_FILE:vpfsim>
+      ${PROJECT_SOURCE_DIR} 80)
+  set_tests_properties(app.hostile_scenarios PROPERTIES LABELS app RUN_SERIAL TRUE TIMEOUT 900)
+  add_test(NAME full.hostile_scenarios_400
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/hostile_scenarios_test.sh $<TARGET_FILE:vpfsim>
+      ${PROJECT_SOURCE_DIR} 400)
+  set_tests_properties(full.hostile_scenarios_400 PROPERTIES LABELS full RUN_SERIAL TRUE
+    TIMEOUT 3600)
   # kill -9 at random moments of a 200-seed run, 20 times, then --resume: byte-identical
   add_test(NAME faults.kill_resume_200
     COMMAND app_tests --gtest_filter=VpfsimE2E.RepeatedKillsAtRandomMomentsThenResume)
