@@ -740,7 +740,8 @@ constexpr const char* kFooter =
   trajectories/   seed_NNNNNN.csv, one row per (control tick, robot)
   seeds/          per-seed records; a seed is done when its record exists (used by --resume, merge)
   manifest.json   scenario (canonical, with overrides) and hash, seeds, controller, versions,
-                  host, start/end and per-seed wall time (the only file with wall-clock data)
+                  the binary's identity (version, commit, SHA-256 of the executable), the
+                  outputs' SHA-256, host, start/end and per-seed wall time (docs/run-directory.md)
 Columns carry units (_s, _m, _rad, _mps, _radps); time_s is simulated time. Numbers are
 locale-independent and round-trip exactly. Same seed, same bytes: whatever --jobs or --shard.
 

@@ -664,6 +664,21 @@ TEST_F(VpfsimE2E, ResumeRefusesAnotherConfiguration) {
   EXPECT_EQ(slurp(dir_ / "run" / "manifest.json"), manifest);
 }
 
+// --resume retries a crashed seed also without trajectories (a mutant that kept the `crashed`
+// row survived the suite; issue #17).
+TEST_F(VpfsimE2E, ResumeWithoutTrajectoriesRetriesACrashedSeed) {
+  const auto args = cat(kShort, {"--seeds", "0:3", "--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  const Result crashed = run(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_CRASH_SEED", "1"}});
+  ASSERT_EQ(crashed.status, 3) << crashed.err;
+  ASSERT_NE(slurp(dir_ / "run" / "summary.csv").find("\n1,crashed,"), std::string::npos);
+  const Result again = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(slurp(dir_ / "run" / "summary.csv").find(",crashed,"), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("\"resumed\": 2"), std::string::npos);
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
 TEST_F(VpfsimE2E, CrashingSeedCostsOnlyThatSeed) {
   const auto args = cat(kShort, {"--seeds", "0:4", "--jobs", "2"});
   ASSERT_EQ(run(cat(args, {"--out", "ref", "--quiet"}), dir_).status, 0);
