@@ -59,6 +59,7 @@ if(VPF_BUILD_SIM)
   find_package(CLI11 2 REQUIRED CONFIG)
   find_package(Threads REQUIRED)
   find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+  find_package(nlohmann_json 3.11 REQUIRED CONFIG)
 
   file(GLOB VPF_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
   add_library(vpf_sim STATIC ${VPF_SIM_SOURCES})
@@ -79,7 +80,8 @@ if(VPF_BUILD_SIM)
   add_executable(vpfsim ${VPFSIM_SOURCES})
   target_include_directories(vpfsim PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps/vpfsim)
   target_compile_definitions(vpfsim PRIVATE VPF_VERSION_STRING="${PROJECT_VERSION}")
-  target_link_libraries(vpfsim PRIVATE vpf::sim CLI11::CLI11 OpenSSL::Crypto vpf_warnings)
+  target_link_libraries(vpfsim PRIVATE vpf::sim CLI11::CLI11 OpenSSL::Crypto nlohmann_json::nlohmann_json
+    vpf_warnings)
   # the commit the binary is built from, refreshed at every build (manifest.json `binary`)
   add_custom_target(vpf_git_commit
     COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR}

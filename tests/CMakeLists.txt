@@ -56,7 +56,8 @@ if(VPF_BUILD_SIM)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
       ${PROJECT_SOURCE_DIR}/apps/vpfsim)
-    target_link_libraries(app_tests PRIVATE OpenSSL::Crypto)
+    target_link_libraries(app_tests PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)
+    target_compile_definitions(app_tests PRIVATE VPF_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app")
   endif()
 endif()
 

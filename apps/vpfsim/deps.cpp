@@ -24,16 +24,15 @@ std::string num3(int a, int b, int c) {
 Json dependency_versions() {
   Json d = Json::object();
   // b2_version is the linked library's own (Box2D has no version macro)
-  d.set("box2d", Json::string(num3(b2_version.major, b2_version.minor, b2_version.revision)));
-  d.set("fcl", Json::string(FCL_VERSION));
-  d.set("tomlplusplus", Json::string(num3(TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)));
-  d.set("eigen", Json::string(num3(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION)));
-  d.set("cli11", Json::string(CLI11_VERSION));
+  d["box2d"] = Json(num3(b2_version.major, b2_version.minor, b2_version.revision));
+  d["fcl"] = Json(FCL_VERSION);
+  d["tomlplusplus"] = Json(num3(TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH));
+  d["eigen"] = Json(num3(EIGEN_WORLD_VERSION, EIGEN_MAJOR_VERSION, EIGEN_MINOR_VERSION));
+  d["cli11"] = Json(CLI11_VERSION);
 #if defined(__clang__)
-  d.set("compiler", Json::string(std::string("clang ") + __clang_version__));
+  d["compiler"] = Json(std::string("clang ") + __clang_version__);
 #elif defined(__GNUC__)
-  d.set("compiler",
-        Json::string(num3(__GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__).insert(0, "gcc ")));
+  d["compiler"] = Json(num3(__GNUC__, __GNUC_MINOR__, __GNUC_PATCHLEVEL__).insert(0, "gcc "));
 #endif
   return d;
 }
@@ -41,8 +40,8 @@ Json dependency_versions() {
 std::string dependency_line() {
   const Json d = dependency_versions();
   std::string out;
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    out += (i == 0 ? "" : ", ") + d.key_at(i) + " " + d.at(i).text();
+  for (const auto& [name, version] : d.items()) {
+    out += (out.empty() ? "" : ", ") + name + " " + json_text(version);
   }
   return out;
 }

@@ -94,10 +94,10 @@ struct BinaryIdentity {
   /// {"vpf_version", "commit", "commit_dirty", "executable_sha256"}: manifest.json's `binary`.
   [[nodiscard]] Json to_json() const {
     Json j = Json::object();
-    j.set("vpf_version", Json::string(version));
-    j.set("commit", commit.empty() ? Json::null() : Json::string(commit));
-    j.set("commit_dirty", commit.empty() ? Json::null() : Json::boolean(dirty));
-    j.set("executable_sha256", sha256.empty() ? Json::null() : Json::string(sha256));
+    j["vpf_version"] = Json(version);
+    j["commit"] = commit.empty() ? Json(nullptr) : Json(commit);
+    j["commit_dirty"] = commit.empty() ? Json(nullptr) : Json(dirty);
+    j["executable_sha256"] = sha256.empty() ? Json(nullptr) : Json(sha256);
     return j;
   }
 
@@ -107,10 +107,10 @@ struct BinaryIdentity {
       return std::nullopt;
     }
     BinaryIdentity b;
-    b.version = j->get_string("vpf_version").value_or("");
-    b.commit = j->get_string("commit").value_or("");
-    b.dirty = j->get_bool("commit_dirty").value_or(false);
-    b.sha256 = j->get_string("executable_sha256").value_or("");
+    b.version = json_string(j, "vpf_version").value_or("");
+    b.commit = json_string(j, "commit").value_or("");
+    b.dirty = json_bool(j, "commit_dirty").value_or(false);
+    b.sha256 = json_string(j, "executable_sha256").value_or("");
     if (b.version.empty() || b.sha256.empty()) {
       return std::nullopt;
     }

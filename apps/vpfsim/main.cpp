@@ -597,28 +597,27 @@ vpf::sim::Scenario scenario_of_run(const path& dir) {
   if (!text) {
     throw vpfsim::UsageError("--run " + dir.string() + ": no manifest.json (not a vpfsim run?)");
   }
-  const auto m = vpfsim::Json::parse(*text);
-  const vpfsim::Json* sc = m ? m->get("scenario") : nullptr;
-  const vpfsim::Json* source = sc ? sc->get("source") : nullptr;
-  const vpfsim::Json* hash = sc ? sc->get("hash") : nullptr;
-  if (source == nullptr || hash == nullptr) {
+  const auto m = vpfsim::json_parse(*text);
+  const vpfsim::Json* sc = vpfsim::json_find(m, "scenario");
+  const auto source = vpfsim::json_string(sc, "source");
+  const auto hash = vpfsim::json_string(sc, "hash");
+  if (!source || !hash) {
     throw vpfsim::UsageError("--run " + dir.string() + ": manifest.json has no scenario");
   }
   std::vector<std::pair<std::string, std::string>> overrides;
-  if (const vpfsim::Json* ov = m->get("overrides"); ov != nullptr && ov->is_array()) {
-    for (std::size_t i = 0; i < ov->size(); ++i) {
-      const vpfsim::Json* k = ov->at(i).get("key");
-      const vpfsim::Json* v = ov->at(i).get("value");
-      if (k != nullptr && v != nullptr) {
-        overrides.emplace_back(k->text(), v->text());
+  if (const vpfsim::Json* ov = vpfsim::json_find(m, "overrides"); ov != nullptr && ov->is_array()) {
+    for (const auto& o : *ov) {
+      const auto k = vpfsim::json_string(o, "key");
+      const auto v = vpfsim::json_string(o, "value");
+      if (k && v) {
+        overrides.emplace_back(*k, *v);
       }
     }
   }
-  const vpfsim::Json* ctl = m->get("controller");
-  vpf::sim::Scenario s =
-      vpf::sim::load_scenario(source->text(), overrides, ctl != nullptr ? ctl->text() : "");
-  if (vpfsim::fnv1a64(vpf::sim::canonical_text(s)) != hash->text()) {
-    std::cerr << "vpfsim: warning: " << source->text()
+  const auto ctl = vpfsim::json_string(m, "controller");
+  vpf::sim::Scenario s = vpf::sim::load_scenario(*source, overrides, ctl.value_or(""));
+  if (vpfsim::fnv1a64(vpf::sim::canonical_text(s)) != *hash) {
+    std::cerr << "vpfsim: warning: " << *source
               << " changed since the run; the picture shows the scenario as it is now\n";
   }
   return s;

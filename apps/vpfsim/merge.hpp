@@ -48,31 +48,31 @@ inline Json read_manifest(const fs::path& dir) {
 /// The plan fields a manifest records (for the merged manifest).
 inline RunPlan plan_from_manifest(const Json& m) {
   RunPlan p;
-  const Json* sc = m.get("scenario");
+  const Json* sc = json_find(m, "scenario");
   if (sc != nullptr) {
-    p.scenario_name = sc->get_string("name").value_or("");
-    p.scenario_arg = sc->get_string("argument").value_or("");
-    p.scenario_source = sc->get_string("source").value_or("");
-    p.hash = sc->get_string("hash").value_or("");
-    p.canonical = sc->get_string("canonical").value_or("");
+    p.scenario_name = json_string(sc, "name").value_or("");
+    p.scenario_arg = json_string(sc, "argument").value_or("");
+    p.scenario_source = json_string(sc, "source").value_or("");
+    p.hash = json_string(sc, "hash").value_or("");
+    p.canonical = json_string(sc, "canonical").value_or("");
   }
-  p.controller = m.get_string("controller").value_or("");
-  if (const Json* ov = m.get("overrides"); ov != nullptr && ov->is_array()) {
+  p.controller = json_string(m, "controller").value_or("");
+  if (const Json* ov = json_find(m, "overrides"); ov != nullptr && ov->is_array()) {
     for (std::size_t i = 0; i < ov->size(); ++i) {
-      p.overrides.emplace_back(ov->at(i).get_string("key").value_or(""),
-                               ov->at(i).get_string("value").value_or(""));
+      p.overrides.emplace_back(json_string(ov->at(i), "key").value_or(""),
+                               json_string(ov->at(i), "value").value_or(""));
     }
   }
-  if (const Json* s = m.get("seeds"); s != nullptr) {
-    p.seeds_spec = s->get_string("spec").value_or("");
-    p.all_seeds = seeds_from_text(s->get_string("all").value_or(""));
+  if (const Json* s = json_find(m, "seeds"); s != nullptr) {
+    p.seeds_spec = json_string(s, "spec").value_or("");
+    p.all_seeds = seeds_from_text(json_string(s, "all").value_or(""));
   }
-  p.trajectories = m.get_bool("trajectories").value_or(true);
-  p.vpf_version = m.get_string("vpf_version").value_or("unknown");
-  if (const auto b = BinaryIdentity::from_json(m.get("binary"))) {
+  p.trajectories = json_bool(m, "trajectories").value_or(true);
+  p.vpf_version = json_string(m, "vpf_version").value_or("unknown");
+  if (const auto b = BinaryIdentity::from_json(json_find(m, "binary"))) {
     p.binary = *b;
   }
-  if (const Json* d = m.get("dependencies"); d != nullptr) {
+  if (const Json* d = json_find(m, "dependencies"); d != nullptr) {
     p.dependencies = *d;
   }
   return p;
@@ -107,15 +107,14 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   std::set<std::uint64_t> expected;
   std::string spec = plan.seeds_spec;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const Json* id = manifests[i].get("identity");
-    const Json* id0 = manifests[0].get("identity");
+    const Json* id = json_find(manifests[i], "identity");
+    const Json* id0 = json_find(manifests[0], "identity");
     for (const char* key : {"scenario_hash", "controller", "trajectories", "executable_sha256"}) {
-      const Json* a = id->get(key);
-      const Json* b = id0->get(key);
-      const bool same = a != nullptr && b != nullptr && a->type() == b->type() &&
-                        a->text() == b->text() && a->as_bool() == b->as_bool();
+      const Json* a = json_find(id, key);
+      const Json* b = json_find(id0, key);
+      const bool same = a != nullptr && b != nullptr && *a == *b;
       if (!same && std::string_view(key) == "executable_sha256") {
-        const auto bi = BinaryIdentity::from_json(manifests[i].get("binary"));
+        const auto bi = BinaryIdentity::from_json(json_find(manifests[i], "binary"));
         throw UsageError("merge: " + inputs[i].string() + " was made by another vpfsim binary (" +
                          (bi ? bi->describe() : std::string("unknown")) + ") than " +
                          inputs[0].string() + " (" + plan.binary.describe() +
@@ -127,10 +126,10 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
                          " differ in " + key + "; only runs of one configuration can be merged");
       }
     }
-    const Json* s = manifests[i].get("seeds");
-    const auto all = seeds_from_text(s != nullptr ? s->get_string("all").value_or("") : "");
+    const Json* s = json_find(manifests[i], "seeds");
+    const auto all = seeds_from_text(s != nullptr ? json_string(s, "all").value_or("") : "");
     expected.insert(all.begin(), all.end());
-    if (s != nullptr && s->get_string("spec").value_or("") != spec) {
+    if (s != nullptr && json_string(s, "spec").value_or("") != spec) {
       spec.clear();
     }
   }
@@ -205,9 +204,9 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   try {
     if (fs::exists(out / "manifest.json", ec)) {
       const Json om = read_manifest(out);
-      const Json* id = om.get("identity");
-      if (id->get_string("scenario_hash") != std::optional<std::string>(plan.hash) ||
-          id->get_string("controller") != std::optional<std::string>(plan.controller)) {
+      const Json* id = json_find(om, "identity");
+      if (json_string(id, "scenario_hash") != std::optional<std::string>(plan.hash) ||
+          json_string(id, "controller") != std::optional<std::string>(plan.controller)) {
         throw UsageError("merge: --out " + out.string() + " holds a run of another configuration");
       }
     } else if (fs::exists(out / "summary.csv", ec) || fs::exists(op.seeds, ec) ||
@@ -277,12 +276,12 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   Json extra = Json::object();
   Json from = Json::array();
   for (const auto& d : inputs) {
-    from.push(Json::string(fs::absolute(d, ec).string()));
+    from.push_back(Json(fs::absolute(d, ec).string()));
   }
-  extra.set("merged_from", from);
-  extra.set("merged_by_vpf_version", Json::string(merger.version));
-  extra.set("merged_by", merger.to_json());
-  extra.set("outputs", tables.hashes());
+  extra["merged_from"] = from;
+  extra["merged_by_vpf_version"] = Json(merger.version);
+  extra["merged_by"] = merger.to_json();
+  extra["outputs"] = tables.hashes();
   // the tables and the manifest all or none, as a run writes them
   const auto manifest =
       manifest_file(plan, result.report.crashed > 0 ? "crashed" : "complete", started, utc_now(),

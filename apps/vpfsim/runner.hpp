@@ -137,14 +137,14 @@ inline constexpr int kManifestFormatVersion = 2;
 /// The identity of a run that --resume and merge compare.
 inline Json identity_json(const RunPlan& plan) {
   Json j = Json::object();
-  j.set("scenario_hash", Json::string(plan.hash));
-  j.set("controller", Json::string(plan.controller));
-  j.set("trajectories", Json::boolean(plan.trajectories));
-  j.set("all_seeds", Json::string(format_seed_list(plan.all_seeds)));
-  j.set("shard", plan.shard ? Json::string(format_int(plan.shard->index) + "/" +
-                                           format_int(plan.shard->count))
-                            : Json::null());
-  j.set("executable_sha256", Json::string(plan.binary.sha256));
+  j["scenario_hash"] = Json(plan.hash);
+  j["controller"] = Json(plan.controller);
+  j["trajectories"] = Json(plan.trajectories);
+  j["all_seeds"] = Json(format_seed_list(plan.all_seeds));
+  j["shard"] = plan.shard
+                   ? Json(format_int(plan.shard->index) + "/" + format_int(plan.shard->count))
+                   : Json(nullptr);
+  j["executable_sha256"] = Json(plan.binary.sha256);
   return j;
 }
 
@@ -159,60 +159,60 @@ inline Json manifest_head(const RunPlan& plan, const std::string& status,
                           const std::string& started, const std::string& finished, double wall_s,
                           const Json& extra) {
   Json m = Json::object();
-  m.set("format", Json::string("vpfsim-run"));
-  m.set("format_version", Json::integer(kManifestFormatVersion));
-  m.set("status", Json::string(status));
-  m.set("vpf_version", Json::string(plan.vpf_version));
-  m.set("binary", plan.binary.to_json());
-  m.set("dependencies", plan.dependencies);
+  m["format"] = Json("vpfsim-run");
+  m["format_version"] = Json(kManifestFormatVersion);
+  m["status"] = Json(status);
+  m["vpf_version"] = Json(plan.vpf_version);
+  m["binary"] = plan.binary.to_json();
+  m["dependencies"] = plan.dependencies;
   Json sc = Json::object();
-  sc.set("name", Json::string(plan.scenario_name));
-  sc.set("argument", Json::string(plan.scenario_arg));
-  sc.set("source", Json::string(plan.scenario_source));
-  sc.set("hash", Json::string(plan.hash));
-  sc.set("canonical", Json::string(plan.canonical));
-  m.set("scenario", sc);
-  m.set("controller", Json::string(plan.controller));
+  sc["name"] = Json(plan.scenario_name);
+  sc["argument"] = Json(plan.scenario_arg);
+  sc["source"] = Json(plan.scenario_source);
+  sc["hash"] = Json(plan.hash);
+  sc["canonical"] = Json(plan.canonical);
+  m["scenario"] = sc;
+  m["controller"] = Json(plan.controller);
   Json ov = Json::array();
   for (const auto& [k, v] : plan.overrides) {
     Json o = Json::object();
-    o.set("key", Json::string(k));
-    o.set("value", Json::string(v));
-    ov.push(o);
+    o["key"] = Json(k);
+    o["value"] = Json(v);
+    ov.push_back(o);
   }
-  m.set("overrides", ov);
+  m["overrides"] = ov;
   Json seeds = Json::object();
-  seeds.set("spec", Json::string(plan.seeds_spec));
-  seeds.set("all", Json::string(format_seed_list(plan.all_seeds)));
-  seeds.set("all_count", Json::integer(plan.all_seeds.size()));
-  seeds.set("shard", plan.shard ? Json::string(format_int(plan.shard->index) + "/" +
-                                               format_int(plan.shard->count))
-                                : Json::null());
-  seeds.set("run", Json::string(format_seed_list(plan.seeds)));
-  seeds.set("run_count", Json::integer(plan.seeds.size()));
-  m.set("seeds", seeds);
-  m.set("trajectories", Json::boolean(plan.trajectories));
-  m.set("identity", identity_json(plan));
+  seeds["spec"] = Json(plan.seeds_spec);
+  seeds["all"] = Json(format_seed_list(plan.all_seeds));
+  seeds["all_count"] = Json(plan.all_seeds.size());
+  seeds["shard"] = plan.shard
+                       ? Json(format_int(plan.shard->index) + "/" + format_int(plan.shard->count))
+                       : Json(nullptr);
+  seeds["run"] = Json(format_seed_list(plan.seeds));
+  seeds["run_count"] = Json(plan.seeds.size());
+  m["seeds"] = seeds;
+  m["trajectories"] = Json(plan.trajectories);
+  m["identity"] = identity_json(plan);
   Json inv = Json::object();
   Json argv = Json::array();
   for (const auto& a : plan.argv) {
-    argv.push(Json::string(a));
+    argv.push_back(Json(a));
   }
-  inv.set("argv", argv);
-  inv.set("host", Json::string(host_name()));
+  inv["argv"] = argv;
+  inv["host"] = Json(host_name());
   std::error_code ec;
-  inv.set("cwd", Json::string(fs::current_path(ec).string()));
-  inv.set("out_dir", Json::string(fs::absolute(plan.out, ec).string()));
-  inv.set("jobs", Json::integer(plan.jobs));
-  inv.set("pid", Json::integer(static_cast<long>(::getpid())));
-  m.set("invocation", inv);
-  m.set("started_utc", Json::string(started));
-  m.set("finished_utc", finished.empty() ? Json::null() : Json::string(finished));
-  m.set("wall_s", finished.empty() ? Json::null() : Json::number(wall_s));
-  for (std::size_t i = 0; i < extra.size(); ++i) {
-    m.set(extra.key_at(i), extra.at(i));
+  inv["cwd"] = Json(fs::current_path(ec).string());
+  inv["out_dir"] = Json(fs::absolute(plan.out, ec).string());
+  inv["jobs"] = Json(plan.jobs);
+  inv["pid"] = Json(static_cast<long>(::getpid()));
+  m["invocation"] = inv;
+  m["started_utc"] = Json(started);
+  m["finished_utc"] = finished.empty() ? Json(nullptr) : Json(finished);
+  m["wall_s"] = finished.empty() ? Json(nullptr) : json_number(wall_s);
+  for (const auto& [key, value] : extra.items()) {
+    m[key] = value;
   }
-  m.set("seed_status", Json::array());
+  m["seed_status"] = Json::array();
   return m;
 }
 
@@ -233,25 +233,25 @@ inline std::optional<SeedRecord> load_record(const RunPaths& paths, std::uint64_
 /// and finish time from the seed's metadata file.
 inline Json seed_entry(const RunPaths& paths, const SeedRecord& r) {
   Json e = Json::object();
-  e.set("seed", Json::integer(r.seed));
-  e.set("outcome", Json::string(r.outcome));
+  e["seed"] = Json(r.seed);
+  e["outcome"] = Json(r.outcome);
   if (r.crashed()) {
-    e.set("crash_reason", Json::string(r.crash_reason));
+    e["crash_reason"] = Json(r.crash_reason);
   }
   if (!r.trajectory_sha256.empty()) {
-    e.set("trajectory_sha256", Json::string(r.trajectory_sha256));
+    e["trajectory_sha256"] = Json(r.trajectory_sha256);
   }
   const auto meta_text = read_file(paths.meta(r.seed));
-  const auto meta = meta_text ? Json::parse(*meta_text) : std::nullopt;
+  const auto meta = meta_text ? json_parse(*meta_text) : std::nullopt;
   if (meta && meta->is_object()) {
-    const Json* w = meta->get("wall_s");
-    e.set("wall_s", w != nullptr ? *w : Json::null());
-    const Json* h = meta->get("host");
-    e.set("host", h != nullptr ? *h : Json::null());
-    const Json* f = meta->get("finished_utc");
-    e.set("finished_utc", f != nullptr ? *f : Json::null());
+    const Json* w = json_find(meta, "wall_s");
+    e["wall_s"] = w != nullptr ? *w : Json(nullptr);
+    const Json* h = json_find(meta, "host");
+    e["host"] = h != nullptr ? *h : Json(nullptr);
+    const Json* f = json_find(meta, "finished_utc");
+    e["finished_utc"] = f != nullptr ? *f : Json(nullptr);
   } else {
-    e.set("wall_s", Json::null());
+    e["wall_s"] = Json(nullptr);
   }
   return e;
 }
@@ -266,7 +266,7 @@ inline std::unique_ptr<AtomicFile> manifest_file(const RunPlan& plan, const std:
                                                  const std::string& finished, double wall_s,
                                                  const Json& extra,
                                                  const std::vector<SeedRecord>& records) {
-  std::string head = manifest_head(plan, status, started, finished, wall_s, extra).dump();
+  std::string head = json_pretty(manifest_head(plan, status, started, finished, wall_s, extra));
   // seed_status is the last key and empty, so the dump ends with its `[]` and the closing
   // brace; the entries go in between, laid out as dump() lays out an array of objects
   constexpr std::string_view kEmptyTail = "[]\n}\n";
@@ -286,7 +286,7 @@ inline std::unique_ptr<AtomicFile> manifest_file(const RunPlan& plan, const std:
   std::string entry;
   for (std::size_t i = 0; i < records.size(); ++i) {
     entry.assign("    ");
-    seed_entry(paths, records[i]).dump_nested(entry, 4);
+    json_pretty_nested(entry, seed_entry(paths, records[i]), 4);
     entry += i + 1 < records.size() ? ",\n" : "\n";
     f->write(entry);
   }
@@ -321,8 +321,8 @@ class Tables {
   /// {"summary.csv": "sha256:…", "robots.csv": "sha256:…"}; call once, after the last append.
   Json hashes() {
     Json j = Json::object();
-    j.set("summary.csv", Json::string(summary_hash_.hex()));
-    j.set("robots.csv", Json::string(robots_hash_.hex()));
+    j["summary.csv"] = Json(summary_hash_.hex());
+    j["robots.csv"] = Json(robots_hash_.hex());
     return j;
   }
 
@@ -356,10 +356,10 @@ inline std::vector<std::uint64_t> seeds_from_text(const std::string& compact) {
 /// `identity`); nullopt when it is missing, unreadable or someone else's.
 inline std::optional<Json> read_vpfsim_manifest(const fs::path& dir) {
   const auto text = read_file(dir / "manifest.json");
-  auto m = text ? Json::parse(*text, "seed_status") : std::nullopt;
+  auto m = text ? json_parse(*text, "seed_status") : std::nullopt;
   if (!m || !m->is_object() ||
-      m->get_string("format") != std::optional<std::string>("vpfsim-run") ||
-      m->get("identity") == nullptr || !m->get("identity")->is_object()) {
+      json_string(m, "format") != std::optional<std::string>("vpfsim-run") ||
+      json_find(m, "identity") == nullptr || !json_find(m, "identity")->is_object()) {
     return std::nullopt;
   }
   return m;
@@ -402,24 +402,24 @@ inline void check_resumable(const RunPlan& plan) {
       throw UsageError("--resume: " + manifest.string() +
                        " is not a vpfsim manifest (unreadable or wrong format)");
     }
-    const Json* id = m->get("identity");
+    const Json* id = json_find(m, "identity");
     const Json want = identity_json(plan);
     // how a value reads on the command line: the option, not the manifest's field
     using Show = std::string (*)(const Json*);
     const Show plain = [](const Json* v) -> std::string {
-      return v == nullptr                     ? "?"
-             : v->type() == Json::Type::kNull ? "none"
-             : v->text().empty()              ? "the scenario's own"
-                                              : v->text();
+      return v == nullptr            ? "?"
+             : v->is_null()          ? "none"
+             : json_text(*v).empty() ? "the scenario's own"
+                                     : json_text(*v);
     };
     const Show trajectories = [](const Json* v) -> std::string {
-      return v == nullptr || !v->is_bool() ? "?"
-             : v->as_bool()                ? "with trajectories"
-                                           : "--no-trajectories";
+      return v == nullptr || !v->is_boolean() ? "?"
+             : v->get<bool>()                 ? "with trajectories"
+                                              : "--no-trajectories";
     };
     const auto diff = [&](const char* key, const std::string& what, Show show) {
-      const std::string there = show(id->get(key));
-      const std::string now = show(want.get(key));
+      const std::string there = show(json_find(id, key));
+      const std::string now = show(json_find(want, key));
       if (there != now) {
         throw UsageError("--resume: " + what + " differs from the run in " + plan.out.string() +
                          " (there: " + there + ", now: " + now +
@@ -431,7 +431,7 @@ inline void check_resumable(const RunPlan& plan) {
     diff("trajectories", "--no-trajectories", trajectories);
     diff("all_seeds", "--seeds", plain);
     diff("shard", "--shard", plain);
-    const auto there = BinaryIdentity::from_json(m->get("binary"));
+    const auto there = BinaryIdentity::from_json(json_find(m, "binary"));
     if (!there || !there->same_binary(plan.binary)) {
       throw binary_differs(there ? there->describe() : std::string("unknown (an older vpfsim)"));
     }
@@ -474,8 +474,8 @@ inline Json check_overwritable(const RunPlan& plan) {
 /// that run's seeds (and our temporaries). A folder is removed only when that leaves it empty,
 /// so a file a user put there survives --overwrite (issue #16).
 inline void remove_recorded_outputs(const fs::path& dir, const Json& manifest) {
-  const Json* seeds = manifest.get("seeds");
-  const auto list = seeds_from_text(seeds != nullptr ? seeds->get_string("run").value_or("") : "");
+  const Json* seeds = json_find(manifest, "seeds");
+  const auto list = seeds_from_text(seeds != nullptr ? json_string(seeds, "run").value_or("") : "");
   const std::set<std::uint64_t> ran(list.begin(), list.end());
   std::error_code ec;
   for (const char* name : {"summary.csv", "robots.csv"}) {
@@ -649,13 +649,13 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     Json meta = Json::object();
-    meta.set("seed", Json::integer(seed));
-    meta.set("outcome", Json::string(r.outcome));
-    meta.set("wall_s", Json::number(wall));
-    meta.set("host", Json::string(host_name()));
-    meta.set("pid", Json::integer(static_cast<long>(::getpid())));
-    meta.set("finished_utc", Json::string(utc_now()));
-    atomic_write(paths.meta(seed), meta.dump());
+    meta["seed"] = Json(seed);
+    meta["outcome"] = Json(r.outcome);
+    meta["wall_s"] = json_number(wall);
+    meta["host"] = Json(host_name());
+    meta["pid"] = Json(static_cast<long>(::getpid()));
+    meta["finished_utc"] = Json(utc_now());
+    atomic_write(paths.meta(seed), json_pretty(meta));
     // the record last: its presence means the seed is done
     atomic_write(paths.record(seed), make_record(record_keys(plan, trajectory_sha256), r));
   } catch (const IoError& e) {
@@ -866,14 +866,14 @@ inline void record_crash(const RunPlan& plan, const RunPaths& paths, pid_t pid, 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - r.start).count();
   Json meta = Json::object();
-  meta.set("seed", Json::integer(r.seed));
-  meta.set("outcome", Json::string("crashed"));
-  meta.set("crash_reason", Json::string(reason));
-  meta.set("wall_s", Json::number(wall));
-  meta.set("host", Json::string(host_name()));
-  meta.set("pid", Json::integer(static_cast<long>(pid)));
-  meta.set("finished_utc", Json::string(utc_now()));
-  atomic_write(paths.meta(r.seed), meta.dump());
+  meta["seed"] = Json(r.seed);
+  meta["outcome"] = Json("crashed");
+  meta["crash_reason"] = Json(reason);
+  meta["wall_s"] = json_number(wall);
+  meta["host"] = Json(host_name());
+  meta["pid"] = Json(static_cast<long>(pid));
+  meta["finished_utc"] = Json(utc_now());
+  atomic_write(paths.meta(r.seed), json_pretty(meta));
   atomic_write(paths.record(r.seed),
                make_crash_record(record_keys(plan), r.seed, plan.robots, reason));
   if (plan.progress) {
@@ -1011,11 +1011,11 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Json extra = Json::object();
   Json counts = Json::object();
-  counts.set("seeds", Json::integer(plan.seeds.size()));
-  counts.set("done", Json::integer(report.records.size()));
-  counts.set("resumed", Json::integer(report.resumed));
-  counts.set("crashed", Json::integer(report.crashed));
-  extra.set("counts", counts);
+  counts["seeds"] = Json(plan.seeds.size());
+  counts["done"] = Json(report.records.size());
+  counts["resumed"] = Json(report.resumed);
+  counts["crashed"] = Json(report.crashed);
+  extra["counts"] = counts;
   if (report.interrupted) {
     write_manifest(plan, "interrupted", started, utc_now(), report.wall_s, extra, report.records);
     return report;
@@ -1025,7 +1025,7 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   std::string failure;
   try {
     Json done = extra;
-    done.set("outputs", tables->hashes());
+    done["outputs"] = tables->hashes();
     const auto manifest = manifest_file(plan, report.crashed > 0 ? "crashed" : "complete", started,
                                         utc_now(), report.wall_s, done, report.records);
     commit_together({&tables->summary, &tables->robots, manifest.get()});
@@ -1036,7 +1036,7 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
     // the tables' temporaries are gone now, which frees the space a full disk needs for a
     // manifest that says so rather than one still saying "running"
     tables.reset();
-    extra.set("error", Json::string(failure));
+    extra["error"] = Json(failure);
     try {
       write_manifest(plan, "failed", started, utc_now(), report.wall_s, extra, report.records);
     } catch (const IoError&) {

@@ -513,46 +513,92 @@ TEST(HashTest, Fnv1a64KnownVectors) {
 
 TEST(JsonTest, DumpParsesBack) {
   vpfsim::Json o = vpfsim::Json::object();
-  o.set("s", vpfsim::Json::string("a \"q\"\n\\ \x01 é"));
-  o.set("n", vpfsim::Json::number(0.1));
-  o.set("i", vpfsim::Json::integer(std::uint64_t{18446744073709551615ULL}));
-  o.set("nan", vpfsim::Json::number(std::nan("")));
-  o.set("b", vpfsim::Json::boolean(false));
+  o["s"] = vpfsim::Json("a \"q\"\n\\ \x01 é");
+  o["n"] = vpfsim::json_number(0.1);
+  o["i"] = vpfsim::Json(std::uint64_t{18446744073709551615ULL});
+  o["nan"] = vpfsim::json_number(std::nan(""));
+  o["b"] = vpfsim::Json(false);
   vpfsim::Json a = vpfsim::Json::array();
-  a.push(vpfsim::Json::integer(1)).push(vpfsim::Json::object());
-  o.set("a", a);
-  const auto back = vpfsim::Json::parse(o.dump());
-  ASSERT_TRUE(back.has_value()) << o.dump();
-  EXPECT_EQ(back->get_string("s"), std::string("a \"q\"\n\\ \x01 é"));
-  EXPECT_EQ(back->get_number("n"), 0.1);
-  EXPECT_EQ(back->get("i")->text(), "18446744073709551615");
-  EXPECT_EQ(back->get("nan")->type(), vpfsim::Json::Type::kNull);  // JSON has no NaN
-  EXPECT_EQ(back->get_bool("b"), false);
-  EXPECT_EQ(back->get("a")->size(), 2U);
-  EXPECT_EQ(back->dump(), o.dump());
+  a.push_back(vpfsim::Json(1));
+  a.push_back(vpfsim::Json::object());
+  o["a"] = a;
+  const auto back = vpfsim::json_parse(vpfsim::json_pretty(o));
+  ASSERT_TRUE(back.has_value()) << vpfsim::json_pretty(o);
+  EXPECT_EQ(vpfsim::json_string(back, "s"), std::string("a \"q\"\n\\ \x01 é"));
+  EXPECT_EQ(vpfsim::json_find(back, "n")->get<double>(), 0.1);
+  EXPECT_EQ(vpfsim::json_find(back, "i")->dump(), "18446744073709551615");
+  EXPECT_TRUE(vpfsim::json_find(back, "nan")->is_null());  // JSON has no NaN
+  EXPECT_EQ(vpfsim::json_bool(back, "b"), false);
+  EXPECT_EQ(vpfsim::json_find(back, "a")->size(), 2U);
+  EXPECT_EQ(vpfsim::json_pretty(*back), vpfsim::json_pretty(o));
+  // vpfsim's layout: 2-space indent, arrays of scalars on one line
+  vpfsim::Json l = vpfsim::Json::object();
+  l["seeds"] = vpfsim::Json::array({1, 2});
+  l["o"] = vpfsim::Json::object();
+  l["o"]["k"] = "v";
+  EXPECT_EQ(vpfsim::json_pretty(l),
+            "{\n  \"seeds\": [1, 2],\n  \"o\": {\n    \"k\": \"v\"\n  }\n}\n");
+}
+
+// The manifests' bytes did not change when nlohmann-json replaced the hand-written writer
+// (issue #18): golden/manifest_layout.json is what the old writer made of this tree.
+TEST(JsonTest, LayoutIsByteForByteTheOldWritersLayout) {
+  vpfsim::Json m = vpfsim::Json::object();
+  m["format"] = "vpfsim-run";
+  m["format_version"] = 2;
+  m["status"] = "complete";
+  m["binary"] = vpfsim::Json::object();
+  m["binary"]["commit"] = nullptr;
+  m["binary"]["dirty"] = false;
+  m["scenario"] = vpfsim::Json::object();
+  m["scenario"]["canonical"] = "# text\n[run]\nname = \"q\\\\\" \t\x01 é ü\n";
+  vpfsim::Json o = vpfsim::Json::object();
+  o["key"] = "a.b";
+  o["value"] = "'x'";
+  m["overrides"] = vpfsim::Json::array({o});
+  m["argv"] = vpfsim::Json::array({"vpfsim", "--seeds", "0:3"});
+  m["empty_array"] = vpfsim::Json::array();
+  m["empty_object"] = vpfsim::Json::object();
+  m["count"] = 18446744073709551615ULL;
+  m["neg"] = -42;
+  m["x"] = vpfsim::json_number(0.1);
+  m["y"] = vpfsim::json_number(1e-7);
+  m["z"] = vpfsim::json_number(123456.5);
+  vpfsim::Json e0 = vpfsim::Json::object();
+  e0["seed"] = 0;
+  e0["outcome"] = "success";
+  e0["wall_s"] = vpfsim::json_number(0.25);
+  vpfsim::Json e1 = vpfsim::Json::object();
+  e1["seed"] = 1;
+  e1["host"] = nullptr;
+  m["seed_status"] = vpfsim::Json::array({e0, e1});
+  EXPECT_EQ(vpfsim::json_pretty(m),
+            slurp(fs::path(VPF_APP_TEST_DIR) / "golden" / "manifest_layout.json"));
 }
 
 TEST(JsonTest, RejectsGarbageAndDeepNesting) {
   for (const char* bad : {"", "{", "{\"a\":}", "[1,]", "{\"a\" 1}", "tru", "\"\\x\"", "1 2",
                           "{\"a\":1}x", "\"unterminated", "[\"\x01\"]"}) {
-    EXPECT_FALSE(vpfsim::Json::parse(bad).has_value()) << bad;
+    EXPECT_FALSE(vpfsim::json_parse(bad).has_value()) << bad;
   }
-  EXPECT_FALSE(vpfsim::Json::parse(std::string(10000, '[') + std::string(10000, ']')).has_value());
-  EXPECT_TRUE(vpfsim::Json::parse(std::string(10, '[') + std::string(10, ']')).has_value());
+  EXPECT_FALSE(vpfsim::json_parse(std::string(10000, '[') + std::string(10000, ']')).has_value());
+  EXPECT_TRUE(vpfsim::json_parse(std::string(10, '[') + std::string(10, ']')).has_value());
 }
 
 TEST(JsonTest, SkippedTopLevelMemberIsCheckedButNotKept) {
   const std::string text =
       R"({"identity": {"seed_status": 1}, "seed_status": [{"seed": 0}, {"seed": 1}], "z": 2})";
-  const auto head = vpfsim::Json::parse(text, "seed_status");
+  const auto head = vpfsim::json_parse(text, "seed_status");
   ASSERT_TRUE(head.has_value());
-  EXPECT_EQ(head->get("seed_status"), nullptr);
-  EXPECT_EQ(head->get_number("z"), 2.0);  // what follows the skipped member is read
-  EXPECT_NE(head->get("identity")->get("seed_status"), nullptr);  // only at the top level
-  EXPECT_EQ(vpfsim::Json::parse(text)->size(), 3U);
+  EXPECT_EQ(vpfsim::json_find(head, "seed_status"), nullptr);
+  EXPECT_EQ(vpfsim::json_find(head, "z")->get<double>(),
+            2.0);  // what follows the skipped member is read
+  EXPECT_NE(vpfsim::json_find(vpfsim::json_find(head, "identity"), "seed_status"),
+            nullptr);  // only at the top level
+  EXPECT_EQ(vpfsim::json_parse(text)->size(), 3U);
   // a broken or too deep skipped member still fails the whole parse
-  EXPECT_FALSE(vpfsim::Json::parse(R"({"seed_status": [{"seed": }]})", "seed_status"));
-  EXPECT_FALSE(vpfsim::Json::parse(
+  EXPECT_FALSE(vpfsim::json_parse(R"({"seed_status": [{"seed": }]})", "seed_status"));
+  EXPECT_FALSE(vpfsim::json_parse(
       "{\"seed_status\": " + std::string(100, '[') + std::string(100, ']') + "}", "seed_status"));
 }
 
@@ -682,14 +728,16 @@ TEST(RunnerTest, StreamedTrajectoriesEqualTheBufferedOnesAndTheRecordNamesTheirH
   // a finished run leaves no lock file behind
   EXPECT_FALSE(fs::exists(b / ".lock"));
   // the manifest names the binary and the content hash of every output it lists
-  const auto m = vpfsim::Json::parse(slurp(b / "manifest.json"));
+  const auto m = vpfsim::json_parse(slurp(b / "manifest.json"));
   ASSERT_TRUE(m.has_value());
-  EXPECT_EQ(m->get("format_version")->text(), "2");
-  EXPECT_EQ(m->get("binary")->get_string("executable_sha256"),
+  EXPECT_EQ(vpfsim::json_find(m, "format_version")->dump(), "2");
+  EXPECT_EQ(vpfsim::json_string(vpfsim::json_find(m, "binary"), "executable_sha256"),
             std::optional<std::string>("sha256:fake-binary"));
-  EXPECT_EQ(m->get("outputs")->get_string("summary.csv"), vpfsim::sha256_file(b / "summary.csv"));
-  EXPECT_EQ(m->get("outputs")->get_string("robots.csv"), vpfsim::sha256_file(b / "robots.csv"));
-  EXPECT_EQ(m->get("seed_status")->at(1).get_string("trajectory_sha256"),
+  EXPECT_EQ(vpfsim::json_string(vpfsim::json_find(m, "outputs"), "summary.csv"),
+            vpfsim::sha256_file(b / "summary.csv"));
+  EXPECT_EQ(vpfsim::json_string(vpfsim::json_find(m, "outputs"), "robots.csv"),
+            vpfsim::sha256_file(b / "robots.csv"));
+  EXPECT_EQ(vpfsim::json_string(vpfsim::json_find(m, "seed_status")->at(1), "trajectory_sha256"),
             std::optional<std::string>(vpfsim::sha256_hex(traj)));
   fs::remove_all(a);
   fs::remove_all(b);
@@ -745,10 +793,10 @@ TEST(RunnerTest, OutputsDoNotDependOnJobsAndAbortCostsOneSeed) {
   EXPECT_EQ(t1.count("trajectories/seed_000013.csv"), 0U);  // a crashed seed has no trajectory
   EXPECT_EQ(t1.count("trajectories/seed_000014.csv"), 1U);
   EXPECT_EQ(t1.at("summary.csv").substr(0, vpfsim::kSummaryHeader.size()), vpfsim::kSummaryHeader);
-  const auto m = vpfsim::Json::parse(slurp(d1 / "manifest.json"));
+  const auto m = vpfsim::json_parse(slurp(d1 / "manifest.json"));
   ASSERT_TRUE(m.has_value());
-  EXPECT_EQ(m->get_string("status"), std::string("crashed"));
-  EXPECT_EQ(m->get("seed_status")->size(), 6U);
+  EXPECT_EQ(vpfsim::json_string(m, "status"), std::string("crashed"));
+  EXPECT_EQ(vpfsim::json_find(m, "seed_status")->size(), 6U);
   fs::remove_all(d1);
   fs::remove_all(d3);
 }
@@ -764,22 +812,22 @@ TEST(RunnerTest, StreamedManifestHasTheBytesOfTheJsonTree) {
     EXPECT_TRUE(rec.summary_line.empty() && rec.robot_lines.empty() && rec.hash.empty());
   }
   vpfsim::Json extra = vpfsim::Json::object();
-  extra.set("counts", vpfsim::Json::integer(5));
+  extra["counts"] = vpfsim::Json(5);
   for (const std::size_t n : {std::size_t{0}, std::size_t{1}, seeds.size()}) {
     const std::vector<vpfsim::SeedRecord> recs(r.records.begin(),
                                                r.records.begin() + static_cast<std::ptrdiff_t>(n));
     vpfsim::Json tree = vpfsim::manifest_head(plan, "complete", "S", "F", 1.5, extra);
     vpfsim::Json entries = vpfsim::Json::array();
     for (const auto& rec : recs) {
-      entries.push(vpfsim::seed_entry(vpfsim::RunPaths(d), rec));
+      entries.push_back(vpfsim::seed_entry(vpfsim::RunPaths(d), rec));
     }
-    tree.set("seed_status", entries);
+    tree["seed_status"] = entries;
     vpfsim::write_manifest(plan, "complete", "S", "F", 1.5, extra, recs);
     const std::string text = slurp(d / "manifest.json");
-    EXPECT_EQ(text, tree.dump()) << n << " entries";
-    const auto back = vpfsim::Json::parse(text);
+    EXPECT_EQ(text, vpfsim::json_pretty(tree)) << n << " entries";
+    const auto back = vpfsim::json_parse(text);
     ASSERT_TRUE(back.has_value());
-    EXPECT_EQ(back->get("seed_status")->size(), n);
+    EXPECT_EQ(vpfsim::json_find(back, "seed_status")->size(), n);
   }
   EXPECT_NE(slurp(d / "manifest.json").find("\"crash_reason\": \"SIGABRT\""), std::string::npos);
   fs::remove_all(d);

@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   (void)vpfsim::parse_record(text);
   (void)vpfsim::split_csv_line(text);
-  (void)vpfsim::Json::parse(text);
-  (void)vpfsim::Json::parse(text, "seed_status");  // --resume and merge skip the per-seed entries
+  (void)vpfsim::json_parse(text);
+  (void)vpfsim::json_parse(text, "seed_status");  // --resume and merge skip the per-seed entries
   return 0;
 }
