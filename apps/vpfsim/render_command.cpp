@@ -1,0 +1,150 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+/// @file
+/// `vpfsim render` (one seed of a run: figure or animation) and `vpfsim field` (a command field
+/// or an elementary flow), and the picture of a run's first seed.
+
+#include <algorithm>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "commands.hpp"
+#include "render.hpp"
+#include "seeds.hpp"
+
+namespace vpfsim::cli {
+
+/// The scenario a run directory was made from: reloaded from its manifest (argument,
+/// overrides, controller) and checked against the recorded hash.
+vpf::sim::Scenario scenario_of_run(const path& dir) {
+  const auto text = vpfsim::read_file(dir / "manifest.json");
+  if (!text) {
+    throw vpfsim::UsageError("--run " + dir.string() + ": no manifest.json (not a vpfsim run?)");
+  }
+  const auto m = vpfsim::json_parse(*text);
+  const vpfsim::Json* sc = vpfsim::json_find(m, "scenario");
+  const auto source = vpfsim::json_string(sc, "source");
+  const auto hash = vpfsim::json_string(sc, "hash");
+  if (!source || !hash) {
+    throw vpfsim::UsageError("--run " + dir.string() + ": manifest.json has no scenario");
+  }
+  std::vector<std::pair<std::string, std::string>> overrides;
+  if (const vpfsim::Json* ov = vpfsim::json_find(m, "overrides"); ov != nullptr && ov->is_array()) {
+    for (const auto& o : *ov) {
+      const auto k = vpfsim::json_string(o, "key");
+      const auto v = vpfsim::json_string(o, "value");
+      if (k && v) {
+        overrides.emplace_back(*k, *v);
+      }
+    }
+  }
+  const auto ctl = vpfsim::json_string(m, "controller");
+  vpf::sim::Scenario s = vpf::sim::load_scenario(*source, overrides, ctl.value_or(""));
+  if (vpfsim::fnv1a64(vpf::sim::canonical_text(s)) != *hash) {
+    std::cerr << "vpfsim: warning: " << *source
+              << " changed since the run; the picture shows the scenario as it is now\n";
+  }
+  return s;
+}
+
+/// DIR/pictures/seed_NNNNNN.svg of one seed of a run (trajectory and robots rows from DIR).
+std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed) {
+  const std::string id = vpfsim::seed_stem(seed);
+  const path traj = dir / "trajectories" / (id + ".csv");
+  if (!vpfsim::fs::exists(traj)) {
+    throw vpfsim::UsageError(traj.string() + " does not exist (run without --no-trajectories?)");
+  }
+  vpf::sim::RenderOptions o;
+  o.seed = seed;
+  return vpf::sim::render_trajectories_svg(
+      sc, vpf::sim::read_trajectory_csv(traj.string()),
+      vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed), o);
+}
+
+int render_command(const RenderArgs& a) {
+  const path dir(a.run);
+  const vpf::sim::Scenario sc = scenario_of_run(dir);
+  std::uint64_t seed = 0;
+  if (!a.seed.empty()) {
+    const auto s = vpfsim::parse_u64(a.seed);
+    if (!s) {
+      throw vpfsim::UsageError("--seed '" + a.seed + "' is not a seed (a non-negative integer)");
+    }
+    seed = *s;
+  } else {
+    // the smallest seed that has a trajectory (by number: seed_1000000 comes after
+    // seed_999999, and a seed of more than 6 digits keeps all of them)
+    std::optional<std::uint64_t> first;
+    for (const auto& name : vpfsim::list_names(dir / "trajectories", "seed_", ".csv")) {
+      const auto s = vpfsim::parse_seed_file_name(name, ".csv");
+      if (s && (!first || *s < *first)) {
+        first = s;
+      }
+    }
+    if (!first) {
+      throw vpfsim::UsageError(a.run + " has no trajectories (run without --no-trajectories)");
+    }
+    seed = *first;
+  }
+  std::string doc;
+  if (a.animate) {
+    const std::string id = vpfsim::seed_stem(seed);
+    const auto traj =
+        vpf::sim::read_trajectory_csv((dir / "trajectories" / (id + ".csv")).string());
+    const auto robots = vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed);
+    vpf::sim::RenderOptions o;
+    o.seed = seed;
+    o.rays = a.rays;
+    const bool html = a.out.size() > 5 && a.out.substr(a.out.size() - 5) == ".html";
+    doc = html ? vpf::sim::render_animation_html(sc, traj, robots, o)
+               : vpf::sim::render_animation_svg(sc, traj, robots, o);
+  } else {
+    doc = seed_picture(sc, dir, seed);
+  }
+  vpfsim::atomic_write(a.out, doc);
+  std::cout << a.out << "\n";
+  return kExitOk;
+}
+
+int field_command(const FieldArgs& a) {
+  if (a.scenario.empty() == a.flow.empty()) {
+    throw vpfsim::UsageError("field takes exactly one of --scenario NAME and --flow NAME");
+  }
+  std::string doc;
+  if (!a.flow.empty()) {
+    try {
+      doc = vpf::sim::render_flow_svg(a.flow);
+    } catch (const std::invalid_argument& e) {
+      throw vpfsim::UsageError(std::string("--flow: ") + e.what());
+    }
+  } else {
+    const auto overrides = parse_sets(a.sets);
+    const vpf::sim::Scenario sc = vpf::sim::load_scenario(a.scenario, overrides);
+    if (a.robot < 0 || a.robot >= static_cast<int>(sc.robots.size())) {
+      throw vpfsim::UsageError("--robot must be in 0.." + std::to_string(sc.robots.size() - 1));
+    }
+    if (!(a.cell_m > 0.01) || !std::isfinite(a.cell_m)) {
+      throw vpfsim::UsageError("--cell must be a finite spacing above 0.01 m");
+    }
+    if (!std::isfinite(a.time_s) || a.time_s < 0) {
+      throw vpfsim::UsageError("--time must be a finite time >= 0 s");
+    }
+    vpf::sim::FieldOptions o;
+    o.cell_m = a.cell_m;
+    doc = vpf::sim::render_field_svg(sc, a.robot, a.time_s, o);
+  }
+  vpfsim::atomic_write(a.out, doc);
+  std::cout << a.out << "\n";
+  return kExitOk;
+}
+
+}  // namespace vpfsim::cli
