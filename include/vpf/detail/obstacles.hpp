@@ -3,8 +3,8 @@
 #pragma once
 /// @file
 /// Internal: scan preprocessing, obstacle clusters with sign latch (method.md §2.2-2.4), the
-/// spiral-vortex obstacle term (§2.3), the inter-robot term (§3) and the safety layer (§2.6).
-/// Not API: may change without notice.
+/// spiral-vortex obstacle term (§2.3) and the inter-robot term (§3). The safety layer (§2.6)
+/// is in detail/safety.hpp. Not API: may change without notice.
 
 #include <algorithm>
 #include <array>
@@ -68,48 +68,6 @@ Status check_scan(const RayScan<T, N>& scan) noexcept {
     }
   }
   return Status::kOk;
-}
-
-/// Safety layer (§2.6): limits v by the minimum clearance over rays within the front sector,
-/// and by the free travel along the swept corridor of the body.
-///
-/// The sector alone misses returns beside the robot: driving at a shallow angle toward a
-/// station face (pushed by the keep-right term in a crowd), the closest part of the face is
-/// outside +-60 degrees and the disc closed in at up to v cos 60 until it touched. Moving
-/// forward by s, the disc reaches a return p (robot frame) only if p_x > 0 and |p_y| < r,
-/// at s = p_x - sqrt(r^2 - p_y^2); that distance is limited like a clearance. The corridor
-/// is the body itself, not inflated: gaps of r + 0.05 per side (clutter) must stay passable.
-template <class T, int N>
-T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
-  T c_front = std::numeric_limits<T>::infinity();
-  const T r2 = p.radius * p.radius;
-  for (int k = 0; k < scan.count; ++k) {
-    T r;
-    bool has_return;
-    if (!ray_range(scan, k, r, has_return) || !has_return) {
-      continue;
-    }
-    const T a = wrap(scan.angle[static_cast<std::size_t>(k)]);
-    if (std::abs(a) < p.safety_sector) {
-      c_front = std::min(c_front, r - p.radius);
-    }
-    const T px = r * std::cos(a);
-    const T py = r * std::sin(a);
-    if (px > T(0) && py * py < r2) {
-      c_front = std::min(c_front, px - std::sqrt(r2 - py * py));
-    }
-  }
-  if (!std::isfinite(c_front)) {
-    return v;
-  }
-  if (c_front < p.c_stop) {
-    return std::min(v, T(0));
-  }
-  if (p.c_slow > T(0)) {
-    const T f = std::max(T(0.1), std::min(T(1), (c_front - p.c_stop) / p.c_slow));
-    v = std::min(v, p.v_max * f);
-  }
-  return v;
 }
 
 /// Inter-robot term (§3) from the closest robot return: normal push plus the fixed +pi/2

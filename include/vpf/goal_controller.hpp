@@ -1,0 +1,211 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// GoalController: the goal-seeking controller of a leader or a robot travelling alone. The VP
+/// goal law (method.md §2.1-§2.6: attraction, spiral-vortex obstacle terms, robot term, GNRON
+/// fade, heading law) with the optional trap escape (§2.7, detail/escape.hpp), or the APF
+/// baseline (§6.1, detail/apf.hpp); both end in the safety layer (§2.6, detail/safety.hpp).
+
+#include <algorithm>
+#include <cmath>
+
+#include <vpf/config.hpp>
+#include <vpf/detail/apf.hpp>
+#include <vpf/detail/escape.hpp>
+#include <vpf/detail/heading.hpp>
+#include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/safety.hpp>
+#include <vpf/params.hpp>
+#include <vpf/scan.hpp>
+#include <vpf/status.hpp>
+#include <vpf/step_info.hpp>
+#include <vpf/types.hpp>
+
+namespace vpf {
+
+/// Goal-seeking controller for a leader or a robot travelling alone.
+///
+/// Params::method selects the velocity-potential law (default) or the APF baseline; the VP
+/// ablations are parameters (k_t = 0: no vortex; escape = false: the paper's reactive law;
+/// omega_mode = kPaperSum: the paper's literal heading law). The APF never circulates.
+/// @tparam MaxRays scan capacity; @tparam MaxClusters obstacle clusters kept per tick.
+template <class T, int MaxRays = 360, int MaxClusters = 32>
+class GoalController {
+  static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
+
+ public:
+  /// Longest trap-detection history, in control periods (T_p / T_c must not exceed it).
+  static constexpr int kMaxHistory = 512;
+
+  explicit GoalController(const Params<T>& params = default_params<T>()) noexcept {
+    set_params(params);
+  }
+
+  /// Replaces the parameters and forgets all state. Invalid parameters make every step()
+  /// return kInvalidParams and a stop.
+  void set_params(const Params<T>& params) noexcept {
+    params_ = params;
+    params_status_ = validate(params);
+    if (params_status_ == Status::kOk &&
+        !(params.trap_window / params.control_period <= T(kMaxHistory))) {
+      params_status_ = Status::kInvalidParams;
+    }
+    escape_.set_history_len(
+        params_status_ == Status::kOk
+            ? static_cast<int>(std::lround(params.trap_window / params.control_period))
+            : 1);
+    reset();
+  }
+
+  /// Forgets all state kept between ticks: clusters and sign latches, engagement, trap
+  /// history, circulation, the delivered latch.
+  void reset() noexcept {
+    field_.reset();
+    stationary_.reset();
+    standing_wait_ = T(0);
+    info_ = StepInfo<T>{};
+    delivered_ = false;
+    escape_.reset();
+  }
+
+  /// Parameters in use.
+  const Params<T>& params() const noexcept { return params_; }
+
+  /// Diagnostics of the last step.
+  const StepInfo<T>& info() const noexcept { return info_; }
+
+  /// One control step.
+  /// @param pose_W robot pose in the world [m, m, rad]
+  /// @param goal_W goal position in the world [m]
+  /// @param scan range scan in the robot frame (REP-117 ranges)
+  /// @param dt time since the previous step [s], > 0 (normally Params::control_period)
+  /// @param out the command; a stop unless the status is usable (kOk, kClusterOverflow)
+  /// @return kOk, kDelivered (latched until reset()), or why the robot stopped.
+  [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
+                            const RayScan<T, MaxRays>& scan_in, T dt, Command<T>& out) noexcept {
+    out = Command<T>{};
+    const int episodes = info_.circulation_episodes;
+    const bool failed = info_.circulation_failed;
+    info_ = StepInfo<T>{};
+    info_.circulation_episodes = episodes;
+    info_.circulation_failed = failed;
+    const Status input = check_inputs(pose_W, goal_W, scan_in, dt);
+    if (input != Status::kOk) {
+      return finish(input, Mode::kStopped);
+    }
+    detail::scan_clearances(scan_in, params_.radius, info_.clearance_static, info_.clearance_robot);
+    const Params<T>& p = params_;
+    // robots standing still count as static geometry from here on
+    const RayScan<T, MaxRays>& scan = stationary_.classify(pose_W, scan_in, p, dt);
+    const Vec2<T> d = goal_W - pose_W.position();
+    const T rho_g = d.norm();
+    if (delivered_ || rho_g < p.eps_goal) {
+      delivered_ = true;
+      return finish(Status::kDelivered, Mode::kDelivered);
+    }
+    const Vec2<T> g = d / rho_g;
+    const detail::RobotTerm<T> robot = detail::robot_term(pose_W, scan, p);
+    Command<T> cmd;
+    Mode mode = Mode::kFree;
+    bool overflow = false;
+    if (p.method == Method::kApf) {
+      cmd = detail::apf_command(pose_W, goal_W, scan, robot, p, mode);
+    } else {
+      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, mode, overflow);
+    }
+    cmd.v = detail::safety_limit(scan, p, cmd.v);
+    out = detail::bounded(cmd, p);
+    return finish(overflow ? Status::kClusterOverflow : Status::kOk, mode);
+  }
+
+ private:
+  Status check_inputs(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
+                      const RayScan<T, MaxRays>& scan, T dt) const noexcept {
+    if (params_status_ != Status::kOk) {
+      return params_status_;
+    }
+    if (!std::isfinite(dt) || !(dt > T(0))) {
+      return Status::kInvalidDt;
+    }
+    if (!pose_W.finite() || !all_finite(goal_W.x(), goal_W.y())) {
+      return Status::kNonFiniteInput;
+    }
+    return detail::check_scan(scan);
+  }
+
+  Status finish(Status s, Mode m) noexcept {
+    info_.status = s;
+    info_.mode = m;
+    info_.engaged = field_.engaged();
+    return s;
+  }
+
+  // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
+  Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
+                        const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot, T dt,
+                        Mode& mode, bool& overflow) noexcept {
+    const Params<T>& p = params_;
+    // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
+    const T f_g = std::exp(-rho_g / p.rho_gr);
+    Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g;
+    detail::ObstacleTerm<T> obs = field_.update(pose, scan, g, p, p.k_n, p.k_t, dt);
+    overflow = obs.overflow;
+    info_.clusters = obs.clusters;
+    Vec2<T> o = obs.velocity;
+    T w_o = obs.weight;
+    // §2.5: obstacle terms fade faster than the attraction near the goal (GNRON)
+    if (p.gnron) {
+      const T r = std::min(T(1), rho_g / p.rho_gr);
+      o *= r * r;
+      w_o *= r * r;
+    }
+    const bool traffic = in_traffic(robot, dt);
+    if (p.escape &&
+        escape_.update(pose, g, rho_g, f_g, scan, field_, obs, traffic, dt, p, info_, a, o)) {
+      mode = Mode::kCirculate;
+    } else if (w_o > T(0) || robot.weight > T(0)) {
+      mode = Mode::kAvoid;
+    }
+    const Vec2<T> v_r = a + o + robot.velocity;
+    Command<T> cmd = detail::map_resultant(v_r, pose.theta, p);
+    if (p.omega_mode == OmegaMode::kPaperSum && mode != Mode::kCirculate) {
+      cmd.omega = detail::paper_sum_omega(g, f_g, o, w_o, robot, pose.theta, p);
+    }
+    if (p.speed_mode == SpeedMode::kMagnitude && w_o <= T(0) && robot.weight <= T(0)) {
+      cmd.v = std::min(p.v_max, v_r.norm());
+    }
+    return cmd;
+  }
+
+  // A robot close ahead holds this one back: waiting in traffic is not a trap (§2.7). A moving
+  // one always counts. One that stands (static geometry by now) counts for traffic_patience:
+  // in a jam the queue ahead stands for seconds at a time, and boundary following around it
+  // takes the robot out of its lane into the crossing flows (warehouse_1000: most of the
+  // robot-time was circulation); a robot parked for good ahead is an obstacle like any other.
+  bool in_traffic(const detail::RobotTerm<T>& robot, T dt) noexcept {
+    const Params<T>& p = params_;
+    if (robot.clearance_ahead < p.traffic_clearance) {
+      standing_wait_ = T(0);
+      return true;
+    }
+    if (!(stationary_.standing_ahead() < p.traffic_clearance)) {
+      standing_wait_ = T(0);
+      return false;
+    }
+    standing_wait_ += dt;
+    return standing_wait_ < p.traffic_patience;
+  }
+
+  Params<T> params_{};
+  Status params_status_ = Status::kOk;
+  StepInfo<T> info_{};
+  detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
+  detail::StationaryRobots<T, MaxRays> stationary_{};
+  T standing_wait_ = T(0);  // how long a standing robot has been the traffic ahead [s]
+  bool delivered_ = false;
+  // trap detection and circulation (§2.7)
+  detail::TrapEscape<T, MaxRays, MaxClusters, kMaxHistory> escape_{};
+};
+
+}  // namespace vpf
