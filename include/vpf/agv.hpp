@@ -12,7 +12,8 @@
 #include <limits>
 
 #include <vpf/controller.hpp>
-#include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
+#include <vpf/detail/safety.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>

@@ -16,7 +16,8 @@
 /// - follower_controller.hpp: FormationSlot, FollowerController (§4);
 /// - detail/heading.hpp: the heading laws (§2.6); detail/escape.hpp: trap escape (§2.7);
 ///   detail/safety.hpp: the safety layer (§2.6); detail/apf.hpp: the APF law (§6.1);
-///   detail/obstacles.hpp: obstacle clusters and vortices (§2.2-§2.4), the robot term (§3).
+///   detail/obstacles.hpp: obstacle clusters and vortices (§2.2-§2.4); detail/robots.hpp: the
+///   robot term (§3); detail/rays.hpp: reading a scan.
 
 #include <vpf/follower_controller.hpp>
 #include <vpf/goal_controller.hpp>

@@ -15,6 +15,8 @@
 
 #include <vpf/config.hpp>
 #include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
+#include <vpf/detail/robots.hpp>
 #include <vpf/detail/safety.hpp>
 #include <vpf/goal_controller.hpp>
 #include <vpf/leader_estimator.hpp>

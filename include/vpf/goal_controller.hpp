@@ -15,6 +15,8 @@
 #include <vpf/detail/escape.hpp>
 #include <vpf/detail/heading.hpp>
 #include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
+#include <vpf/detail/robots.hpp>
 #include <vpf/detail/safety.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>

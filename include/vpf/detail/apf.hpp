@@ -13,7 +13,8 @@
 
 #include <vpf/config.hpp>
 #include <vpf/detail/heading.hpp>
-#include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
+#include <vpf/detail/robots.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/step_info.hpp>

@@ -17,6 +17,7 @@
 
 #include <vpf/config.hpp>
 #include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/step_info.hpp>

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include <vpf/config.hpp>
-#include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/robots.hpp>
 #include <vpf/params.hpp>
 #include <vpf/types.hpp>
 

@@ -12,7 +12,7 @@
 #include <limits>
 
 #include <vpf/config.hpp>
-#include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/types.hpp>
