@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
@@ -22,7 +23,6 @@
 #include "fsutil.hpp"
 #include "identity.hpp"
 #include "merge.hpp"
-#include "render.hpp"
 #include "report.hpp"
 #include "resources.hpp"
 #include "runner.hpp"

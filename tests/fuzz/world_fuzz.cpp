@@ -13,8 +13,8 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "mission.hpp"
-#include "world.hpp"
+#include "run/mission.hpp"
+#include "world/world.hpp"
 
 namespace {
 

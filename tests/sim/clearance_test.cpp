@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "clearance.hpp"
+#include "world/clearance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 namespace vpf::sim {
 namespace {

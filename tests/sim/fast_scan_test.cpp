@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "fast_scan.hpp"
+#include "world/fast_scan.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "shapes.hpp"
-#include "world.hpp"
+#include "world/world.hpp"
 
 namespace vpf::sim {
 namespace {

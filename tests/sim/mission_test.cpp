@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "mission.hpp"
+#include "run/mission.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,7 +1,5 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "render.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +13,9 @@
 
 #include <gtest/gtest.h>
 
-#include "svg.hpp"
+#include <vpf/sim/render.hpp>
+
+#include "render/svg.hpp"
 
 #include <unistd.h>
 

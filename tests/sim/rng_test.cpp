@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 #include <cmath>
 #include <cstdint>

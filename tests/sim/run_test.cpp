@@ -11,7 +11,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "mission.hpp"
+#include "run/mission.hpp"
 #include "shapes.hpp"
 
 namespace vpf::sim {

@@ -19,7 +19,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "scenario_geometry.hpp"
+#include "scenario/geometry.hpp"
 
 #include <unistd.h>
 

@@ -5,7 +5,7 @@
 // whatever the loader accepts, World builds without an exception or a Box2D abort; and the
 // red team's regressions, each of which the loader used to accept.
 
-#include "shape_rules.hpp"
+#include "world/shape_rules.hpp"
 
 #include <array>
 #include <charconv>
@@ -23,7 +23,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "shapes.hpp"
-#include "world.hpp"
+#include "world/world.hpp"
 
 #include <unistd.h>
 

@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "world.hpp"
+#include "world/world.hpp"
 
 #include <cmath>
 #include <limits>
@@ -8,10 +8,10 @@
 
 #include <gtest/gtest.h>
 
-#include "mission.hpp"
-#include "rng.hpp"
-#include "sensor.hpp"
+#include "common/rng.hpp"
+#include "run/mission.hpp"
 #include "shapes.hpp"
+#include "world/sensor.hpp"
 
 namespace vpf::sim {
 namespace {

@@ -25,7 +25,7 @@
 #include <vpf/scan.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "clearance.hpp"
+#include "world/clearance.hpp"
 
 namespace vpf::sim {
 

@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "mission.hpp"
+#include "run/mission.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "rng.hpp"
+#include "common/rng.hpp"
 
 namespace vpf::sim {
 

@@ -78,11 +78,11 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "clearance.hpp"
-#include "mission.hpp"
-#include "rng.hpp"
-#include "sensor.hpp"
-#include "world.hpp"
+#include "common/rng.hpp"
+#include "run/mission.hpp"
+#include "world/clearance.hpp"
+#include "world/sensor.hpp"
+#include "world/world.hpp"
 
 namespace vpf::sim {
 

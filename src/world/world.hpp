@@ -19,8 +19,8 @@
 #include <vpf/scan.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "clearance.hpp"
-#include "fast_scan.hpp"
+#include "world/clearance.hpp"
+#include "world/fast_scan.hpp"
 
 class b2World;
 class b2Body;

@@ -13,8 +13,8 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "clearance.hpp"
-#include "world.hpp"
+#include "world/clearance.hpp"
+#include "world/world.hpp"
 
 namespace vpf::sim {
 

@@ -2,7 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 /// @file
-/// Small exact 2-D geometry used by the scenario loader's checks (private to src/scenario*.cpp):
+/// Small exact 2-D geometry used by the scenario loader's checks (private to src/scenario/):
 /// point-to-shape distance, bounding boxes, and the polygon validity rules of Shape.
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "sensor.hpp"
+#include "world/sensor.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,7 +1,5 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "render.hpp"
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -18,10 +16,11 @@
 
 #include <vpf/controller.hpp>
 #include <vpf/flows.hpp>
+#include <vpf/sim/render.hpp>
 
-#include "mission.hpp"
-#include "svg.hpp"
-#include "world.hpp"
+#include "render/svg.hpp"
+#include "run/mission.hpp"
+#include "world/world.hpp"
 
 namespace vpf::sim {
 

@@ -9,8 +9,8 @@
 #include <vpf/controller.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "rng.hpp"
-#include "world.hpp"
+#include "common/rng.hpp"
+#include "world/world.hpp"
 
 namespace vpf::sim {
 

@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "world.hpp"
+#include "world/world.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <box2d/box2d.h>
 
-#include "shape_rules.hpp"
+#include "world/shape_rules.hpp"
 
 namespace vpf::sim {
 

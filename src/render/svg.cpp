@@ -1,6 +1,6 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
-#include "svg.hpp"
+#include "render/svg.hpp"
 
 #include <algorithm>
 #include <array>

@@ -30,9 +30,9 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "mission.hpp"
-#include "scenario_geometry.hpp"
-#include "shape_rules.hpp"
+#include "run/mission.hpp"
+#include "scenario/geometry.hpp"
+#include "world/shape_rules.hpp"
 
 // toml++ assertions can abort on hostile input in non-NDEBUG builds (dependencies.md §4.4); the
 // loader checks what it needs itself
