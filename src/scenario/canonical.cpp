@@ -1,0 +1,278 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+/// @file
+/// The canonical text of a scenario: every resolved value in a fixed order, SI units, angles
+/// in radians, numbers in their shortest exact form (the scenario hash is taken of it).
+
+#include "scenario/canonical.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <vpf/params.hpp>
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "scenario/params.hpp"
+
+namespace vpf::sim {
+namespace loader {
+namespace {
+
+// ---- canonical rendering ----
+
+class Emitter {
+ public:
+  void section(const std::string& header) { out_ << "\n" << header << "\n"; }
+
+  void num(const char* k, double x) { out_ << k << " = " << toml_float(x) << "\n"; }
+
+  void integer(const char* k, std::int64_t x) { out_ << k << " = " << x << "\n"; }
+
+  void uinteger(const char* k, std::uint64_t x) { out_ << k << " = " << x << "\n"; }
+
+  void boolean(const char* k, bool b) { out_ << k << " = " << (b ? "true" : "false") << "\n"; }
+
+  void str(const char* k, const std::string& s) { out_ << k << " = " << quote(s) << "\n"; }
+
+  void vec(const char* k, const Vec2d& v) { out_ << k << " = " << vec_text(v) << "\n"; }
+
+  void points(const char* k, const std::vector<Vec2d>& pts) {
+    out_ << k << " = [";
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      out_ << (i ? ", " : "") << vec_text(pts[i]);
+    }
+    out_ << "]\n";
+  }
+
+  void nums(const char* k, const std::vector<double>& xs) {
+    out_ << k << " = [";
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      out_ << (i ? ", " : "") << toml_float(xs[i]);
+    }
+    out_ << "]\n";
+  }
+
+  void raw(const std::string& s) { out_ << s; }
+
+  std::string text() const { return out_.str(); }
+
+  static std::string toml_float(double x) {
+    if (x == 0) {
+      x = 0;  // no "-0.0"
+    }
+    std::string s = exact(x);
+    if (s.find_first_of(".en") == std::string::npos) {
+      s += ".0";
+    }
+    return s;
+  }
+
+ private:
+  static std::string vec_text(const Vec2d& v) {
+    return "[" + toml_float(v.x()) + ", " + toml_float(v.y()) + "]";
+  }
+
+  static std::string quote(const std::string& s) {
+    std::string q = "\"";
+    for (char c : s) {
+      if (c == '"' || c == '\\') {
+        q += '\\';
+      }
+      q += c;
+    }
+    return q + "\"";
+  }
+
+  std::ostringstream out_;
+};
+
+void emit_shape(Emitter& e, const Shape& s) {
+  switch (s.kind) {
+    case Shape::Kind::kBox:
+      e.str("shape", "box");
+      e.vec("center", s.center);
+      e.vec("half_extents", s.half_extents);
+      e.num("angle", s.angle);
+      break;
+    case Shape::Kind::kCircle:
+      e.str("shape", "circle");
+      e.vec("center", s.center);
+      e.num("radius", s.radius);
+      break;
+    case Shape::Kind::kPolygon:
+      e.str("shape", "polygon");
+      e.points("points", s.points);
+      break;
+    case Shape::Kind::kSegment:
+      e.str("shape", "segment");
+      e.points("points", s.points);
+      break;
+  }
+}
+
+void emit_params(Emitter& e, const vpf::Params<double>& p) {
+  e.str("method", p.method == vpf::Method::kApf ? "apf" : "vp");
+  for (const ParamField& f : param_fields()) {
+    std::string k = f.key;
+    if (f.range == Range::kAngle) {
+      k = k.substr(0, k.size() - 4);  // radians in the canonical form
+    }
+    e.num(k.c_str(), p.*(f.member));
+  }
+  e.num("control_period", p.control_period);
+  e.boolean("gnron", p.gnron);
+  e.boolean("gap_close", p.gap_close);
+  e.boolean("escape", p.escape);
+  e.str("obstacle_mode",
+        p.obstacle_mode == vpf::ObstacleMode::kClosest ? "closest" : "all_clusters");
+  e.str("vortex_sign", p.vortex_sign == vpf::VortexSign::kCounterClockwise ? "ccw"
+                       : p.vortex_sign == vpf::VortexSign::kClockwise      ? "cw"
+                                                                           : "goal");
+  e.str("omega_mode", p.omega_mode == vpf::OmegaMode::kPaperSum ? "paper_sum" : "resultant");
+  e.str("speed_mode", p.speed_mode == vpf::SpeedMode::kMagnitude ? "magnitude" : "projection");
+}
+
+}  // namespace
+
+std::string render(const Scenario& sc) {
+  Emitter e;
+  e.raw("# vpf canonical scenario, format 1: resolved values, SI units, angles in radians\n");
+  e.str("name", sc.name);
+  e.str("description", sc.description);
+  e.section("[run]");
+  e.num("control_period", sc.control_period);
+  e.integer("substeps", sc.substeps);
+  e.raw("seeds = [" + std::to_string(sc.seeds_first) + ", " + std::to_string(sc.seeds_last) +
+        "]\n");
+  e.section("[world]");
+  e.vec("min", sc.world_min);
+  e.vec("max", sc.world_max);
+  e.boolean("boundary_walls", sc.boundary_walls);
+  for (const Station& s : sc.stations) {
+    e.section("[[stations]]");
+    e.str("name", s.name);
+    emit_shape(e, s.shape);
+    e.points("delivery_points", s.delivery_points);
+  }
+  for (const Obstacle& o : sc.obstacles) {
+    e.section("[[obstacles]]");
+    e.str("name", o.name);
+    emit_shape(e, o.shape);
+  }
+  for (const RobotSpec& r : sc.robots) {
+    e.section("[[robots]]");
+    e.str("name", r.name);
+    e.str("role", to_string(r.role));
+    e.str("controller", r.controller);
+    e.raw("start = { x = " + Emitter::toml_float(r.start.x) +
+          ", y = " + Emitter::toml_float(r.start.y) +
+          ", theta = " + Emitter::toml_float(r.start.theta) + " }\n");
+    e.boolean("has_goal", r.has_goal);
+    e.vec("goal", r.goal);
+    e.str("station", r.station);
+    e.boolean("carries_pallet", r.carries_pallet);
+    e.str("leader", r.leader);
+    e.num("slot_range", r.slot_range);
+    e.num("slot_bearing", r.slot_bearing);
+    e.points("route", r.route);
+    e.section("[robots.params]");
+    emit_params(e, r.params);
+    e.section("[robots.sensor]");
+    const SensorSpec& s = r.sensor;
+    e.str("kind", s.kind == SensorSpec::Kind::kSonar ? "sonar" : "laser");
+    e.integer("rays", s.rays);
+    e.num("fov", s.fov);
+    e.num("range_min", s.range_min);
+    e.num("range_max", s.range_max);
+    e.raw("mount = { x = " + Emitter::toml_float(s.mount.x) +
+          ", y = " + Emitter::toml_float(s.mount.y) +
+          ", theta = " + Emitter::toml_float(s.mount.theta) + " }\n");
+    e.nums("sonar_angles", s.sonar_angles);
+    e.num("sonar_cone", s.sonar_cone);
+    e.integer("sub_rays", s.sub_rays);
+    e.num("noise_sigma", s.noise_sigma);
+    e.num("noise_bias", s.noise_bias);
+    e.num("dropout", s.dropout);
+    e.num("angle_jitter", s.angle_jitter);
+    if (r.role == RobotSpec::Role::kFollower) {
+      e.section("[robots.leader_sensor]");
+      const LeaderSensorSpec& l = r.leader_sensor;
+      e.str("estimator", l.estimator == LeaderSensorSpec::Estimator::kOracle            ? "oracle"
+                         : l.estimator == LeaderSensorSpec::Estimator::kRelativeHeading ? "relhead"
+                                                                                        : "rb");
+      e.num("range_sigma", l.range_sigma);
+      e.num("bearing_sigma", l.bearing_sigma);
+      e.num("heading_sigma", l.heading_sigma);
+      e.num("max_range", l.max_range);
+      e.boolean("line_of_sight", l.line_of_sight);
+    }
+  }
+  for (const WorldEvent& ev : sc.events) {
+    e.section("[[events]]");
+    e.num("time", ev.time_s);
+    e.str("kind", ev.kind == WorldEvent::Kind::kAppear ? "appear"
+                  : ev.kind == WorldEvent::Kind::kMove ? "move"
+                                                       : "disappear");
+    e.str("obstacle", ev.obstacle);
+    if (ev.kind == WorldEvent::Kind::kAppear) {
+      emit_shape(e, ev.shape);
+    } else if (ev.kind == WorldEvent::Kind::kMove) {
+      e.vec("to", ev.to);
+    }
+  }
+  const ClutterSpec& c = sc.clutter;
+  e.section("[clutter]");
+  e.boolean("enabled", c.enabled);
+  e.vec("area_min", c.area_min);
+  e.vec("area_max", c.area_max);
+  e.num("density", c.density);
+  e.num("box_half_min", c.box_half_min);
+  e.num("box_half_max", c.box_half_max);
+  e.num("pillar_radius_min", c.pillar_radius_min);
+  e.num("pillar_radius_max", c.pillar_radius_max);
+  e.num("keep_clear", c.keep_clear);
+  e.num("route_inflation", c.route_inflation);
+  e.integer("max_attempts", c.max_attempts);
+  const Randomization& z = sc.randomization;
+  e.section("[randomization]");
+  e.num("start_xy", z.start_xy);
+  e.num("start_theta", z.start_theta);
+  e.boolean("start_y_range", z.start_y_range);
+  e.num("y_lo", z.y_lo);
+  e.num("y_hi", z.y_hi);
+  const Termination& t = sc.termination;
+  e.section("[termination]");
+  e.str("mode", t.mode == Termination::Mode::kPaper ? "paper" : "all");
+  e.num("t_max", t.t_max);
+  e.num("stuck_time", t.stuck_time);
+  e.num("stuck_distance", t.stuck_distance);
+  e.num("park_time", t.park_time);
+  return e.text();
+}
+
+}  // namespace loader
+
+std::string canonical_text(const Scenario& scenario) {
+  return scenario.canonical.empty() ? loader::render(scenario) : scenario.canonical;
+}
+
+}  // namespace vpf::sim

@@ -1,0 +1,352 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+/// @file
+/// The tables of a scenario document, one Builder member each: build() (the top level, in
+/// reading order), run, world, termination, randomization, stations, obstacles, events, clutter.
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <vpf/params.hpp>
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "run/mission.hpp"
+#include "scenario/builder.hpp"
+#include "scenario/params.hpp"
+#include "world/shape_rules.hpp"
+
+namespace vpf::sim::loader {
+
+void Builder::build() {
+  Tab top(ctx, root, "");
+  // description
+  {
+    const Item d = top.need("description");
+    sc.description = d.string();
+    d.require(!sc.description.empty() && sc.description.size() <= 200,
+              "must be one line of 1 to 200 characters");
+    d.require(std::none_of(sc.description.begin(), sc.description.end(),
+                           [](char c) {
+                             return static_cast<unsigned char>(c) < 0x20;
+                           }),
+              "must be one line (no control characters)");
+  }
+  read_run(top);
+  read_world(top);
+  read_termination(top);  // before events (their times are checked against t_max)
+  check_tick_count();
+  read_randomization(top);
+  std::set<std::string> shape_names;
+  read_stations(top, shape_names);
+  read_obstacles(top, shape_names);
+  read_robots(top);
+  read_events(top, shape_names);
+  read_clutter(top);
+  check_clutter_route();
+  top.forbid("name", "the scenario's name is its file name; remove this key");
+  top.finish();
+}
+
+void Builder::read_run(Tab& top) {
+  auto it = top.get("run");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "run");
+  if (auto p = t.get("control_period")) {
+    sc.control_period = positive(*p);
+    p->require(sc.control_period <= 1, "must be <= 1 s, got " + fmt(sc.control_period));
+    run_period_item = p;
+  }
+  if (auto s = t.get("substeps")) {
+    const std::int64_t n = s->integer();
+    s->require(n >= 1 && n <= kMaxSubsteps,
+               "must be in 1.." + std::to_string(kMaxSubsteps) + ", got " + std::to_string(n));
+    sc.substeps = static_cast<int>(n);
+    run_substeps_item = s;
+  }
+  if (auto s = t.get("seeds")) {
+    const toml::array& a = s->array();
+    s->require(a.size() == 2, "expected [first, last] (last excluded)");
+    const std::int64_t first = s->at(0).integer();
+    const std::int64_t last = s->at(1).integer();
+    s->require(first >= 0 && last > first, "needs 0 <= first < last, got [" +
+                                               std::to_string(first) + ", " + std::to_string(last) +
+                                               "]");
+    // the runner's limit, checked here so the message points at this key, not at a --seeds
+    // that was never given
+    s->require(static_cast<std::uint64_t>(last - first) <= kMaxSeedsPerRun,
+               "the range holds " + std::to_string(last - first) + " seeds, more than the " +
+                   "maximum " + std::to_string(kMaxSeedsPerRun));
+    sc.seeds_first = static_cast<std::uint64_t>(first);
+    sc.seeds_last = static_cast<std::uint64_t>(last);
+  }
+  t.finish({{"dt", "use control_period [s]"}});
+}
+
+void Builder::read_world(Tab& top) {
+  const Item w = top.need("world");
+  Tab t(ctx, w.table(), "world");
+  sc.world_min = t.need("min").vec2();
+  const Item hi = t.need("max");
+  sc.world_max = hi.vec2();
+  hi.require(sc.world_max.x() > sc.world_min.x() && sc.world_max.y() > sc.world_min.y(),
+             "world max must exceed min in x and y");
+  sc.boundary_walls = t.boolean("boundary_walls", true);
+  if (sc.boundary_walls) {
+    const std::string problem = world_bounds_problem(sc.world_min, sc.world_max);
+    hi.require(problem.empty(), problem);
+  }
+  t.finish();
+}
+
+void Builder::read_termination(Tab& top) {
+  auto it = top.get("termination");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "termination");
+  if (auto m = t.get("mode")) {
+    sc.termination.mode =
+        m->choice({"all", "paper"}) == 0 ? Termination::Mode::kAll : Termination::Mode::kPaper;
+  }
+  if (auto m = t.get("t_max")) {
+    sc.termination.t_max = positive(*m);
+    t_max_item = m;
+  }
+  if (auto m = t.get("stuck_time")) {
+    sc.termination.stuck_time = positive(*m);
+  }
+  if (auto m = t.get("stuck_distance")) {
+    sc.termination.stuck_distance = non_negative(*m);
+  }
+  if (auto m = t.get("park_time")) {
+    sc.termination.park_time = positive(*m);
+  }
+  t.finish();
+}
+
+void Builder::read_randomization(Tab& top) {
+  auto it = top.get("randomization");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "randomization");
+  if (auto m = t.get("start_xy")) {
+    sc.randomization.start_xy = non_negative(*m);
+    m->require(sc.randomization.start_xy <= 1, "must be <= 1 m");
+  }
+  if (auto m = t.get("start_theta_deg")) {
+    const double x = non_negative(*m);
+    m->require(x <= 180, "must be <= 180 degrees");
+    sc.randomization.start_theta = x * kDegToRad;
+  }
+  if (auto m = t.get("start_y_range")) {
+    const Vec2d r = m->vec2();
+    m->require(r.x() <= r.y(), "expected [y_lo, y_hi] with y_lo <= y_hi");
+    sc.randomization.start_y_range = true;
+    sc.randomization.y_lo = r.x();
+    sc.randomization.y_hi = r.y();
+  }
+  t.finish({{"start_theta", "angles are given in degrees: use start_theta_deg"}});
+}
+
+std::string Builder::shape_name(const Item& n, std::set<std::string>& names) const {
+  const std::string name = n.name();
+  n.require(name.rfind("__", 0) != 0 && name.rfind("clutter_", 0) != 0,
+            "names starting with \"__\" or \"clutter_\" are reserved for the simulator");
+  n.require(names.insert(name).second, "duplicate name '" + name + "'");
+  return name;
+}
+
+void Builder::read_stations(Tab& top, std::set<std::string>& names) {
+  each_table(top, "stations", [&](std::size_t, Tab& t, const Item& e) {
+    Station s;
+    s.name = shape_name(t.need("name"), names);
+    s.shape = read_shape(t);
+    check_in_world(e, s.shape);
+    if (auto dp = t.get("delivery_points")) {
+      const std::size_t k = dp->array().size();
+      for (std::size_t j = 0; j < k; ++j) {
+        s.delivery_points.push_back(dp->at(j).vec2());
+      }
+    }
+    sc.stations.push_back(std::move(s));
+  });
+}
+
+void Builder::read_obstacles(Tab& top, std::set<std::string>& names) {
+  each_table(top, "obstacles", [&](std::size_t i, Tab& t, const Item& e) {
+    Obstacle o;
+    if (auto n = t.get("name")) {
+      o.name = shape_name(*n, names);
+    } else {
+      o.name = "obstacle" + std::to_string(i);
+      e.require(names.insert(o.name).second, "duplicate name '" + o.name + "' (give a name)");
+    }
+    o.shape = read_shape(t);
+    check_in_world(e, o.shape);
+    sc.obstacles.push_back(std::move(o));
+  });
+}
+
+void Builder::read_events(Tab& top, std::set<std::string>& names) {
+  struct Pending {
+    WorldEvent e;
+    Item item;               // the `obstacle` key
+    std::optional<Item> to;  // move: the `to` key
+  };
+
+  std::vector<Pending> evs;
+  each_table(top, "events", [&](std::size_t, Tab& t, const Item& e) {
+    WorldEvent ev;
+    const Item ti = t.need("time");
+    ev.time_s = non_negative(ti);
+    ti.require(ev.time_s <= sc.termination.t_max,
+               "event at " + fmt(ev.time_s) + " s is after termination.t_max (" +
+                   fmt(sc.termination.t_max) + " s) and would never happen");
+    const std::size_t k = t.need("kind").choice({"appear", "move", "disappear"});
+    ev.kind = k == 0   ? WorldEvent::Kind::kAppear
+              : k == 1 ? WorldEvent::Kind::kMove
+                       : WorldEvent::Kind::kDisappear;
+    const Item o = t.need("obstacle");
+    ev.obstacle = o.name();
+    std::optional<Item> to;
+    if (ev.kind == WorldEvent::Kind::kAppear) {
+      o.require(names.count(ev.obstacle) == 0,
+                "'" + ev.obstacle + "' already exists; an appearing obstacle needs a new name");
+      (void)shape_name(o, names);
+      ev.shape = read_shape(t);
+      check_in_world(e, ev.shape);
+      check_goals_clear(e, ev.shape, "the appearing obstacle");
+    } else if (ev.kind == WorldEvent::Kind::kMove) {
+      to = t.need("to");
+      ev.to = to->vec2();
+    }
+    evs.push_back({std::move(ev), o, to});
+  });
+  std::stable_sort(evs.begin(), evs.end(), [](const Pending& a, const Pending& b) {
+    return a.e.time_s < b.e.time_s;
+  });
+  // an obstacle exists from the start (static) or from its appear event until it disappears
+  std::map<std::string, Shape> present;
+  for (const Obstacle& o : sc.obstacles) {
+    present.emplace(o.name, o.shape);
+  }
+  for (const Station& s : sc.stations) {
+    present.emplace(s.name, s.shape);
+  }
+  for (Pending& p : evs) {
+    if (p.e.kind == WorldEvent::Kind::kAppear) {
+      present.emplace(p.e.obstacle, p.e.shape);
+    } else {
+      const auto it = present.find(p.e.obstacle);
+      p.item.require(it != present.end(), "no obstacle or station named '" + p.e.obstacle +
+                                              "' exists at t = " + fmt(p.e.time_s) + " s");
+      if (p.e.kind == WorldEvent::Kind::kDisappear) {
+        present.erase(it);
+      } else {
+        // the shape keeps its orientation; its centre (polygon, segment: the mean of the
+        // points) goes to `to`
+        it->second = scenario_geom::moved(it->second, p.e.to);
+        check_in_world(*p.to, it->second);
+        check_goals_clear(*p.to, it->second, "the moved obstacle");
+      }
+    }
+    sc.events.push_back(std::move(p.e));
+  }
+}
+
+void Builder::read_clutter(Tab& top) {
+  auto it = top.get("clutter");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "clutter");
+  ClutterSpec& c = sc.clutter;
+  c.enabled = t.boolean("enabled", true);
+  c.area_min = sc.world_min;
+  c.area_max = sc.world_max;
+  if (auto a = t.get("area_min")) {
+    c.area_min = a->vec2();
+  }
+  std::optional<Item> amax = t.get("area_max");
+  if (amax) {
+    c.area_max = amax->vec2();
+  }
+  const Item blame = amax ? *amax : *it;
+  blame.require(c.area_max.x() > c.area_min.x() && c.area_max.y() > c.area_min.y(),
+                "clutter area max must exceed min in x and y");
+  blame.require(c.area_min.x() >= sc.world_min.x() && c.area_min.y() >= sc.world_min.y() &&
+                    c.area_max.x() <= sc.world_max.x() && c.area_max.y() <= sc.world_max.y(),
+                "the clutter area must lie inside the world");
+  if (auto d = t.get("density")) {
+    c.density = non_negative(*d);
+    d->require(c.density <= 0.5, "must be in [0, 0.5], got " + fmt(c.density));
+  }
+  if (auto d = t.get("box_half_min")) {
+    c.box_half_min = positive(*d);
+    // every clutter box must be one the world builds (shape_rules.hpp)
+    d->require(c.box_half_min > kMinShapeSize, "must be > " + fmt(kMinShapeSize) +
+                                                   " m (the smallest box half size the "
+                                                   "world builds), got " +
+                                                   fmt(c.box_half_min));
+  }
+  std::optional<Item> bmax = t.get("box_half_max");
+  if (bmax) {
+    c.box_half_max = positive(*bmax);
+  }
+  (bmax ? *bmax : *it)
+      .require(c.box_half_min <= c.box_half_max, "box_half_min must not exceed box_half_max");
+  if (auto d = t.get("pillar_radius_min")) {
+    c.pillar_radius_min = positive(*d);
+    d->require(c.pillar_radius_min > kMinShapeSize,
+               "must be > " + fmt(kMinShapeSize) +
+                   " m (the smallest circle radius the world builds), got " +
+                   fmt(c.pillar_radius_min));
+  }
+  std::optional<Item> pmax = t.get("pillar_radius_max");
+  if (pmax) {
+    c.pillar_radius_max = positive(*pmax);
+  }
+  (pmax ? *pmax : *it)
+      .require(c.pillar_radius_min <= c.pillar_radius_max,
+               "pillar_radius_min must not exceed pillar_radius_max");
+  if (auto d = t.get("keep_clear")) {
+    c.keep_clear = non_negative(*d);
+  }
+  if (auto d = t.get("route_inflation")) {
+    c.route_inflation = positive(*d);
+  }
+  if (auto d = t.get("max_attempts")) {
+    const std::int64_t n = d->integer();
+    d->require(
+        n >= 1 && n <= kMaxClutterAttempts,
+        "must be in 1.." + std::to_string(kMaxClutterAttempts) + ", got " + std::to_string(n));
+    c.max_attempts = static_cast<int>(n);
+  }
+  t.finish();
+  clutter_item = it;
+  route_inflation_item = t.get("route_inflation");
+}
+
+}  // namespace vpf::sim::loader

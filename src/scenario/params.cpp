@@ -1,0 +1,191 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+/// @file
+/// The controller-parameter readers of params.hpp.
+
+#include "scenario/params.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <utility>
+#include <vector>
+
+#include <vpf/params.hpp>
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+namespace vpf::sim::loader {
+
+const std::vector<ParamField>& param_fields() {
+  using P = vpf::Params<double>;
+  static const std::vector<ParamField> fields = {
+      {"radius", &P::radius, Range::kPositive},
+      {"v_max", &P::v_max, Range::kPositive},
+      {"v_min", &P::v_min, Range::kNonNegative},
+      {"omega_max", &P::omega_max, Range::kPositive},
+      {"k_a", &P::k_a, Range::kNonNegative},
+      {"rho_gr", &P::rho_gr, Range::kPositive},
+      {"eps_goal", &P::eps_goal, Range::kPositive},
+      {"rho_or", &P::rho_or, Range::kPositive},
+      {"k_n", &P::k_n, Range::kNonNegative},
+      {"k_t", &P::k_t, Range::kNonNegative},
+      {"rho_floor", &P::rho_floor, Range::kPositive},
+      {"d_link", &P::d_link, Range::kPositive},
+      {"d_assoc", &P::d_assoc, Range::kNonNegative},
+      {"tau_tie", &P::tau_tie, Range::kUnitHalfOpen},
+      {"release_factor", &P::release_factor, Range::kAtLeastOne},
+      {"release_time", &P::release_time, Range::kNonNegative},
+      {"k_h", &P::k_h, Range::kNonNegative},
+      {"tau_h", &P::tau_h, Range::kPositive},
+      {"k_o", &P::k_o, Range::kNonNegative},
+      {"c_stop", &P::c_stop, Range::kNonNegative},
+      {"c_slow", &P::c_slow, Range::kNonNegative},
+      {"safety_sector_deg", &P::safety_sector, Range::kAngle},
+      {"rho_rr", &P::rho_rr, Range::kPositive},
+      {"k_nr", &P::k_nr, Range::kNonNegative},
+      {"k_tr", &P::k_tr, Range::kNonNegative},
+      {"trap_window", &P::trap_window, Range::kPositive},
+      {"trap_progress", &P::trap_progress, Range::kUnitOpen},
+      {"leave_margin", &P::leave_margin, Range::kNonNegative},
+      {"c_ref", &P::c_ref, Range::kPositive},
+      {"k_c", &P::k_c, Range::kNonNegative},
+      {"circulation_timeout", &P::circulation_timeout, Range::kPositive},
+      {"loop_radius", &P::loop_radius, Range::kNonNegative},
+      {"traffic_clearance", &P::traffic_clearance, Range::kNonNegative},
+      {"traffic_patience", &P::traffic_patience, Range::kNonNegative},
+      {"stationary_time", &P::stationary_time, Range::kNonNegative},
+      {"stall_time", &P::stall_time, Range::kNonNegative},
+      {"apf_d_star", &P::apf_d_star, Range::kPositive},
+      {"apf_rho0", &P::apf_rho0, Range::kPositive},
+      {"apf_eta", &P::apf_eta, Range::kNonNegative},
+      {"offset_d", &P::offset_d, Range::kPositive},
+      {"a1", &P::a1, Range::kPositive},
+      {"a2", &P::a2, Range::kPositive},
+      {"est_alpha", &P::est_alpha, Range::kUnitLeftOpen},
+      {"est_v_threshold", &P::est_v_threshold, Range::kNonNegative},
+      {"est_window", &P::est_window, Range::kPositive},
+      {"slot_seek_time", &P::slot_seek_time, Range::kNonNegative},
+      {"slot_seek_near", &P::slot_seek_near, Range::kPositive},
+      {"dead_reckon_time", &P::dead_reckon_time, Range::kNonNegative},
+      {"agv_lookahead", &P::agv_lookahead, Range::kPositive},
+      {"agv_safety_distance", &P::agv_safety_distance, Range::kPositive},
+      {"agv_safety_sector_deg", &P::agv_safety_sector, Range::kAngle},
+  };
+  return fields;
+}
+
+void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
+                  vpf::Params<double>& p, Origins& origins, std::optional<std::string>* name,
+                  const char* name_forbidden_why) {
+  Tab tab(ctx, t, path);
+  for (const ParamField& f : param_fields()) {
+    auto it = tab.get(f.key);
+    if (!it) {
+      continue;
+    }
+    const double x = it->number();
+    switch (f.range) {
+      case Range::kPositive:
+        it->require(x > 0, "must be > 0, got " + fmt(x));
+        break;
+      case Range::kNonNegative:
+        it->require(x >= 0, "must be >= 0, got " + fmt(x));
+        break;
+      case Range::kUnitOpen:
+        it->require(x > 0 && x < 1, "must be in (0, 1), got " + fmt(x));
+        break;
+      case Range::kUnitHalfOpen:
+        it->require(x >= 0 && x < 1, "must be in [0, 1), got " + fmt(x));
+        break;
+      case Range::kUnitLeftOpen:
+        it->require(x > 0 && x <= 1, "must be in (0, 1], got " + fmt(x));
+        break;
+      case Range::kAtLeastOne:
+        it->require(x >= 1, "must be >= 1, got " + fmt(x));
+        break;
+      case Range::kAngle:
+        it->require(x > 0 && x <= 180, "must be in (0, 180] degrees, got " + fmt(x));
+        break;
+    }
+    p.*(f.member) = f.range == Range::kAngle ? x * kDegToRad : x;
+    origins.insert_or_assign(f.key, *it);
+  }
+  if (auto it = tab.get("gnron")) {
+    p.gnron = it->boolean();
+  }
+  if (auto it = tab.get("gap_close")) {
+    p.gap_close = it->boolean();
+  }
+  if (auto it = tab.get("obstacle_mode")) {
+    p.obstacle_mode = it->choice({"all_clusters", "closest"}) == 0 ? vpf::ObstacleMode::kAllClusters
+                                                                   : vpf::ObstacleMode::kClosest;
+  }
+  if (auto it = tab.get("vortex_sign")) {
+    constexpr std::array<vpf::VortexSign, 3> kSigns{
+        vpf::VortexSign::kGoal, vpf::VortexSign::kCounterClockwise, vpf::VortexSign::kClockwise};
+    p.vortex_sign = kSigns[it->choice({"goal", "ccw", "cw"})];
+  }
+  if (auto it = tab.get("omega_mode")) {
+    p.omega_mode = it->choice({"resultant", "paper_sum"}) == 0 ? vpf::OmegaMode::kResultant
+                                                               : vpf::OmegaMode::kPaperSum;
+  }
+  if (auto it = tab.get("speed_mode")) {
+    p.speed_mode = it->choice({"projection", "magnitude"}) == 0 ? vpf::SpeedMode::kProjection
+                                                                : vpf::SpeedMode::kMagnitude;
+  }
+  if (auto it = tab.get("name")) {
+    if (name == nullptr) {
+      it->fail(name_forbidden_why);
+    }
+    const std::size_t k = it->choice({"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv"});
+    *name = controller_names()[k];
+  }
+  const std::string by_name =
+      "is set by the controller name (name = \"vpf\" | \"vpf-reactive\" | "
+      "\"vpf-paper\" | \"vpf-kt0\" | \"apf\" | \"agv\"), not directly";
+  tab.finish({{"method", by_name},
+              {"escape", by_name},
+              {"control_period", "is run.control_period (one period for every robot)"},
+              {"safety_sector", "angles are given in degrees: use safety_sector_deg"},
+              {"agv_safety_sector", "angles are given in degrees: use agv_safety_sector_deg"}});
+}
+
+void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
+  p.method = vpf::Method::kVelocityPotential;
+  if (name != "vpf") {
+    p.stationary_time = 0;  // the paper's laws and the APF: every robot keeps right (§3)
+  }
+  if (name == "vpf") {
+    p.escape = true;
+  } else if (name == "vpf-reactive") {
+    p.escape = false;
+  } else if (name == "vpf-paper") {
+    p.omega_mode = vpf::OmegaMode::kPaperSum;
+    p.escape = false;
+  } else if (name == "vpf-kt0") {
+    p.k_t = 0;
+    p.escape = false;
+  } else if (name == "apf") {
+    p.method = vpf::Method::kApf;
+    p.escape = false;
+  }
+  // "agv": the route follower (vpf/agv.hpp) reads only its own fields; nothing to switch
+}
+
+}  // namespace vpf::sim::loader
