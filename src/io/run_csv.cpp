@@ -2,57 +2,28 @@
 // SPDX-License-Identifier: Apache-2.0
 /// @file
 /// The readers of a run directory's CSV files that the renderer draws from: trajectories
-/// (read_trajectory_csv) and robots.csv (read_robots_csv).
+/// (read_trajectory_csv, schema in vpf/sim/trajectory.hpp) and robots.csv (read_robots_csv),
+/// on the one CSV parser of vpf/sim/csv.hpp.
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/csv.hpp>
 #include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
+#include <vpf/sim/trajectory.hpp>
 
 namespace vpf::sim {
 
 namespace {
-
-/// Splits one CSV line (RFC 4180 quotes); false on an unterminated quote.
-bool split_csv(const std::string& line, std::vector<std::string>& out) {
-  out.clear();
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t k = 0; k < line.size(); ++k) {
-    const char c = line[k];
-    if (quoted) {
-      if (c == '"') {
-        if (k + 1 < line.size() && line[k + 1] == '"') {
-          cur += '"';
-          ++k;
-        } else {
-          quoted = false;
-        }
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      out.push_back(std::move(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(std::move(cur));
-  return !quoted;
-}
 
 [[noreturn]] void csv_fail(const std::string& path, long line, const std::string& what) {
   throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
@@ -63,12 +34,11 @@ double parse_num(const std::string& s, const std::string& path, long line, const
   if (s.empty() && empty_is_zero) {
     return 0;
   }
-  double x = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+  const auto x = csv::parse_double(s);
+  if (!x) {
     csv_fail(path, line, std::string("column ") + column + ": not a number: '" + s + "'");
   }
-  return x;
+  return *x;
 }
 
 long long parse_integer(const std::string& s, const std::string& path, long line,
@@ -76,34 +46,39 @@ long long parse_integer(const std::string& s, const std::string& path, long line
   if (s.empty() && empty_is_zero) {
     return 0;
   }
-  long long x = 0;
-  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size()) {
+  const auto x = csv::parse_number<long long>(s);
+  if (!x) {
     csv_fail(path, line, std::string("column ") + column + ": not an integer: '" + s + "'");
   }
-  return x;
+  return *x;
 }
 
-/// Lines of a file without their line ends; throws path:0 when it cannot be read.
+/// The fields of one line; throws path:line when its quoting is broken.
+std::vector<std::string> fields_of(const std::string& text, const std::string& path, long line) {
+  auto f = csv::split_csv_line(text);
+  if (!f) {
+    csv_fail(path, line, "bad quoting (an unterminated quote, or a quote inside a field)");
+  }
+  return std::move(*f);
+}
+
+/// Lines of a file without their line ends ('\n', and a '\r' before it); throws path:0 when it
+/// cannot be read.
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw std::runtime_error(path + ":0: cannot open file");
   }
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
   std::vector<std::string> lines;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') {
-      line.pop_back();
-    }
-    lines.push_back(std::move(line));
+  for (const std::string_view l : csv::split_lines(all, nullptr)) {
+    lines.emplace_back(!l.empty() && l.back() == '\r' ? l.substr(0, l.size() - 1) : l);
   }
   return lines;
 }
 
-constexpr std::string_view kTrajectoryHeader =
-    "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
-    "formation_error_m,formation_error_rad";
 // robots.csv of vpfsim before issue #8 appended waiting_time_s and blocked: still drawn
 constexpr std::string_view kRobotsHeaderBefore8 =
     "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
@@ -115,26 +90,25 @@ constexpr std::string_view kRobotsHeaderBefore8 =
 std::vector<TrajectorySample> read_trajectory_csv(const std::string& path) {
   const std::vector<std::string> lines = read_lines(path);
   if (lines.empty()) {
-    csv_fail(path, 1, "empty file (expected the header '" + std::string(kTrajectoryHeader) + "')");
-  }
-  const bool with_target = lines[0] == std::string(kTrajectoryHeader) + ",target";
-  if (lines[0] != kTrajectoryHeader && !with_target) {
     csv_fail(
         path, 1,
-        "unexpected header '" + lines[0] + "' (expected '" + std::string(kTrajectoryHeader) + "')");
+        "empty file (expected the header '" + std::string(kTrajectoryCsvHeaderBeforeTarget) + "')");
   }
-  const std::size_t cols = with_target ? 13 : 12;
+  const bool with_target = lines[0] == kTrajectoryCsvHeader;
+  if (lines[0] != kTrajectoryCsvHeaderBeforeTarget && !with_target) {
+    csv_fail(path, 1,
+             "unexpected header '" + lines[0] + "' (expected '" +
+                 std::string(kTrajectoryCsvHeaderBeforeTarget) + "')");
+  }
+  const std::size_t cols = with_target ? kTrajectoryCsvColumns : kTrajectoryCsvColumns - 1;
   std::vector<TrajectorySample> out;
   out.reserve(lines.size() - 1);
-  std::vector<std::string> f;
   for (std::size_t k = 1; k < lines.size(); ++k) {
     const long ln = static_cast<long>(k) + 1;
     if (lines[k].empty() && k + 1 == lines.size()) {
       break;
     }
-    if (!split_csv(lines[k], f)) {
-      csv_fail(path, ln, "unterminated quote");
-    }
+    const std::vector<std::string> f = fields_of(lines[k], path, ln);
     if (f.size() != cols) {
       csv_fail(path, ln,
                "expected " + std::to_string(cols) + " columns, found " + std::to_string(f.size()));
@@ -178,26 +152,22 @@ std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t 
   const bool with_waiting = lines[0] == kRobotsCsvHeader;
   const std::size_t columns = with_waiting ? 18 : 16;
   std::vector<RobotResult> out;
-  std::vector<std::string> f;
   for (std::size_t k = 1; k < lines.size(); ++k) {
     const long ln = static_cast<long>(k) + 1;
     if (lines[k].empty() && k + 1 == lines.size()) {
       break;
     }
-    if (!split_csv(lines[k], f)) {
-      csv_fail(path, ln, "unterminated quote");
-    }
+    const std::vector<std::string> f = fields_of(lines[k], path, ln);
     if (f.size() != columns) {
       csv_fail(
           path, ln,
           "expected " + std::to_string(columns) + " columns, found " + std::to_string(f.size()));
     }
-    std::uint64_t s = 0;
-    const auto r = std::from_chars(f[0].data(), f[0].data() + f[0].size(), s);
-    if (f[0].empty() || r.ec != std::errc() || r.ptr != f[0].data() + f[0].size()) {
+    const auto s = csv::parse_u64(f[0]);
+    if (!s) {
       csv_fail(path, ln, "column seed: not an unsigned integer: '" + f[0] + "'");
     }
-    if (s != seed) {
+    if (*s != seed) {
       continue;
     }
     RobotResult rr;
@@ -227,5 +197,4 @@ std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t 
   }
   return out;
 }
-
 }  // namespace vpf::sim

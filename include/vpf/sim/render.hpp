@@ -19,6 +19,7 @@
 
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
+#include <vpf/sim/trajectory.hpp>  // read_trajectory_csv, read alongside read_robots_csv
 
 namespace vpf::sim {
 
@@ -143,15 +144,9 @@ Vec2d flow_velocity(const std::vector<FlowElement>& elements, const Vec2d& p);
 /// through the stagnation points drawn bold.
 std::string render_flow_svg(const std::string& flow, const FlowOptions& options = {});
 
-/// Reads trajectories/seed_NNNNNN.csv as vpfsim writes it. The header must be exactly
-/// time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,
-/// formation_error_m,formation_error_rad (optionally followed by ",target"). Throws
-/// std::runtime_error "path:line: message" for a missing file, a wrong header, a wrong
-/// column count or an unparsable number.
-std::vector<TrajectorySample> read_trajectory_csv(const std::string& path);
-
 /// Reads the rows of seed `seed` from robots.csv as vpfsim writes it (strict header, same
-/// error format as read_trajectory_csv). Rows of a crashed seed (empty metrics) read as 0.
+/// error format as read_trajectory_csv() of vpf/sim/trajectory.hpp). Rows of a crashed seed
+/// (empty metrics) read as 0.
 std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t seed);
 
 }  // namespace vpf::sim
