@@ -30,8 +30,8 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "run/mission.hpp"
 #include "scenario/builder.hpp"
+#include "scenario/clutter.hpp"
 #include "scenario/params.hpp"
 #include "world/shape_rules.hpp"
 
