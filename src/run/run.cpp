@@ -4,6 +4,11 @@
 /// run_seed() and Simulation: the control loop of method.md §1 and the mission bookkeeping of
 /// issue #5.
 ///
+/// Over 800 lines (the house limit without a reason, issue #18) because Simulation::Impl is one
+/// tick over shared per-robot state (sensing, control, integration, outcomes and the formation
+/// manager all read and write Bot); cutting it into files would spread one tick across them
+/// without a smaller interface between the parts. TODO(#18): split once the tick has one.
+///
 /// One tick: scripted world events due now are applied; every robot senses the same world
 /// snapshot and computes its command (robots do not move between sensing and control, so
 /// sensing and control are interleaved per robot over one scan buffer without changing the
