@@ -60,7 +60,7 @@ if(VPF_BUILD_SIM)
   find_package(Threads REQUIRED)
   find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 
-  # src/<role>/*.cpp: world/, scenario/, run/, render/, io/ (README, Layout)
+  # src/<role>/*.cpp: world/, scenario/, run/, render/, io/, common/ (README.md, Layout)
   file(GLOB_RECURSE VPF_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
   add_library(vpf_sim STATIC ${VPF_SIM_SOURCES})
   add_library(vpf::sim ALIAS vpf_sim)

@@ -4,7 +4,7 @@
 /// @file
 /// A tiny, deterministic SVG/XML writer for the renderer: escaped text and attributes,
 /// locale-independent fixed-precision numbers, path data and a few colour helpers.
-/// Not a general XML library: it writes what render.cpp needs and nothing else.
+/// Not a general XML library: it writes what the pictures of src/render/ need and nothing else.
 
 #include <initializer_list>
 #include <string>

@@ -377,7 +377,7 @@ route = [[1, 3], [4, 3]]
 }
 
 TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
-  // a new field of vpf::Params needs a key in src/scenario.cpp (param_fields) and a line in
+  // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size
   EXPECT_EQ(sizeof(Params<double>), 456u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));

@@ -4,7 +4,7 @@
 /// @file
 /// The simulator's entry points: load a scenario, run one seed, report what happened.
 /// Host code (exceptions, standard containers). vpfsim, the tests and the benchmarks all go
-/// through these functions; scenario setup lives only in src/scenario.cpp.
+/// through these functions; scenario setup lives only in src/scenario/.
 
 #include <cstdint>
 #include <functional>

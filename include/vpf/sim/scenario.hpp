@@ -3,7 +3,7 @@
 #pragma once
 /// @file
 /// A validated scenario: everything needed to build a world and run seeds. Produced only by
-/// load_scenario() (src/scenario.cpp), which guarantees every invariant stated here; the
+/// load_scenario() (src/scenario/), which guarantees every invariant stated here; the
 /// runner may rely on them without re-checking. Units: SI and radians, world frame.
 
 #include <cmath>
@@ -38,10 +38,10 @@ inline double ticks_per_seed(double t_max, double control_period) {
   return std::ceil(t_max / control_period - 1e-9);
 }
 
-/// A static or scripted shape. Invariants: those of src/shape_rules.hpp, which the world builder
-/// checks too: finite numbers; box half sizes, circle radius and segment length > 1 mm; polygon
-/// convex, counter-clockwise, 3..8 vertices, no repeated or collinear vertex, and one Box2D
-/// builds as given (no weld, no dropped vertex, area above b2_epsilon).
+/// A static or scripted shape. Invariants: those of src/world/shape_rules.hpp, which the world
+/// builder checks too: finite numbers; box half sizes, circle radius and segment length > 1 mm;
+/// polygon convex, counter-clockwise, 3..8 vertices, no repeated or collinear vertex, and one
+/// Box2D builds as given (no weld, no dropped vertex, area above b2_epsilon).
 struct Shape {
   enum class Kind : std::uint8_t { kBox, kCircle, kPolygon, kSegment };
   Kind kind = Kind::kBox;
