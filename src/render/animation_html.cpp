@@ -4,17 +4,9 @@
 /// render_animation_html(): one self-contained HTML file with the figure, the trajectory data
 /// and a small JavaScript player (play/pause, time slider, speed, per-robot modes).
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstddef>
-#include <cstdint>
-#include <limits>
-#include <map>
-#include <memory>
-#include <stdexcept>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include <vpf/sim/render.hpp>

@@ -3,17 +3,10 @@
 /// @file
 /// render_animation_svg(): the looping SMIL animation of one seed.
 #include <algorithm>
-#include <array>
-#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
-#include <map>
-#include <memory>
-#include <stdexcept>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include <vpf/sim/render.hpp>

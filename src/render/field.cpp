@@ -4,17 +4,12 @@
 /// command_field() and render_field_svg(): the velocity command of the VP controller across the
 /// free space of a scenario.
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
-#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <string_view>
-#include <utility>
 #include <vector>
 
 #include <vpf/controller.hpp>

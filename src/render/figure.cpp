@@ -4,17 +4,9 @@
 /// render_trajectories_svg(): the paper-style figure of one seed (paths, footprints, formation
 /// links, collisions, circulation, legend).
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
-#include <limits>
-#include <map>
-#include <memory>
-#include <stdexcept>
 #include <string>
-#include <string_view>
-#include <utility>
 #include <vector>
 
 #include <vpf/sim/render.hpp>

@@ -4,17 +4,10 @@
 /// The paper's elementary flows (Figs 1-3): flow_names(), parse_flow(), flow_velocity() and
 /// render_flow_svg().
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
-#include <limits>
-#include <map>
-#include <memory>
 #include <stdexcept>
 #include <string>
-#include <string_view>
-#include <utility>
 #include <vector>
 
 #include <vpf/flows.hpp>

@@ -4,10 +4,7 @@
 /// Per-seed set-up of a run (parameters by controller name, start poses) and world events.
 #include "run/mission.hpp"
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
-#include <stdexcept>
 #include <string>
 
 #include "common/rng.hpp"

@@ -5,24 +5,9 @@
 /// overrides and a controller, into a validated Scenario. The format is documented key by key
 /// in data/scenarios/README.md; the pieces are in src/scenario/*.hpp.
 
-#include <algorithm>
-#include <array>
-#include <cctype>
-#include <charconv>
-#include <cmath>
 #include <cstdint>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <limits>
-#include <map>
-#include <optional>
-#include <set>
-#include <sstream>
 #include <string>
-#include <string_view>
-#include <system_error>
 #include <utility>
 #include <vector>
 

@@ -16,8 +16,8 @@
 
 #include <vpf/sim/scenario.hpp>
 
-#include "fast_scan.hpp"
-#include "world.hpp"
+#include "world/fast_scan.hpp"
+#include "world/world.hpp"
 
 namespace {
 

@@ -18,7 +18,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
-#include "mission.hpp"
+#include "run/mission.hpp"
 
 namespace {
 
