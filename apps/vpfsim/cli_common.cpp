@@ -13,13 +13,13 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
 #include "commands.hpp"
 #include "deps.hpp"
 #include "identity.hpp"
-#include "render.hpp"
 #include "seeds.hpp"
 #include "slurm.hpp"
 

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <vpf/sim/run.hpp>
+#include <vpf/sim/trajectory.hpp>
 
 #include "csv.hpp"
 #include "seeds.hpp"
@@ -41,9 +42,9 @@ inline constexpr std::size_t kSummaryColumns = 16;
 inline constexpr std::string_view kRobotsHeader = vpf::sim::kRobotsCsvHeader;
 inline constexpr std::size_t kRobotsColumns = 18;
 
-inline constexpr std::string_view kTrajectoryHeader =
-    "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
-    "formation_error_m,formation_error_rad,target";
+/// The trajectory file's header: the one schema of <vpf/sim/trajectory.hpp>, which the
+/// renderer reads back.
+inline constexpr std::string_view kTrajectoryHeader = vpf::sim::kTrajectoryCsvHeader;
 
 inline constexpr std::string_view kRecordMagic = "# vpfsim seed record v2 ";
 inline constexpr std::string_view kRecordEnd = "# end";
@@ -296,37 +297,7 @@ inline std::string assemble_robots(const std::vector<SeedRecord>& records) {
   return out;
 }
 
-/// One row of trajectories/seed_NNNNNN.csv (without the newline). `target` (an extension of the
-/// issue's columns, last so readers by name or position keep working) is the robot a follower
-/// follows that tick, -1 for other robots.
-inline std::string trajectory_row(const vpf::sim::TrajectorySample& s) {
-  CsvRow row;
-  row.num(s.time_s)
-      .integer(s.robot)
-      .num(s.x_m)
-      .num(s.y_m)
-      .num(s.theta_rad)
-      .num(s.v_mps)
-      .num(s.omega_radps)
-      .str(s.mode)
-      .str(s.status)
-      .num(s.clearance_m)
-      .num(s.formation_error_m)
-      .num(s.formation_error_rad)
-      .integer(s.target);
-  return row.line();
-}
-
-/// trajectories/seed_NNNNNN.csv: the header, then one row per (tick, robot) in the order the
-/// run recorded them. vpfsim streams the same rows to disk as the seed runs (runner.hpp).
-inline std::string trajectory_csv(const std::vector<vpf::sim::TrajectorySample>& samples) {
-  std::string out(kTrajectoryHeader);
-  out += '\n';
-  out.reserve(samples.size() * 120 + out.size());
-  for (const auto& s : samples) {
-    out.append(trajectory_row(s)).append("\n");
-  }
-  return out;
-}
+using vpf::sim::csv::trajectory_csv;  // header + rows, for a whole recorded trajectory
+using vpf::sim::csv::trajectory_row;  // one row (no newline): what the runner streams
 
 }  // namespace vpfsim

@@ -14,11 +14,11 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
 #include "commands.hpp"
-#include "render.hpp"
 #include "seeds.hpp"
 
 namespace vpfsim::cli {

@@ -1,0 +1,75 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// Per-seed set-up of a run: controller parameters by name and start-pose randomization (the
+/// procedural clutter and its route check are in scenario/clutter.hpp, included here), the
+/// stepped Simulation and world events. Used by run_seed().
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <vpf/params.hpp>
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "scenario/clutter.hpp"
+#include "world/clearance.hpp"
+#include "world/world.hpp"
+
+namespace vpf::sim {
+
+/// The controller parameters of `spec` with the switches its controller name implies:
+/// "vpf" escape on; "vpf-reactive" escape off; "vpf-paper" paper_sum omega, escape off;
+/// "vpf-kt0" k_t = 0, escape off; "apf" the APF law, escape off. Unknown names keep the
+/// parameters as given. control_period is set to the scenario's T_c.
+vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period);
+
+/// Start poses of this seed: start +/- start_xy (uniform) and +/- start_theta, or y uniform in
+/// [y_lo, y_hi] for traps. A draw that would overlap static geometry or an earlier robot is
+/// redrawn (up to 16 times, then the nominal start is used). Each robot has its own stream.
+std::vector<Pose2d> randomized_starts(const Scenario& scenario, std::uint64_t seed);
+
+/// One seed of a scenario stepped tick by tick; run_seed() is `while (sim.step()) {}` and
+/// `sim.result()`. For benchmarks (stepping a large world) and tests. Single-threaded.
+class Simulation {
+ public:
+  /// Sets the seed up (starts, clutter, world, controllers). Throws like run_seed().
+  Simulation(const Scenario& scenario, std::uint64_t seed, const RunOptions& options = {});
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// One control tick (sense, control, integrate). False once the run has ended.
+  bool step();
+
+  /// True once the run has ended (all robots done, paper stop, or t_max).
+  bool finished() const;
+
+  /// Simulated time at the start of the current tick (at the end: the run's time) [s].
+  double time() const;
+
+  /// The world as it is now.
+  const World& world() const;
+
+  /// Outcomes and metrics as of now (robots not done count as "timeout").
+  SeedResult result() const;
+
+  /// As result(), moving the recorded trajectory out (it is empty afterwards).
+  SeedResult take_result();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Margin around robots an appearing or moving obstacle waits for [m].
+inline constexpr double kAppearMargin = 0.05;
+
+/// Applies a scripted world event. Appear and move wait (return false, change nothing) while
+/// the new footprint is within `margin` of a robot; disappear (and events naming an unknown
+/// obstacle) always apply. Returns true once the event is done with.
+bool apply_event(World& world, const WorldEvent& event, double margin = kAppearMargin);
+
+}  // namespace vpf::sim
