@@ -28,6 +28,14 @@ if(VPF_BUILD_SIM)
     target_link_libraries(sim_tests PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus)
   endif()
   vpf_test_area(app vpf::sim)
+  # the README's outcome table (issue #17): its first seeds in the default suite (label
+  # outcome), the 100-seed bars under `full`; one binary, split by the gtest filter
+  add_executable(outcome_tests outcome/outcome_test.cpp)
+  target_link_libraries(outcome_tests PRIVATE vpf::sim GTest::gtest GTest::gtest_main vpf_warnings)
+  gtest_discover_tests(outcome_tests TEST_FILTER "-*OutcomeBars*"
+    PROPERTIES LABELS outcome DISCOVERY_TIMEOUT 60)
+  add_test(NAME full.outcome_bars COMMAND outcome_tests --gtest_filter=*OutcomeBars*)
+  set_tests_properties(full.outcome_bars PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)

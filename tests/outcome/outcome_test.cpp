@@ -1,0 +1,428 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// Outcome regressions (issue #17): the README's "Does it work?" table as tests.
+//
+// Every cell of the table is a claim over seeds 0:100 of a shipped scenario with one
+// controller. A run depends only on (scenario, seed, binary), so the claim also says what the
+// first seeds must give: a cell of S/100 means that seeds 0, 1, 2 hold between S - 97 and S
+// successes (3/3 for 100, 0/3 for 0, at least 2/3 for 99). The default suite checks that for
+// every cell over seeds 0:3 (`Outcome.*`, about a minute on 2 cores), plus zero collisions and
+// the clearance floor below, and the ways the baselines fail that the README names.
+// `OutcomeBars.*` (ctest label `full`) checks the 100-seed counts themselves.
+//
+// Tolerances:
+// - success counts over 0:100: exact for the cells of 0 and of 100 (the striking claims), and
+//   within kBarTolerance seeds for the others, whose borderline seeds may flip with another
+//   libm or compiler (the golden tests' reason for tolerances, tests/golden);
+// - clearance: every seed of every cell keeps kClearanceFloor. docs/compare.md's least
+//   minimum over 100 seeds is 0.008 m (dish/vpf-reactive, transfer_2/agv); 5 mm leaves 3 mm
+//   for the same libm effects, and is still ten times the depth of a graze the collision
+//   check would miss (none: it is exact);
+// - medians the README quotes: +-kMedianTolerance (two control ticks).
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace vpf::sim {
+namespace {
+
+constexpr double kClearanceFloor = 0.005;  // [m], see the top
+constexpr int kBarTolerance = 2;           // seeds of 100, cells strictly between 0 and 100
+constexpr double kMedianTolerance = 0.2;   // [s]
+constexpr int kFastSeeds = 3;              // seeds 0:3 in the default suite
+
+// One cell of the README's "Does it work?" table: successes of 100 seeds (0:100).
+// The README also quotes some medians of the time of the successful seeds and the mean time a
+// robot waited; NaN where it quotes none.
+struct Cell {
+  const char* scenario;
+  const char* controller;
+  int successes;
+  double median_s = std::nan("");
+  double waiting_per_robot_s = std::nan("");
+};
+
+// ctest shows the cell, not its bytes
+void PrintTo(const Cell& c, std::ostream* os) {
+  *os << c.scenario << "/" << c.controller << " " << c.successes << "/100";
+}
+
+std::string name_of(const Cell& c) {
+  std::string s = std::string(c.scenario) + "_" + c.controller;
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s;
+}
+
+// The table, row by row (README.md, "Does it work?"; docs/compare.md has the details).
+const std::vector<Cell>& readme_table() {
+  static const std::vector<Cell> cells = {
+      {"wall", "vpf", 100},
+      {"wall", "vpf-reactive", 100},
+      {"wall", "vpf-paper", 0},
+      {"wall", "vpf-kt0", 0},
+      {"wall", "apf", 0},
+      {"wall", "agv", 0},
+      {"dish", "vpf", 100},
+      {"dish", "vpf-reactive", 100},
+      {"dish", "vpf-paper", 0},
+      {"dish", "vpf-kt0", 0},
+      {"dish", "apf", 0},
+      {"dish", "agv", 0},
+      {"u_trap", "vpf", 100},
+      {"u_trap", "vpf-reactive", 0},
+      {"u_trap", "vpf-paper", 0},
+      {"u_trap", "vpf-kt0", 0},
+      {"u_trap", "apf", 0},
+      {"u_trap", "agv", 0},
+      {"clutter", "vpf", 99},
+      {"clutter", "vpf-reactive", 87},
+      {"clutter", "vpf-paper", 76},
+      {"clutter", "vpf-kt0", 59},
+      {"clutter", "apf", 63},
+      {"clutter", "agv", 7},
+      {"narrow_passage", "vpf", 100},
+      {"narrow_passage", "vpf-reactive", 100},
+      {"narrow_passage", "vpf-paper", 99},
+      {"narrow_passage", "vpf-kt0", 98},
+      {"narrow_passage", "apf", 96},
+      {"narrow_passage", "agv", 0},
+      {"transfer_1", "vpf", 100, 20.5},
+      {"transfer_1", "vpf-reactive", 100},
+      {"transfer_1", "vpf-paper", 49},
+      {"transfer_1", "vpf-kt0", 100},
+      {"transfer_1", "apf", 0},
+      {"transfer_1", "agv", 100, 21.0},
+      {"transfer_2", "vpf", 100, 17.0},
+      {"transfer_2", "vpf-reactive", 100},
+      {"transfer_2", "vpf-paper", 88},
+      {"transfer_2", "vpf-kt0", 100},
+      {"transfer_2", "apf", 0},
+      {"transfer_2", "agv", 100, 17.2},
+      {"transfer_3", "vpf", 100, 21.5},
+      {"transfer_3", "vpf-reactive", 100},
+      {"transfer_3", "vpf-paper", 100},
+      {"transfer_3", "vpf-kt0", 100},
+      {"transfer_3", "apf", 11},
+      {"transfer_3", "agv", 100, 16.6},
+      {"dynamic_obstacle", "vpf", 100, 17.0, 0.0},
+      {"dynamic_obstacle", "vpf-reactive", 100},
+      {"dynamic_obstacle", "vpf-paper", 100},
+      {"dynamic_obstacle", "vpf-kt0", 100},
+      {"dynamic_obstacle", "apf", 0},
+      {"dynamic_obstacle", "agv", 100, 103.0, 42.6},
+  };
+  return cells;
+}
+
+// What the checks need of one seed; small enough to come back from a worker process as text.
+struct Seed {
+  std::uint64_t seed = 0;
+  std::string outcome;
+  double time_s = 0;
+  int collisions = 0;
+  double min_clearance_m = 0;
+  int robots_blocked = 0;
+  double waiting_time_s = 0;  // sum over robots
+  int robots = 0;
+};
+
+Seed summarize(const SeedResult& r) {
+  Seed s;
+  s.seed = r.seed;
+  s.outcome = r.outcome;
+  s.time_s = r.time_s;
+  s.collisions = r.collisions;
+  s.min_clearance_m = r.min_clearance_m;
+  s.robots_blocked = r.robots_blocked;
+  s.waiting_time_s = r.waiting_time_s;
+  s.robots = static_cast<int>(r.robots.size());
+  return s;
+}
+
+RunOptions no_trajectory() {
+  RunOptions o;
+  o.record_trajectory = false;
+  return o;
+}
+
+// Runs seeds [first, last) of a scenario in `jobs` forked worker processes (the way vpfsim
+// runs them: one address space per seed range, nothing shared) and returns them in seed order.
+// A worker that dies leaves its seeds out: the caller's count check then fails.
+std::vector<Seed> run_seeds(const Scenario& scenario, std::uint64_t first, std::uint64_t last,
+                            int jobs) {
+  std::vector<std::pair<pid_t, int>> workers;
+  for (int j = 0; j < jobs; ++j) {
+    int fd[2];
+    if (::pipe(fd) != 0) {
+      ADD_FAILURE() << "pipe failed";
+      break;
+    }
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::close(fd[0]);
+      std::FILE* out = ::fdopen(fd[1], "w");
+      for (std::uint64_t s = first + static_cast<std::uint64_t>(j); s < last;
+           s += static_cast<std::uint64_t>(jobs)) {
+        const Seed r = summarize(run_seed(scenario, s, no_trajectory()));
+        std::fprintf(out, "%llu %s %.17g %d %.17g %d %.17g %d\n",
+                     static_cast<unsigned long long>(r.seed), r.outcome.c_str(), r.time_s,
+                     r.collisions, r.min_clearance_m, r.robots_blocked, r.waiting_time_s, r.robots);
+      }
+      std::fclose(out);
+      ::_exit(0);
+    }
+    ::close(fd[1]);
+    workers.emplace_back(pid, fd[0]);
+  }
+  std::vector<Seed> all;
+  for (const auto& [pid, fd] : workers) {
+    std::string text;
+    char buf[4096];
+    for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) > 0;) {
+      text.append(buf, static_cast<std::size_t>(n));
+    }
+    ::close(fd);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "worker " << pid << " died";
+    std::istringstream in(text);
+    unsigned long long seed = 0;
+    Seed s;
+    while (in >> seed >> s.outcome >> s.time_s >> s.collisions >> s.min_clearance_m >>
+           s.robots_blocked >> s.waiting_time_s >> s.robots) {
+      s.seed = seed;
+      all.push_back(s);
+    }
+  }
+  std::sort(all.begin(), all.end(), [](const Seed& a, const Seed& b) {
+    return a.seed < b.seed;
+  });
+  return all;
+}
+
+int jobs() {
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+int successes(const std::vector<Seed>& seeds) {
+  return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [](const Seed& s) {
+    return s.outcome == "success";
+  }));
+}
+
+// zero collisions and the clearance floor, seed by seed
+::testing::AssertionResult safe(const std::vector<Seed>& seeds) {
+  for (const Seed& s : seeds) {
+    if (s.collisions != 0 || !(s.min_clearance_m >= kClearanceFloor)) {
+      return ::testing::AssertionFailure()
+             << "seed " << s.seed << ": " << s.collisions << " collisions, min clearance "
+             << s.min_clearance_m << " m (floor " << kClearanceFloor << " m)";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+std::string outcomes(const std::vector<Seed>& seeds) {
+  std::string o;
+  for (const Seed& s : seeds) {
+    o += " " + std::to_string(s.seed) + ":" + s.outcome;
+  }
+  return o;
+}
+
+// median as compare computes it: linear interpolation between order statistics
+double median_success_time(const std::vector<Seed>& seeds) {
+  std::vector<double> t;
+  for (const Seed& s : seeds) {
+    if (s.outcome == "success") {
+      t.push_back(s.time_s);
+    }
+  }
+  if (t.empty()) {
+    return std::nan("");
+  }
+  std::sort(t.begin(), t.end());
+  const double pos = 0.5 * static_cast<double>(t.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, t.size() - 1);
+  return t[lo] + (pos - static_cast<double>(lo)) * (t[hi] - t[lo]);
+}
+
+// ---- the default suite: every cell over seeds 0:3 ----
+
+class Outcome : public ::testing::TestWithParam<Cell> {};
+
+TEST_P(Outcome, FirstSeedsAgreeWithTheReadmeTable) {
+  const Cell& c = GetParam();
+  const Scenario s = load_scenario(c.scenario, {}, c.controller);
+  std::vector<Seed> seeds;
+  for (int k = 0; k < kFastSeeds; ++k) {
+    seeds.push_back(summarize(run_seed(s, static_cast<std::uint64_t>(k), no_trajectory())));
+  }
+  // the first 3 of the table's 100 seeds fail at most 100 - S times and succeed at most S times
+  const int n = successes(seeds);
+  EXPECT_GE(n, std::max(0, c.successes - (100 - kFastSeeds))) << outcomes(seeds);
+  EXPECT_LE(n, std::min(kFastSeeds, c.successes)) << outcomes(seeds);
+  EXPECT_TRUE(safe(seeds));
+}
+
+INSTANTIATE_TEST_SUITE_P(ReadmeTable, Outcome, ::testing::ValuesIn(readme_table()),
+                         [](const ::testing::TestParamInfo<Cell>& i) {
+                           return name_of(i.param);
+                         });
+
+// How the baselines fail, as the README says: in front of the wall, not somewhere else.
+// The robot's last pose says where it ended (the trajectory's last sample).
+struct End {
+  std::string outcome;
+  double x_m = 0, y_m = 0;
+  double span_last_10s_m = 0;  // largest distance from the final position over the last 10 s
+};
+
+End run_single(const char* scenario, const char* controller, std::uint64_t seed) {
+  const SeedResult r = run_seed(load_scenario(scenario, {}, controller), seed);
+  End e;
+  e.outcome = r.robots.at(0).outcome;
+  const TrajectorySample& last = r.trajectory.back();
+  e.x_m = last.x_m;
+  e.y_m = last.y_m;
+  for (const TrajectorySample& p : r.trajectory) {
+    if (p.time_s >= last.time_s - 10) {
+      e.span_last_10s_m = std::max(e.span_last_10s_m, std::hypot(p.x_m - e.x_m, p.y_m - e.y_m));
+    }
+  }
+  return e;
+}
+
+// wall: the wall is x = 6, y in [-2, 2]; a body of radius 0.25 ends before x = 5.75
+TEST(OutcomeHow, WithoutTheVortexTheRobotStallsInFrontOfTheWall) {
+  for (const char* c : {"vpf-paper", "vpf-kt0", "apf"}) {
+    const End e = run_single("wall", c, 0);
+    EXPECT_NE(e.outcome, "success") << c;
+    EXPECT_LT(e.x_m, 5.75) << c;
+    EXPECT_GT(e.x_m, 4.0) << c << ": it drove up to the wall";
+    EXPECT_LT(std::abs(e.y_m), 2.0) << c << ": it did not get round the end";
+    // the VP ablations stand (the stuck rule: within 0.05 m of one point for 20 s); the APF
+    // trembles in front of the wall (0.24 m over the last 10 s of seed 0: the laser noise on a
+    // steep 1/c^2 repulsion), so the stuck rule does not fire and compare calls it a timeout
+    EXPECT_LT(e.span_last_10s_m, std::string(c) == "apf" ? 0.5 : 0.1) << c << ": it stalls";
+    EXPECT_EQ(e.outcome, std::string(c) == "apf" ? "timeout" : "stuck") << c;
+  }
+}
+
+// u_trap: the reactive law keeps moving inside the U (x in [3, 6], |y| < 1.5) until t_max
+TEST(OutcomeHow, ReactiveLawLoopsInsideTheDeepU) {
+  const End e = run_single("u_trap", "vpf-reactive", 0);
+  EXPECT_EQ(e.outcome, "timeout");
+  EXPECT_GT(e.x_m, 3.0);
+  EXPECT_LT(e.x_m, 6.0);
+  EXPECT_LT(std::abs(e.y_m), 1.5);
+  EXPECT_GT(e.span_last_10s_m, 0.1) << "a limit cycle moves; a stall would be stuck";
+}
+
+// dynamic_obstacle: vpf drives round the station that appears on the trace (17 s median);
+// the AGV waits in front of it until it is removed at 90 s (blocked in every run)
+TEST(OutcomeHow, FormationsDriveRoundTheAppearingStationAgvsWaitForIt) {
+  const Scenario vp = load_scenario("dynamic_obstacle", {}, "vpf");
+  const Scenario agv = load_scenario("dynamic_obstacle", {}, "agv");
+  for (std::uint64_t seed = 0; seed < kFastSeeds; ++seed) {
+    const Seed v = summarize(run_seed(vp, seed, no_trajectory()));
+    EXPECT_EQ(v.outcome, "success");
+    EXPECT_LT(v.time_s, 25.0) << "seed " << seed;
+    EXPECT_EQ(v.robots_blocked, 0) << "seed " << seed;
+    const Seed a = summarize(run_seed(agv, seed, no_trajectory()));
+    EXPECT_EQ(a.outcome, "success");
+    EXPECT_GT(a.time_s, 90.0) << "seed " << seed;
+    EXPECT_GE(a.robots_blocked, 1) << "seed " << seed;
+  }
+}
+
+// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (990 of 1,000 on seed 0
+// at 900 s, 292 by 300 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
+// on one core, too short for deliveries (the first comes after 80 s) but long enough for the
+// four flows to leave the docks and meet. Measured on the commit that added this test: 37,579 m
+// driven by the 1,000 robots (0.31 m/s each on average against v_max 0.4), no collision,
+// clearance 0.031 m, nobody stuck. A jam at the docks or where the flows first meet shows as
+// robots that stand; the bound allows a quarter less driving than measured.
+constexpr double kWarehouseShortPathM = 37579;
+
+TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksWithoutCollisions) {
+  const Scenario s = load_scenario("warehouse_1000", {{"termination.t_max", "120"}});
+  const SeedResult r = run_seed(s, 0, no_trajectory());
+  ASSERT_EQ(r.robots.size(), 1000u);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance_m, kClearanceFloor);
+  EXPECT_GE(r.path_length_m, 0.75 * kWarehouseShortPathM);
+  for (const RobotResult& b : r.robots) {
+    ASSERT_NE(b.outcome, "stuck") << b.name;
+    ASSERT_NE(b.outcome, "collision") << b.name;
+  }
+}
+
+// ---- `full`: the 100-seed bars ----
+
+class OutcomeBars : public ::testing::TestWithParam<Cell> {};
+
+TEST_P(OutcomeBars, HundredSeedsGiveTheReadmeCount) {
+  const Cell& c = GetParam();
+  const std::vector<Seed> seeds =
+      run_seeds(load_scenario(c.scenario, {}, c.controller), 0, 100, jobs());
+  ASSERT_EQ(seeds.size(), 100u);
+  const int n = successes(seeds);
+  if (c.successes == 0 || c.successes == 100) {
+    EXPECT_EQ(n, c.successes) << outcomes(seeds);
+  } else {
+    EXPECT_NEAR(n, c.successes, kBarTolerance) << outcomes(seeds);
+  }
+  EXPECT_TRUE(safe(seeds));
+  if (!std::isnan(c.median_s)) {
+    // the README rounds 16.9 to "17 s" and 103.2 to "103 s": half a second on those
+    const double rounding = c.median_s == std::round(c.median_s) ? 0.5 : 0.05;
+    EXPECT_NEAR(median_success_time(seeds), c.median_s, rounding + kMedianTolerance);
+  }
+  if (!std::isnan(c.waiting_per_robot_s)) {
+    double wait = 0;
+    int robots = 0;
+    for (const Seed& s : seeds) {
+      wait += s.waiting_time_s;
+      robots += s.robots;
+    }
+    EXPECT_NEAR(wait / robots, c.waiting_per_robot_s, 0.05 + kMedianTolerance);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ReadmeTable, OutcomeBars, ::testing::ValuesIn(readme_table()),
+                         [](const ::testing::TestParamInfo<Cell>& i) {
+                           return name_of(i.param);
+                         });
+
+// README, "At scale": seed 0 of warehouse_1000 delivers 990 of 1,000 within 900 s with zero
+// collisions (data/scenarios/README.md lists every seed); about 7 minutes on one core. The
+// issue's bar is 90 %; the tolerance, 1 % of the robots, is for another libm.
+TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
+  const SeedResult r = run_seed(load_scenario("warehouse_1000"), 0, no_trajectory());
+  ASSERT_EQ(r.robots.size(), 1000u);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance_m, kClearanceFloor);
+  EXPECT_NEAR(r.pallets_delivered, 990, 10);
+}
+
+}  // namespace
+}  // namespace vpf::sim
