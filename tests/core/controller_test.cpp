@@ -1,6 +1,8 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -470,6 +472,27 @@ TEST(ControllerStatus, ReportsClusterOverflowAndKeepsClosest) {
   EXPECT_EQ(ctl.step(Pose2<double>{}, Vec2<double>(5, 0), s, 0.1, cmd), Status::kClusterOverflow);
   EXPECT_EQ(ctl.info().clusters, 4);
   EXPECT_TRUE(std::isfinite(cmd.v));
+  // the four kept are the four closest clusters that a field with room for all of them finds
+  // (the closest are the ones the safety of the next metre depends on)
+  const Vec2<double> g(1, 0);
+  detail::ObstacleField<double, 720, 32> all;
+  const detail::ObstacleTerm<double> every =
+      all.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1);
+  ASSERT_FALSE(every.overflow);
+  ASSERT_GT(every.clusters, 4);
+  std::vector<double> clearances;
+  for (int c = 0; c < every.clusters; ++c) {
+    clearances.push_back(all.cluster(c).clearance);
+  }
+  std::sort(clearances.begin(), clearances.end());
+  detail::ObstacleField<double, 720, 4> field;
+  const detail::ObstacleTerm<double> kept =
+      field.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1);
+  EXPECT_TRUE(kept.overflow);
+  ASSERT_EQ(kept.clusters, 4);
+  for (int c = 0; c < 4; ++c) {
+    EXPECT_LE(field.cluster(c).clearance, clearances[3]) << "cluster " << c;
+  }
 }
 
 }  // namespace

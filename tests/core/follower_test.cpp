@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -87,6 +88,89 @@ TYPED_TEST(FollowerTyped, DeadReckonsThroughAShortOcclusion) {
   const FormationRun r = run_formation<TypeParam>(false, 30, 32);
   EXPECT_LT(std::abs(r.final_l_error), 0.05);
   EXPECT_LT(std::abs(r.final_psi_error), 0.05);
+}
+
+// errors of the true geometry on the offset point (d = 0.2 m), as the simulator measures them
+struct SlotError {
+  double l = 0, psi = 0;
+};
+
+SlotError slot_error(const Pose2<double>& f, const Pose2<double>& leader, double l_d,
+                     double psi_d) {
+  const double px = f.x + 0.2 * std::cos(f.theta), py = f.y + 0.2 * std::sin(f.theta);
+  const double psi = wrap(std::atan2(py - leader.y, px - leader.x) - leader.theta);
+  return {std::hypot(px - leader.x, py - leader.y) - l_d, wrap(psi_d - psi)};
+}
+
+// A leader on a circle (0.3 m/s, 0.2 rad/s): the l-psi law holds the slot only with the
+// leader's turn rate fed forward (the l omega_L term of §4.2); without it the bearing lags
+// by about omega_L / a2 = 0.25 rad.
+template <class T>
+SlotError worst_error_behind_a_turning_leader() {
+  FollowerController<T, 360> follower;
+  const double l_d = 1.2, psi_d = 2.53;
+  const FormationSlot<T> slot{T(l_d), T(psi_d)};
+  Pose2<double> leader{0, 0, 0};
+  // start on the slot, heading as the leader
+  Pose2<double> f{l_d * std::cos(psi_d) - 0.2, l_d * std::sin(psi_d), 0};
+  RayScan<T, 360> empty;
+  testing::scan_at(Pose2<T>{}, {}, {}, empty);
+  SlotError worst;
+  for (int k = 0; k < 600; ++k) {
+    const Pose2<T> ft{T(f.x), T(f.y), T(f.theta)};
+    const LeaderObservation<T> z =
+        observe(ft, Pose2<T>{T(leader.x), T(leader.y), T(leader.theta)}, true);
+    Command<T> cmd;
+    EXPECT_EQ(follower.step(ft, z, slot, empty, T(0.1), cmd), Status::kOk);
+    f = integrate_unicycle(f, Command<double>{double(cmd.v), double(cmd.omega)}, 0.1);
+    leader = integrate_unicycle(leader, Command<double>{0.3, 0.2}, 0.1);
+    if (k >= 300) {  // after 30 s: the steady state
+      const SlotError e = slot_error(f, leader, l_d, psi_d);
+      worst.l = std::max(worst.l, std::abs(e.l));
+      worst.psi = std::max(worst.psi, std::abs(e.psi));
+    }
+  }
+  return worst;
+}
+
+TYPED_TEST(FollowerTyped, HoldsItsSlotBehindATurningLeader) {
+  const SlotError worst = worst_error_behind_a_turning_leader<TypeParam>();
+  EXPECT_LT(worst.l, 0.05);
+  EXPECT_LT(worst.psi, 0.05);
+}
+
+// A leader that has stopped (parked at its goal): after slot_seek_time the follower drives to
+// the slot with the goal controller, then the l-psi law aligns it. The slot is off the axis
+// (psi_d = 2.53 rad, left behind): seeking its mirror image would end 1.4 m away.
+template <class T>
+SlotError seek_the_slot_of_a_parked_leader(Pose2<double> f, double t_s) {
+  FollowerController<T, 360> follower;
+  const double l_d = 1.2, psi_d = 2.53;
+  const FormationSlot<T> slot{T(l_d), T(psi_d)};
+  const Pose2<double> leader{0, 0, 0.4};
+  const std::vector<testing::Disc> leader_disc = {{leader.x, leader.y, 0.25, 0}};
+  RayScan<T, 360> scan;
+  bool sought = false;
+  for (int k = 0; k < static_cast<int>(t_s / 0.1); ++k) {
+    const Pose2<T> ft{T(f.x), T(f.y), T(f.theta)};
+    testing::scan_at(ft, {}, leader_disc, scan);
+    const LeaderObservation<T> z =
+        observe(ft, Pose2<T>{T(leader.x), T(leader.y), T(leader.theta)}, true);
+    Command<T> cmd;
+    EXPECT_TRUE(is_usable(follower.step(ft, z, slot, scan, T(0.1), cmd)));
+    sought = sought || (follower.info().mode != Mode::kFollow &&
+                        follower.info().mode != Mode::kAvoid && k > 25);
+    f = integrate_unicycle(f, Command<double>{double(cmd.v), double(cmd.omega)}, 0.1);
+  }
+  EXPECT_TRUE(sought) << "the goal controller never drove";
+  return slot_error(f, leader, l_d, psi_d);
+}
+
+TYPED_TEST(FollowerTyped, SeeksTheSlotOfAParkedLeader) {
+  // from the right of the leader, past the mirror image of the slot
+  const SlotError e = seek_the_slot_of_a_parked_leader<TypeParam>(Pose2<double>{-0.5, -2.5, 0}, 60);
+  EXPECT_LT(std::abs(e.l), 0.1);
+  EXPECT_LT(std::abs(e.psi), 0.1);
 }
 
 TEST(Follower, NeverSeenLeaderStops) {

@@ -1,0 +1,220 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// The laws of the goal controller checked by their numbers (issue #17): a mutation pass found
+// that the suite let these change unnoticed (the (1 - f_G) of the paper-sum heading law, the
+// `closest` cluster mode, the APF's 1/c^2, the overflow's choice of clusters), so each test
+// computes what the law says from method.md and compares.
+
+#include <cmath>
+#include <limits>
+#include <type_traits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpf/controller.hpp>
+
+#include "scalar_names.hpp"
+#include "test_world.hpp"
+
+namespace vpf {
+namespace {
+
+using testing::scan_at;
+using testing::Segment;
+
+template <class T>
+T tol() {
+  return std::is_same_v<T, float> ? T(1e-4) : T(1e-9);
+}
+
+template <class T>
+class LawsTyped : public ::testing::Test {};
+
+TYPED_TEST_SUITE(LawsTyped, testing::Scalars, testing::ScalarNames);
+
+// one step of a fresh controller at the origin, heading +x
+template <class T>
+Command<T> first_step(const Params<T>& p, const std::vector<Segment>& walls, const Vec2<T>& goal) {
+  GoalController<T, 360> ctl(p);
+  RayScan<T, 360> scan;
+  scan_at(Pose2<T>{}, walls, {}, scan);
+  Command<T> cmd;
+  EXPECT_EQ(ctl.step(Pose2<T>{}, goal, scan, T(0.1), cmd), Status::kOk);
+  return cmd;
+}
+
+// the goal 0.6 m away, 0.3 rad to the left: inside the slow-down length, and a turn below
+// omega_max, so that neither clamp hides the factors
+template <class T>
+Vec2<T> near_goal(T rho, T bearing) {
+  return Vec2<T>(rho * std::cos(bearing), rho * std::sin(bearing));
+}
+
+TYPED_TEST(LawsTyped, PaperSumHeadingLawIsSlowedNearTheGoal) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.omega_mode = OmegaMode::kPaperSum;
+  const T rho = T(0.6), bearing = T(0.3);
+  const Command<T> cmd = first_step(p, {}, near_goal(rho, bearing));
+  // eq. 23 in free space: omega = k_h (1 - f_G) (bearing of the goal) / tau_h
+  const T f_g = std::exp(-rho / p.rho_gr);
+  EXPECT_NEAR(cmd.omega, p.k_h * (T(1) - f_g) * bearing / p.tau_h, tol<T>());
+  ASSERT_LT(std::abs(cmd.omega), p.omega_max);
+  // the resultant law turns at the full bearing: the factor is the paper-sum law's own
+  p.omega_mode = OmegaMode::kResultant;
+  EXPECT_NEAR(first_step(p, {}, near_goal(rho, bearing)).omega, p.k_h * bearing / p.tau_h,
+              tol<T>());
+}
+
+TYPED_TEST(LawsTyped, MagnitudeSpeedLawInFreeSpace) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  const T rho = T(0.6), bearing = T(1.0);
+  const T f_g = std::exp(-rho / p.rho_gr);
+  const T a = p.k_a * p.v_max * (T(1) - f_g);  // |v_r| of the uniform flow, eq. 21
+  // projection (default): v = v_r . heading
+  EXPECT_NEAR(first_step(p, {}, near_goal(rho, bearing)).v, a * std::cos(bearing), tol<T>());
+  // magnitude: v = min(v_max, |v_r|) while nothing is in a window
+  p.speed_mode = SpeedMode::kMagnitude;
+  EXPECT_NEAR(first_step(p, {}, near_goal(rho, bearing)).v, std::min(p.v_max, a), tol<T>());
+}
+
+TYPED_TEST(LawsTyped, MagnitudeSpeedLawFallsBackToProjectionNearAnObstacle) {
+  using T = TypeParam;
+  // a wall 0.5 m to the left: inside rho_OR, outside the front safety sector's slow band
+  const std::vector<Segment> wall = {{-3, 0.75, 3, 0.75}};
+  Params<T> p = default_params<T>();
+  const Vec2<T> goal = near_goal(T(3), T(-0.5));
+  const Command<T> projection = first_step(p, wall, goal);
+  p.speed_mode = SpeedMode::kMagnitude;
+  const Command<T> magnitude = first_step(p, wall, goal);
+  EXPECT_NEAR(magnitude.v, projection.v, tol<T>());
+  EXPECT_NEAR(magnitude.omega, projection.omega, tol<T>());
+}
+
+// Two parallel walls, the left one closer: two clusters. In `closest` mode only the left one
+// acts, so the command is that of the left wall alone; summed (default), the right wall
+// pushes too and the command differs.
+TYPED_TEST(LawsTyped, ClosestModeUsesOnlyTheClosestCluster) {
+  using T = TypeParam;
+  const Segment left{-3, 0.6, 3, 0.6};       // clearance 0.35 m
+  const Segment right{-3, -0.85, 3, -0.85};  // clearance 0.60 m
+  const Vec2<T> goal(T(5), T(0.2));
+  Params<T> p = default_params<T>();
+  p.obstacle_mode = ObstacleMode::kClosest;
+  const Command<T> both = first_step(p, {left, right}, goal);
+  const Command<T> left_only = first_step(p, {left}, goal);
+  const Command<T> right_only = first_step(p, {right}, goal);
+  EXPECT_NEAR(both.v, left_only.v, tol<T>());
+  EXPECT_NEAR(both.omega, left_only.omega, tol<T>());
+  ASSERT_GT(std::abs(left_only.omega - right_only.omega), T(0.05)) << "the walls must differ";
+  p.obstacle_mode = ObstacleMode::kAllClusters;
+  EXPECT_GT(std::abs(first_step(p, {left, right}, goal).omega - left_only.omega), T(0.02));
+}
+
+// §6.1: head-on to a wall with the goal behind it, the APF robot stops where the FIRAS
+// repulsion eta (1/c - 1/rho0) / c^2 balances the conic attraction k_att d* = v_max: about
+// 0.25 m of clearance with the defaults (method.md: "the stop distance matches VP").
+TYPED_TEST(LawsTyped, ApfStopsAtTheEquilibriumOfAttractionAndRepulsion) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.method = Method::kApf;
+  const double eta = double(p.apf_eta), rho0 = double(p.apf_rho0), pull = double(p.v_max);
+  // bisection: the repulsion falls monotonically from contact to rho0
+  double lo = double(p.rho_floor), hi = rho0;
+  for (int i = 0; i < 200; ++i) {
+    const double c = 0.5 * (lo + hi);
+    (eta * (1 / c - 1 / rho0) / (c * c) > pull ? lo : hi) = c;
+  }
+  const double c_eq = 0.5 * (lo + hi);
+  ASSERT_NEAR(c_eq, 0.25, 0.01);
+  GoalController<T, 360> ctl(p);
+  std::vector<Segment> walls = testing::box_walls(-1, 11, -5, 5);
+  walls.push_back({2, -3, 2, 3});
+  const testing::RunResult r = testing::run_goal(ctl, Pose2<double>{0, 0, 0}, {6, 0}, walls, 30);
+  EXPECT_FALSE(r.delivered);
+  EXPECT_NEAR(2.0 - r.final_pose.x - double(p.radius), c_eq, 0.005);
+  EXPECT_LT(r.moved_last_10s, 0.005);
+}
+
+// §2.6 safety layer: below c_stop a stop; in the band of c_slow above it the speed limit
+// falls linearly to 10 % of v_max; beyond the band nothing changes.
+TYPED_TEST(LawsTyped, SafetyLayerSlowBand) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  auto limit_at = [&](double clearance) {
+    RayScan<T, 360> scan;
+    scan_at(Pose2<T>{}, {{0.25 + clearance, -2, 0.25 + clearance, 2}}, {}, scan);
+    return detail::safety_limit(scan, p, p.v_max);
+  };
+  // the rays nearest straight ahead are 0.5 degrees off it: 3e-5 m more clearance
+  const T eps = T(1e-4);
+  EXPECT_NEAR(limit_at(0.2), p.v_max * (T(0.2) - p.c_stop) / p.c_slow, eps);
+  EXPECT_NEAR(limit_at(0.1), p.v_max * (T(0.1) - p.c_stop) / p.c_slow, eps);
+  EXPECT_NEAR(limit_at(0.06), T(0.1) * p.v_max, eps);  // the 10 % floor
+  EXPECT_EQ(limit_at(0.04), T(0));
+  EXPECT_EQ(limit_at(0.5), p.v_max);
+}
+
+// ---- clusters (§2.2-2.4) ----
+
+template <class T>
+using Field = detail::ObstacleField<T, 360, 32>;
+
+template <class T>
+detail::ObstacleTerm<T> field_step(Field<T>& f, const std::vector<Segment>& walls,
+                                   const Vec2<T>& g_ref, const Params<T>& p) {
+  RayScan<T, 360> scan;
+  scan_at(Pose2<T>{}, walls, {}, scan);
+  return f.update(Pose2<T>{}, scan, g_ref, p, p.k_n, p.k_t, T(0.1));
+}
+
+// A wall ahead, N = (-1, 0): the goal side decides a new cluster's sign (tau = R(pi/2) N . g).
+// Once latched the sign stays whatever the goal does, also through a tick with nothing in the
+// window, and is chosen anew only after the engagement is released (release_time beyond
+// release_factor rho_OR).
+TYPED_TEST(LawsTyped, SignLatchHoldsThroughAnEmptyWindowUntilRelease) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  const std::vector<Segment> wall = {{0.75, -1.5, 0.75, 1.5}};
+  const Vec2<T> up(T(0.6), T(0.8)), down(T(0.6), T(-0.8));
+  Field<T> fresh;
+  ASSERT_EQ(field_step(fresh, wall, down, p).clusters, 1);
+  const std::int8_t down_sign = fresh.cluster(0).sign;
+  Field<T> f;
+  ASSERT_EQ(field_step(f, wall, up, p).clusters, 1);
+  const std::int8_t latched = f.cluster(0).sign;
+  ASSERT_NE(latched, down_sign) << "the two goals must choose different signs";
+  (void)field_step(f, wall, down, p);
+  EXPECT_EQ(f.cluster(0).sign, latched) << "latched against the goal";
+  (void)field_step(f, {}, down, p);  // one tick with an empty window
+  ASSERT_TRUE(f.engaged());
+  (void)field_step(f, wall, down, p);
+  EXPECT_EQ(f.cluster(0).sign, latched) << "the latch survives an empty window";
+  for (int k = 0; k < 12; ++k) {  // 1.2 s with nothing in sight: released
+    (void)field_step(f, {}, down, p);
+  }
+  EXPECT_FALSE(f.engaged());
+  (void)field_step(f, wall, down, p);
+  EXPECT_EQ(f.cluster(0).sign, down_sign) << "after release the goal side decides again";
+}
+
+// §2.2 step 2b: rays through a gap narrower than d_link split a face into two clusters whose
+// tangents point into the gap; gap closing merges them. A wider gap stays two clusters.
+TYPED_TEST(LawsTyped, GapClosingMergesFacesAcrossANarrowGapOnly) {
+  using T = TypeParam;
+  auto clusters = [](double half_gap, bool gap_close) {
+    Params<T> p = default_params<T>();
+    p.gap_close = gap_close;
+    Field<T> f;
+    const std::vector<Segment> faces = {{0.7, -1.0, 0.7, -half_gap}, {0.7, half_gap, 0.7, 1.0}};
+    return field_step(f, faces, Vec2<T>(T(1), T(0)), p).clusters;
+  };
+  EXPECT_EQ(clusters(0.15, false), 2);
+  EXPECT_EQ(clusters(0.15, true), 1);
+  EXPECT_EQ(clusters(0.4, true), 2);
+}
+
+}  // namespace
+}  // namespace vpf
