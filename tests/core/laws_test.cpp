@@ -82,11 +82,13 @@ TYPED_TEST(LawsTyped, MagnitudeSpeedLawInFreeSpace) {
 
 TYPED_TEST(LawsTyped, MagnitudeSpeedLawFallsBackToProjectionNearAnObstacle) {
   using T = TypeParam;
-  // a wall 0.5 m to the left: inside rho_OR, outside the front safety sector's slow band
+  // a wall 0.5 m to the left: inside rho_OR, outside the front safety sector's slow band; the
+  // goal 1 m away to the right, so that the projection is well below v_max and |v_r|
   const std::vector<Segment> wall = {{-3, 0.75, 3, 0.75}};
   Params<T> p = default_params<T>();
-  const Vec2<T> goal = near_goal(T(3), T(-0.5));
+  const Vec2<T> goal = near_goal(T(1), T(-1.2));
   const Command<T> projection = first_step(p, wall, goal);
+  ASSERT_LT(projection.v, T(0.8) * p.v_max);
   p.speed_mode = SpeedMode::kMagnitude;
   const Command<T> magnitude = first_step(p, wall, goal);
   EXPECT_NEAR(magnitude.v, projection.v, tol<T>());

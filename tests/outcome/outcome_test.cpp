@@ -354,6 +354,21 @@ TEST(OutcomeHow, FormationsDriveRoundTheAppearingStationAgvsWaitForIt) {
   }
 }
 
+// The blocking rule of src/run.cpp: wedge followers held still side by side at the 1 m gap
+// fall in one behind the other. With the default vpf controller slot seeking hides it
+// (narrow_passage 100/100 either way), but under the paper's reactive law the rule is what
+// gets them through: switched off (mutation blocking_rule_off), vpf-reactive delivered 96/100,
+// stuck on seeds 8, 12, 60 and 93 (and vpf-paper 88/100 against 99). Seeds 8 and 12 are the
+// first two of those.
+TEST(OutcomeHow, JammedWedgeFollowersFallInBehindEachOtherAtTheGap) {
+  const Scenario s = load_scenario("narrow_passage", {}, "vpf-reactive");
+  for (const std::uint64_t seed : {8u, 12u}) {
+    const Seed r = summarize(run_seed(s, seed, no_trajectory()));
+    EXPECT_EQ(r.outcome, "success") << "seed " << seed;
+    EXPECT_EQ(r.collisions, 0) << "seed " << seed;
+  }
+}
+
 // warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (990 of 1,000 on seed 0
 // at 900 s, 292 by 300 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
@@ -412,6 +427,22 @@ INSTANTIATE_TEST_SUITE_P(ReadmeTable, OutcomeBars, ::testing::ValuesIn(readme_ta
                          [](const ::testing::TestParamInfo<Cell>& i) {
                            return name_of(i.param);
                          });
+
+// README, "Does it work?": the escape was tuned on clutter seeds 0:100; on seeds it was not
+// tuned on it still fails about 2-4 % of the time (100:300: 196/200, 300:600: 289/300) with
+// zero collisions. One collision in 300:600 is what the creep after a stall removed (commit
+// 9efcc73, docs/method-extensions.md).
+TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
+  const Scenario s = load_scenario("clutter", {}, "vpf");
+  const std::vector<Seed> a = run_seeds(s, 100, 300, jobs());
+  ASSERT_EQ(a.size(), 200u);
+  EXPECT_NEAR(successes(a), 196, kBarTolerance) << outcomes(a);
+  EXPECT_TRUE(safe(a));
+  const std::vector<Seed> b = run_seeds(s, 300, 600, jobs());
+  ASSERT_EQ(b.size(), 300u);
+  EXPECT_NEAR(successes(b), 289, kBarTolerance) << outcomes(b);
+  EXPECT_TRUE(safe(b));
+}
 
 // README, "At scale": seed 0 of warehouse_1000 delivers 990 of 1,000 within 900 s with zero
 // collisions (data/scenarios/README.md lists every seed); about 7 minutes on one core. The
