@@ -369,6 +369,20 @@ TEST(OutcomeHow, JammedWedgeFollowersFallInBehindEachOtherAtTheGap) {
   }
 }
 
+// The other-cluster push of the escape (controller.hpp, circulation): while following one
+// cluster, closer ones on the other side push the robot off. Switched off (mutation
+// other_cluster_push_off), clutter under vpf fell from 99 to 97/100: seeds 6, 7 and 28 timed
+// out. Seeds 7 and 28 are delivered with it well before t_max (89 s and 99 s; seed 6 only at
+// 239 s, too close to t_max to tell).
+TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
+  const Scenario s = load_scenario("clutter", {}, "vpf");
+  for (const std::uint64_t seed : {7u, 28u}) {
+    const Seed r = summarize(run_seed(s, seed, no_trajectory()));
+    EXPECT_EQ(r.outcome, "success") << "seed " << seed;
+    EXPECT_EQ(r.collisions, 0) << "seed " << seed;
+  }
+}
+
 // warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (990 of 1,000 on seed 0
 // at 900 s, 292 by 300 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
