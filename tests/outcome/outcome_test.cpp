@@ -6,9 +6,11 @@
 // controller. A run depends only on (scenario, seed, binary), so the claim also says what the
 // first seeds must give: a cell of S/100 means that seeds 0, 1, 2 hold between S - 97 and S
 // successes (3/3 for 100, 0/3 for 0, at least 2/3 for 99). The default suite checks that for
-// every cell over seeds 0:3 (`Outcome.*`, about a minute on 2 cores), plus zero collisions and
+// every cell over seeds 0:3 (`Outcome.*`: 14 s of CPU for the 54 cells, measured on 2 shared
+// cores; the 120 s warehouse run below adds about 100 s on one core), plus zero collisions and
 // the clearance floor below, and the ways the baselines fail that the README names.
-// `OutcomeBars.*` (ctest label `full`) checks the 100-seed counts themselves.
+// `OutcomeBars*` (ctest label `full`: full.outcome_bars, 24 min on 2 cores shared with builds)
+// checks the 100-seed counts themselves.
 //
 // Tolerances:
 // - success counts over 0:100: exact for the cells of 0 and of 100 (the striking claims), and
