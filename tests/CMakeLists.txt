@@ -46,9 +46,16 @@ if(VPF_BUILD_SIM)
   set_tests_properties(soak.narrow_passage PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # broken and extreme scenarios (issue #16): each refused with file:line:col, or one seed run to
   # an outcome within 60 s under ulimit -v 3000000; 80 in the fast suite, 400 in `full`
+  # under a sanitizer: no address-space limit (ASan and TSan reserve terabytes of shadow memory)
+  # and more time per file, on a smaller sample (the whole family runs in the Release build)
+  if(VPF_SANITIZE)
+    set(hostile_args 16 0 600)
+  else()
+    set(hostile_args 80 3000000 60)
+  endif()
   add_test(NAME app.hostile_scenarios
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/hostile_scenarios_test.sh $<TARGET_FILE:vpfsim>
-      ${PROJECT_SOURCE_DIR} 80)
+      ${PROJECT_SOURCE_DIR} ${hostile_args})
   set_tests_properties(app.hostile_scenarios PROPERTIES LABELS app RUN_SERIAL TRUE TIMEOUT 900)
   add_test(NAME full.hostile_scenarios_400
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/hostile_scenarios_test.sh $<TARGET_FILE:vpfsim>
@@ -64,7 +71,8 @@ if(VPF_BUILD_SIM)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/vpfsim)
     target_link_libraries(app_tests PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)
-    target_compile_definitions(app_tests PRIVATE VPF_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app")
+    target_compile_definitions(app_tests PRIVATE VPF_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app"
+      $<$<BOOL:${VPF_SANITIZE}>:VPF_SANITIZED=1>)
   endif()
 endif()
 

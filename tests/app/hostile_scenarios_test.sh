@@ -6,11 +6,15 @@
 # scenarios; each must either be refused (exit 2, `file.toml:line:col` in the message, nothing
 # written) or run one seed (`--jobs 1 --no-trajectories`) to an outcome within 60 s under
 # `ulimit -v 3000000`: no crash (exit 3), no hang, no out-of-memory, no negative time.
-#   hostile_scenarios_test.sh VPFSIM SOURCE_DIR [COUNT]     (COUNT files; default 400)
+#   hostile_scenarios_test.sh VPFSIM SOURCE_DIR [COUNT [MEMORY_KB [SECONDS]]]
+#     COUNT files (default 400), each under `ulimit -v MEMORY_KB` (default 3000000; 0: none, for
+#     sanitizer builds, whose shadow memory no such limit admits) and SECONDS (default 60)
 set -euo pipefail
 vpfsim=$1
 src=$2
 count=${3:-400}
+memory_kb=${4:-3000000}
+seconds=${5:-60}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 python3 "$src/scripts/gen_hostile_scenarios.py" "$src/data/scenarios" "$work/in" --count "$count"
@@ -22,8 +26,9 @@ check_one() {
   out="$work/out/$name"
   err="$work/err/$name"
   set +e
-  (ulimit -v 3000000 && exec timeout -k 5 60 "$vpfsim" --scenario "$f" --seeds 0 --jobs 1 \
-    --no-trajectories --no-pictures -q --out "$out") 2>"$err" >/dev/null
+  (if [[ "$memory_kb" != 0 ]]; then ulimit -v "$memory_kb"; fi
+    exec timeout -k 5 "$seconds" "$vpfsim" --scenario "$f" --seeds 0 --jobs 1 \
+      --no-trajectories --no-pictures -q --out "$out") 2>"$err" >/dev/null
   rc=$?
   set -e
   case $rc in
@@ -48,12 +53,12 @@ check_one() {
       fi
       rm -rf "$out"
       ;;
-    124 | 137) echo "FAIL $name: no outcome within 60 s" ;;
+    124 | 137) echo "FAIL $name: no outcome within $seconds s" ;;
     *) echo "FAIL $name: exit $rc: $(tail -c 300 "$err")" ;;
   esac
 }
 export -f check_one
-export vpfsim work
+export vpfsim work memory_kb seconds
 mkdir -p "$work/out" "$work/err"
 find "$work/in" -name '*.toml' -print0 | sort -z |
   xargs -0 -n 1 -P "$(nproc)" bash -c 'check_one "$0"' >"$work/results.txt"

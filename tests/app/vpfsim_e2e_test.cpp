@@ -510,6 +510,9 @@ TEST_F(VpfsimE2E, OverwriteDeletesOnlyWhatVpfsimWrote) {
 // 20,000 robots need about 4.8 GB per seed: under `ulimit -v 3000000` that is refused before the
 // run, with the estimate, instead of bad_alloc in the worker and a `crashed` seed (issue #16).
 TEST_F(VpfsimE2E, ARunThatCannotFitInMemoryIsRefusedBeforeItStarts) {
+#ifdef VPF_SANITIZED
+  GTEST_SKIP() << "ASan and TSan reserve terabytes of shadow memory: no RLIMIT_AS admits them";
+#endif
   std::ostringstream toml;
   toml << "description = \"big\"\n[run]\ncontrol_period = 0.1\nseeds = [0, 1]\n[world]\nmin = [0, "
           "0]\n"
