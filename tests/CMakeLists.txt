@@ -71,8 +71,10 @@ if(VPF_BUILD_SIM)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/vpfsim)
     target_link_libraries(app_tests PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)
-    target_compile_definitions(app_tests PRIVATE VPF_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app"
-      $<$<BOOL:${VPF_SANITIZE}>:VPF_SANITIZED=1>)
+    target_compile_definitions(app_tests PRIVATE VPF_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app")
+    if(VPF_SANITIZE)
+      target_compile_definitions(app_tests PRIVATE VPF_SANITIZED=1)
+    endif()
   endif()
 endif()
 
