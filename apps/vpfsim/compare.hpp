@@ -21,11 +21,21 @@
 
 namespace vpfsim {
 
-/// Outcomes in a fixed column order (every one gets a column, also when zero).
+/// Outcomes in a fixed column order (every one gets a column, also when zero). compare.csv
+/// keeps the first kOutcomeColumnsBefore17 where issue #8 put them and appends the others at
+/// its end (issue #17: circulation_failed).
 inline const std::vector<std::string>& outcome_names() {
-  static const std::vector<std::string> k = {"success", "stuck", "collision", "timeout", "crashed"};
+  static const std::vector<std::string> k = {"success", "stuck",   "collision",
+                                             "timeout", "crashed", "circulation_failed"};
   return k;
 }
+
+inline constexpr std::size_t kOutcomeColumnsBefore17 = 5;
+
+/// method.md §5.3's stuck rule: still (within stuck_distance) this long while not done, in any
+/// mode. Runs use their scenario's stuck_time (20 s) with circulation and an AGV's safety stop
+/// exempt; compare reports the seeds that pass under both rules (issue #17).
+inline constexpr double kMethodStuckTime_s = 10.0;
 
 /// Statistics of one (scenario, controller) pair.
 struct PairStats {
@@ -47,6 +57,11 @@ struct PairStats {
   double waiting_mean_s = std::numeric_limits<double>::quiet_NaN();
   int blocked_runs = 0;    ///< seeds in which at least one robot was blocked
   int blocked_robots = 0;  ///< (seed, robot) pairs that were blocked
+  /// Seeds in which a robot was still for kMethodStuckTime_s while not done (stuck by §5.3).
+  int still_runs = 0;
+  /// Successful seeds that are not still_runs: the success count under §5.3's stuck rule.
+  int successes_method_stuck = 0;
+  double method_stuck_low = 0, method_stuck_high = 0;  ///< its 95 % Wilson interval
 };
 
 /// 95 % Wilson score interval of k successes in n trials (z = 1.96); [0, 0] for n = 0.
@@ -102,6 +117,16 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
     s.outcomes[o] = 0;
   }
   const auto rows = detail::read_table(summary_csv, kSummaryHeader, scenario + "/" + controller);
+  const auto robots = detail::read_table(robots_csv, kRobotsHeader, scenario + "/" + controller);
+  std::vector<std::string> still_seeds;  // seeds with a robot still for kMethodStuckTime_s
+  for (const auto& r : robots) {
+    const double still = detail::num_or_nan(r.at(18));  // empty for a crashed seed
+    if (still >= kMethodStuckTime_s - 1e-9 &&
+        std::find(still_seeds.begin(), still_seeds.end(), r.at(0)) == still_seeds.end()) {
+      still_seeds.push_back(r.at(0));
+    }
+  }
+  s.still_runs = static_cast<int>(still_seeds.size());
   std::vector<double> times;
   double path_sum = 0;
   int path_n = 0;
@@ -112,6 +137,9 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
     if (outcome == "success") {
       ++s.successes;
       times.push_back(detail::num_or_nan(r.at(2)));
+      const bool still =
+          std::find(still_seeds.begin(), still_seeds.end(), r.at(0)) != still_seeds.end();
+      s.successes_method_stuck += still ? 0 : 1;
     }
     if (outcome == "crashed") {
       continue;
@@ -129,7 +157,6 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
     s.pallets_delivered += parse_int(r.at(6)).value_or(0);
     s.blocked_runs += parse_int(r.at(15)).value_or(0) > 0 ? 1 : 0;
   }
-  const auto robots = detail::read_table(robots_csv, kRobotsHeader, scenario + "/" + controller);
   // every robot carries one pallet in the missions
   s.pallets = static_cast<int>(robots.size());
   double wait_sum = 0;
@@ -147,6 +174,7 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
   }
   s.success_rate = s.seeds > 0 ? s.successes / static_cast<double>(s.seeds) : 0;
   wilson_interval(s.successes, s.seeds, s.wilson_low, s.wilson_high);
+  wilson_interval(s.successes_method_stuck, s.seeds, s.method_stuck_low, s.method_stuck_high);
   if (!times.empty()) {
     s.time_median_s = percentile(times, 50);
     s.time_p95_s = percentile(times, 95);
@@ -162,23 +190,34 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
   CsvRow h;
   h.str("scenario").str("controller").str("seeds").str("successes").str("success_rate");
   h.str("success_low95").str("success_high95");
-  for (const auto& o : outcome_names()) {
-    h.str(o);
+  const auto& outcomes = outcome_names();
+  for (std::size_t i = 0; i < kOutcomeColumnsBefore17; ++i) {
+    h.str(outcomes[i]);
   }
   h.str("time_median_s").str("time_p95_s").str("min_clearance_m").str("collisions");
   h.str("path_length_mean_m").str("pallets_delivered").str("pallets");
   h.str("waiting_mean_s").str("blocked_runs").str("blocked_robots");
+  for (std::size_t i = kOutcomeColumnsBefore17; i < outcomes.size(); ++i) {
+    h.str(outcomes[i]);
+  }
+  h.str("still_runs").str("successes_method_stuck");
+  h.str("method_stuck_low95").str("method_stuck_high95");
   std::string out = h.line() + "\n";
   for (const auto& p : pairs) {
     CsvRow r;
     r.str(p.scenario).str(p.controller).integer(p.seeds).integer(p.successes);
     r.num(p.success_rate).num(p.wilson_low).num(p.wilson_high);
-    for (const auto& o : outcome_names()) {
-      r.integer(p.outcomes.at(o));
+    for (std::size_t i = 0; i < kOutcomeColumnsBefore17; ++i) {
+      r.integer(p.outcomes.at(outcomes[i]));
     }
     r.num(p.time_median_s).num(p.time_p95_s).num(p.min_clearance_m).integer(p.collisions);
     r.num(p.path_length_mean_m).integer(p.pallets_delivered).integer(p.pallets);
     r.num(p.waiting_mean_s).integer(p.blocked_runs).integer(p.blocked_robots);
+    for (std::size_t i = kOutcomeColumnsBefore17; i < outcomes.size(); ++i) {
+      r.integer(p.outcomes.at(outcomes[i]));
+    }
+    r.integer(p.still_runs).integer(p.successes_method_stuck);
+    r.num(p.method_stuck_low).num(p.method_stuck_high);
     out += r.line() + "\n";
   }
   return out;
@@ -186,15 +225,18 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
 
 /// compare.md: a Markdown table for people (and the README). Waiting: mean per robot of the
 /// time stopped while not done (an AGV's safety stop; |v| < 0.02 m/s for every controller);
-/// blocked runs: seeds where a robot stopped for stuck_time at once or ended stopped.
+/// blocked runs: seeds where a robot stopped for stuck_time at once or ended stopped; success
+/// with §5.3 stuck: the seeds that also pass method.md's stricter stuck rule (10 s still, in any
+/// mode).
 inline std::string compare_md(const std::vector<PairStats>& pairs, const std::string& seeds_note) {
   auto f = [](const char* spec, double x) {
     return std::isfinite(x) ? fmt(spec, x) : std::string("–");
   };
   std::string t =
       "| scenario | controller | success (95 % CI) | outcomes | time median / p95 [s] | "
-      "min clearance [m] | collisions | pallets | waiting / robot [s] | blocked runs |\n";
-  t += "|---|---|---|---|---|---|---|---|---|---|\n";
+      "min clearance [m] | collisions | pallets | waiting / robot [s] | blocked runs | "
+      "success with §5.3 stuck (95 % CI) |\n";
+  t += "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : pairs) {
     std::string outcomes;
     for (const auto& o : outcome_names()) {
@@ -208,7 +250,10 @@ inline std::string compare_md(const std::vector<PairStats>& pairs, const std::st
          f("%.1f", p.time_median_s) + " / " + f("%.1f", p.time_p95_s) + " | " +
          f("%.3f", p.min_clearance_m) + " | " + std::to_string(p.collisions) + " | " +
          std::to_string(p.pallets_delivered) + "/" + std::to_string(p.pallets) + " | " +
-         f("%.1f", p.waiting_mean_s) + " | " + std::to_string(p.blocked_runs) + " |\n";
+         f("%.1f", p.waiting_mean_s) + " | " + std::to_string(p.blocked_runs) + " | " +
+         std::to_string(p.successes_method_stuck) + "/" + std::to_string(p.seeds) + " (" +
+         fmt("%.0f", 100 * p.method_stuck_low) + "–" + fmt("%.0f", 100 * p.method_stuck_high) +
+         " %) |\n";
   }
   t += "\n" + seeds_note + "\n";
   return t;

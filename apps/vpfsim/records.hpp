@@ -32,15 +32,16 @@
 namespace vpfsim {
 
 // The columns of issues #5/#6 are a public contract: new ones are only ever appended
-// (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult).
+// (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult;
+// robots_circulation_failed / longest_still_s: issue #17).
 inline constexpr std::string_view kSummaryHeader =
     "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,robots,"
     "robots_succeeded,robots_stuck,robots_collided,robots_timed_out,circulation_episodes,"
-    "crash_reason,waiting_time_s,robots_blocked";
-inline constexpr std::size_t kSummaryColumns = 16;
+    "crash_reason,waiting_time_s,robots_blocked,robots_circulation_failed";
+inline constexpr std::size_t kSummaryColumns = 17;
 
 inline constexpr std::string_view kRobotsHeader = vpf::sim::kRobotsCsvHeader;
-inline constexpr std::size_t kRobotsColumns = 18;
+inline constexpr std::size_t kRobotsColumns = 19;
 
 /// The trajectory file's header: the one schema of <vpf/sim/trajectory.hpp>, which the
 /// renderer reads back.
@@ -125,11 +126,13 @@ struct RobotLabel {
 /// The summary row of a finished seed.
 inline std::string summary_row(const vpf::sim::SeedResult& r) {
   int succeeded = 0, stuck = 0, collided = 0, timed_out = 0, circulations = 0;
+  int circulation_failed = 0;
   for (const auto& rb : r.robots) {
     succeeded += rb.outcome == "success" ? 1 : 0;
     stuck += rb.outcome == "stuck" ? 1 : 0;
     collided += rb.outcome == "collision" ? 1 : 0;
     timed_out += rb.outcome == "timeout" ? 1 : 0;
+    circulation_failed += rb.outcome == "circulation_failed" ? 1 : 0;
     circulations += rb.circulation_episodes;
   }
   CsvRow row;
@@ -148,7 +151,8 @@ inline std::string summary_row(const vpf::sim::SeedResult& r) {
       .integer(circulations)
       .empty()
       .num(r.waiting_time_s)
-      .integer(r.robots_blocked);
+      .integer(r.robots_blocked)
+      .integer(circulation_failed);
   return row.line();
 }
 
@@ -172,7 +176,8 @@ inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb
       .integer(rb.circulation_episodes)
       .integer(rb.pallets_delivered)
       .num(rb.waiting_time_s)
-      .integer(rb.blocked ? 1 : 0);
+      .integer(rb.blocked ? 1 : 0)
+      .num(rb.longest_still_s);
   return row.line();
 }
 
@@ -196,7 +201,7 @@ inline std::string make_crash_record(const RecordKeys& keys, std::uint64_t seed,
                                      const std::string& reason) {
   CsvRow s;
   s.integer(seed).str("crashed").empty().empty().empty().empty().empty().integer(robots.size());
-  s.empty().empty().empty().empty().empty().str(reason).empty().empty();
+  s.empty().empty().empty().empty().empty().str(reason).empty().empty().empty();
   std::string out = record_head(keys);
   out.append("\n");
   out.append(kSummaryHeader).append("\n").append(s.line()).append("\n");

@@ -84,6 +84,11 @@ constexpr std::string_view kRobotsHeaderBefore8 =
     "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
     "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
     "formation_max_psi_rad,circulation_episodes,pallets_delivered";
+// ... and before issue #17 appended longest_still_s
+constexpr std::string_view kRobotsHeaderBefore17 =
+    "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
+    "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
+    "formation_max_psi_rad,circulation_episodes,pallets_delivered,waiting_time_s,blocked";
 
 }  // namespace
 
@@ -144,13 +149,16 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::string& path) {
 
 std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t seed) {
   const std::vector<std::string> lines = read_lines(path);
-  if (lines.empty() || (lines[0] != kRobotsHeaderBefore8 && lines[0] != kRobotsCsvHeader)) {
+  const bool before17 = !lines.empty() && lines[0] == kRobotsHeaderBefore17;
+  if (lines.empty() ||
+      (lines[0] != kRobotsHeaderBefore8 && !before17 && lines[0] != kRobotsCsvHeader)) {
     csv_fail(path, 1,
              "unexpected header '" + (lines.empty() ? std::string() : lines[0]) + "' (expected '" +
                  std::string(kRobotsCsvHeader) + "')");
   }
-  const bool with_waiting = lines[0] == kRobotsCsvHeader;
-  const std::size_t columns = with_waiting ? 18 : 16;
+  const bool with_still = lines[0] == kRobotsCsvHeader;
+  const bool with_waiting = with_still || before17;
+  const std::size_t columns = with_still ? 19 : with_waiting ? 18 : 16;
   std::vector<RobotResult> out;
   for (std::size_t k = 1; k < lines.size(); ++k) {
     const long ln = static_cast<long>(k) + 1;
@@ -192,6 +200,9 @@ std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t 
     if (with_waiting) {
       rr.waiting_time_s = parse_num(f[16], path, ln, "waiting_time_s", true);
       rr.blocked = parse_integer(f[17], path, ln, "blocked", true) != 0;
+    }
+    if (with_still) {
+      rr.longest_still_s = parse_num(f[18], path, ln, "longest_still_s", true);
     }
     out.push_back(std::move(rr));
   }

@@ -32,6 +32,8 @@
 ///   static, traffic_patience 8 s of waiting for it, then the 8 s trap window); it is stopped.
 ///   An AGV in its safety stop (Mode::kWaiting) is never stuck: it waits for the way to clear,
 ///   as a plant's vehicle does (its waiting time and `blocked` say what that cost).
+/// - circulation_failed: a goal seeker's escape episode hit its time limit T_circ (method.md
+///   §5.3 counts leaving circulation by timeout as a failure); it is stopped there.
 /// - timeout: none of the above by t_max. In `paper` termination the run ends when the first
 ///   goal-seeking robot is delivered: followers then succeed if within 0.5 m of their slot,
 ///   every other robot that is not done gets "timeout".
@@ -153,6 +155,9 @@ struct Bot {
   int blocked_ticks = 0;     ///< ticks the follower has been held still away from its slot
   int block_hold_ticks = 0;  ///< ticks left following the robot in front after a block
   Anchor stuck_anchor, park_anchor;
+  /// §5.3's stuck rule, reported beside the run's own: still in any mode while not done
+  Anchor still_anchor;
+  double longest_still = 0;  ///< [s] the longest such stillness
   bool in_contact = false;
   // metrics
   double path = 0;
@@ -331,6 +336,7 @@ struct Simulation::Impl {
       }
       b.target = b.leader;
       b.stuck_anchor.reset(starts[i].position(), 0);
+      b.still_anchor.reset(starts[i].position(), 0);
       b.park_anchor.reset(starts[i].position(), 0);
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -470,6 +476,10 @@ struct Simulation::Impl {
     if (st == vpf::Status::kDelivered) {
       finish_robot(b, "success", t);
       goal_delivered_now = true;
+    } else if (b.goal_ctl && b.goal_ctl->info().circulation_failed) {
+      // an escape ended by T_circ is a failure of its own (method.md §5.3): the robot stops
+      finish_robot(b, "circulation_failed", t);
+      lose(b);
     }
   }
 
@@ -681,6 +691,8 @@ struct Simulation::Impl {
         continue;
       }
       const Vec2d p = world->robot_pose(static_cast<int>(i)).position();
+      b.longest_still =
+          std::max(b.longest_still, b.still_anchor.still_for(p, t_end, term.stuck_distance));
       if (b.mode == vpf::Mode::kCirculate || (b.agv_ctl && b.mode == vpf::Mode::kWaiting)) {
         b.stuck_anchor.reset(p, t_end);
         continue;
@@ -759,6 +771,7 @@ struct Simulation::Impl {
       r.formation_max_psi_rad = b.max_psi;
     }
     r.circulation_episodes = b.circ_episodes;
+    r.longest_still_s = b.longest_still;
     r.waiting_time_s = static_cast<double>(b.wait_ticks) * tc;
     // a stop as long as the stuck rule's, or still stopped when the run ended without it
     r.blocked =
@@ -791,7 +804,7 @@ struct Simulation::Impl {
     if (!all_success) {
       // the run's outcome names the worst failure class among the robots
       out.outcome = "failure";
-      for (const char* o : {"timeout", "stuck", "collision"}) {
+      for (const char* o : {"timeout", "stuck", "circulation_failed", "collision"}) {
         for (const auto& r : out.robots) {
           if (r.outcome == o) {
             out.outcome = o;

@@ -303,10 +303,10 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
             "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
             "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,"
             "formation_rms_psi_rad,formation_max_psi_rad,circulation_episodes,pallets_delivered,"
-            "waiting_time_s,blocked");
+            "waiting_time_s,blocked,longest_still_s");
   for (std::size_t i = 1; i < robots.size(); ++i) {
     const auto f = fields_of(robots[i]);
-    ASSERT_EQ(f.size(), 18U) << robots[i];
+    ASSERT_EQ(f.size(), 19U) << robots[i];
     EXPECT_EQ(f[4], "success") << robots[i];
     EXPECT_EQ(f[15], "1") << robots[i];
     EXPECT_EQ(f[17], "0") << robots[i];
@@ -314,7 +314,8 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
   EXPECT_EQ(lines_of(slurp(dir_ / "agv" / "summary.csv"))[0],
             "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,"
             "robots,robots_succeeded,robots_stuck,robots_collided,robots_timed_out,"
-            "circulation_episodes,crash_reason,waiting_time_s,robots_blocked");
+            "circulation_episodes,crash_reason,waiting_time_s,robots_blocked,"
+            "robots_circulation_failed");
 
   // compare: the AGV waits at the station that appears on its trace; vpf goes around it
   const Result c = run({"compare", "--scenarios", "dynamic_obstacle", "--controllers", "vpf,agv",
@@ -332,12 +333,17 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
       row[f[1]][h[k]] = f[k];
     }
   }
-  ASSERT_EQ(h.size(), 22U) << table[0];
+  ASSERT_EQ(h.size(), 27U) << table[0];  // issue #17 appended 5
   EXPECT_EQ(h[19], "waiting_mean_s");
   EXPECT_EQ(h[20], "blocked_runs");
   EXPECT_EQ(h[21], "blocked_robots");
   EXPECT_EQ(row["agv"]["blocked_runs"], "2");
   EXPECT_EQ(row["agv"]["blocked_robots"], "2");  // R0 only; R1's lane is clear
+  // method.md §5.3's stuck rule (10 s still, any mode) fails the waiting AGV (README)
+  EXPECT_EQ(row["agv"]["still_runs"], "2");
+  EXPECT_EQ(row["agv"]["successes_method_stuck"], "0");
+  EXPECT_EQ(row["vpf"]["successes_method_stuck"], "2");
+  EXPECT_EQ(row["vpf"]["circulation_failed"], "0");
   EXPECT_EQ(row["agv"]["collisions"], "0");
   EXPECT_EQ(row["agv"]["pallets_delivered"], "4");  // X1 goes away at 90 s: late, but delivered
   EXPECT_GT(std::stod(row["agv"]["waiting_mean_s"]), 30.0);
@@ -695,7 +701,7 @@ TEST_F(VpfsimE2E, CrashingSeedCostsOnlyThatSeed) {
   for (const std::size_t i : {0U, 1U, 2U, 4U}) {
     EXPECT_EQ(got[i], ref[i]);  // header and the other seeds untouched
   }
-  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,");
+  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,,");
   EXPECT_FALSE(fs::exists(dir_ / "run" / "trajectories" / "seed_000002.csv"));
   const std::string robots = slurp(dir_ / "run" / "robots.csv");
   EXPECT_NE(robots.find("\n2,0,"), std::string::npos);

@@ -21,6 +21,7 @@
 
 #include <vpf/sim/scenario.hpp>
 
+#include "compare.hpp"
 #include "csv.hpp"
 #include "fsutil.hpp"
 #include "json.hpp"
@@ -477,10 +478,11 @@ TEST(RecordTest, CrashRecordIsCompleteAndMarksEveryRobot) {
   EXPECT_TRUE(rec->crashed());
   EXPECT_EQ(rec->crash_reason, "SIGSEGV");
   EXPECT_FALSE(rec->time_s.has_value());
-  // the columns appended after crash_reason (waiting_time_s, robots_blocked / blocked) stay empty
-  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,");
+  // the columns appended after crash_reason (waiting_time_s, robots_blocked,
+  // robots_circulation_failed / blocked, longest_still_s) stay empty
+  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,,");
   ASSERT_EQ(rec->robot_lines.size(), 2U);
-  EXPECT_EQ(rec->robot_lines[1], "5,1,F,follower,crashed,,,,,,,,,,,,,");
+  EXPECT_EQ(rec->robot_lines[1], "5,1,F,follower,crashed,,,,,,,,,,,,,,");
 }
 
 TEST(RecordTest, AssembledFilesAreHeaderPlusRowsInOrder) {
@@ -500,6 +502,43 @@ TEST(RecordTest, AssembledFilesAreHeaderPlusRowsInOrder) {
   const std::string traj = vpfsim::trajectory_csv(fake_result(3).trajectory);
   EXPECT_EQ(traj.substr(0, traj.find('\n')), vpfsim::kTrajectoryHeader);
   EXPECT_NE(traj.find("\n0.1,1,3.5,0,0,0,0,free,ok,0,0,0,-1\n"), std::string::npos) << traj;
+}
+
+// Issue #17's honest metrics: circulation_failed is an outcome of its own, and a success in
+// which a robot stood still for 10 s (method.md §5.3's stuck, any mode) is counted apart.
+TEST(CompareTest, CountsCirculationFailuresAndTheMethodsStuckRule) {
+  std::vector<vpfsim::SeedRecord> recs;
+  const std::vector<std::pair<std::string, double>> seeds = {
+      {"success", 2.0}, {"success", 12.5}, {"circulation_failed", 0.0}, {"success", 9.9}};
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    sim::SeedResult r = fake_result(k);
+    r.outcome = seeds[k].first;
+    for (auto& rb : r.robots) {
+      rb.outcome = r.outcome;
+      rb.longest_still_s = rb.robot == 1 ? seeds[k].second : 0.0;
+    }
+    recs.push_back(*vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, r)));
+  }
+  const vpfsim::PairStats p =
+      vpfsim::pair_stats("s", "c", vpfsim::assemble_summary(recs), vpfsim::assemble_robots(recs));
+  EXPECT_EQ(p.seeds, 4);
+  EXPECT_EQ(p.successes, 3);
+  EXPECT_EQ(p.outcomes.at("circulation_failed"), 1);
+  EXPECT_EQ(p.still_runs, 1);
+  EXPECT_EQ(p.successes_method_stuck, 2);
+  EXPECT_LT(p.method_stuck_high, p.wilson_high);
+  const std::string csv = vpfsim::compare_csv({p});
+  const auto lines = vpfsim::split_lines(csv, nullptr);
+  ASSERT_EQ(lines.size(), 2U);
+  // the columns of issue #8 keep their places; issue #17's are appended
+  EXPECT_EQ(lines[0].rfind("scenario,controller,seeds,successes,success_rate,success_low95,"
+                           "success_high95,success,stuck,collision,timeout,crashed,time_median_s",
+                           0),
+            0U);
+  EXPECT_NE(lines[0].find(",blocked_robots,circulation_failed,still_runs,"
+                          "successes_method_stuck,method_stuck_low95,method_stuck_high95"),
+            std::string::npos);
+  EXPECT_NE(vpfsim::compare_md({p}, "").find("circulation_failed 1"), std::string::npos);
 }
 
 TEST(HashTest, Fnv1a64KnownVectors) {

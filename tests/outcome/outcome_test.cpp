@@ -27,6 +27,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -53,13 +54,19 @@ constexpr int kFastSeeds = 3;              // seeds 0:3 in the default suite
 // One cell of the README's "Does it work?" table: successes of 100 seeds (0:100).
 // The README also quotes some medians of the time of the successful seeds and the mean time a
 // robot waited; NaN where it quotes none.
+// The README's paragraph "How failures are counted" quotes, for some cells, the successes under
+// method.md §5.3's stricter stuck rule (no robot still for 10 s in any mode); -1 where it
+// quotes none.
 struct Cell {
   const char* scenario;
   const char* controller;
   int successes;
   double median_s = std::nan("");
   double waiting_per_robot_s = std::nan("");
+  int method_stuck_successes = -1;
 };
+
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 // ctest shows the cell, not its bytes
 void PrintTo(const Cell& c, std::ostream* os) {
@@ -93,13 +100,13 @@ const std::vector<Cell>& readme_table() {
       {"u_trap", "vpf-kt0", 0},
       {"u_trap", "apf", 0},
       {"u_trap", "agv", 0},
-      {"clutter", "vpf", 99},
+      {"clutter", "vpf", 99, kNan, kNan, 98},
       {"clutter", "vpf-reactive", 87},
       {"clutter", "vpf-paper", 76},
       {"clutter", "vpf-kt0", 59},
       {"clutter", "apf", 63},
       {"clutter", "agv", 7},
-      {"narrow_passage", "vpf", 100},
+      {"narrow_passage", "vpf", 100, kNan, kNan, 97},
       {"narrow_passage", "vpf-reactive", 100},
       {"narrow_passage", "vpf-paper", 99},
       {"narrow_passage", "vpf-kt0", 98},
@@ -117,7 +124,7 @@ const std::vector<Cell>& readme_table() {
       {"transfer_2", "vpf-kt0", 100},
       {"transfer_2", "apf", 0},
       {"transfer_2", "agv", 100, 17.2},
-      {"transfer_3", "vpf", 100, 21.5},
+      {"transfer_3", "vpf", 100, 21.5, kNan, 52},
       {"transfer_3", "vpf-reactive", 100},
       {"transfer_3", "vpf-paper", 100},
       {"transfer_3", "vpf-kt0", 100},
@@ -128,7 +135,7 @@ const std::vector<Cell>& readme_table() {
       {"dynamic_obstacle", "vpf-paper", 100},
       {"dynamic_obstacle", "vpf-kt0", 100},
       {"dynamic_obstacle", "apf", 0},
-      {"dynamic_obstacle", "agv", 100, 103.0, 42.6},
+      {"dynamic_obstacle", "agv", 100, 103.0, 42.6, 0},
   };
   return cells;
 }
@@ -143,7 +150,10 @@ struct Seed {
   int robots_blocked = 0;
   double waiting_time_s = 0;  // sum over robots
   int robots = 0;
+  int still_10s = 0;  // 1: a robot stood still for 10 s while not done (method.md §5.3's stuck)
 };
+
+constexpr double kMethodStuckTime_s = 10.0;  // method.md §5.3
 
 Seed summarize(const SeedResult& r) {
   Seed s;
@@ -155,6 +165,9 @@ Seed summarize(const SeedResult& r) {
   s.robots_blocked = r.robots_blocked;
   s.waiting_time_s = r.waiting_time_s;
   s.robots = static_cast<int>(r.robots.size());
+  for (const RobotResult& b : r.robots) {
+    s.still_10s = b.longest_still_s >= kMethodStuckTime_s - 1e-9 ? 1 : s.still_10s;
+  }
   return s;
 }
 
@@ -183,9 +196,10 @@ std::vector<Seed> run_seeds(const Scenario& scenario, std::uint64_t first, std::
       for (std::uint64_t s = first + static_cast<std::uint64_t>(j); s < last;
            s += static_cast<std::uint64_t>(jobs)) {
         const Seed r = summarize(run_seed(scenario, s, no_trajectory()));
-        std::fprintf(out, "%llu %s %.17g %d %.17g %d %.17g %d\n",
+        std::fprintf(out, "%llu %s %.17g %d %.17g %d %.17g %d %d\n",
                      static_cast<unsigned long long>(r.seed), r.outcome.c_str(), r.time_s,
-                     r.collisions, r.min_clearance_m, r.robots_blocked, r.waiting_time_s, r.robots);
+                     r.collisions, r.min_clearance_m, r.robots_blocked, r.waiting_time_s, r.robots,
+                     r.still_10s);
       }
       std::fclose(out);
       ::_exit(0);
@@ -208,7 +222,7 @@ std::vector<Seed> run_seeds(const Scenario& scenario, std::uint64_t first, std::
     unsigned long long seed = 0;
     Seed s;
     while (in >> seed >> s.outcome >> s.time_s >> s.collisions >> s.min_clearance_m >>
-           s.robots_blocked >> s.waiting_time_s >> s.robots) {
+           s.robots_blocked >> s.waiting_time_s >> s.robots >> s.still_10s) {
       s.seed = seed;
       all.push_back(s);
     }
@@ -226,6 +240,13 @@ int jobs() {
 int successes(const std::vector<Seed>& seeds) {
   return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [](const Seed& s) {
     return s.outcome == "success";
+  }));
+}
+
+// successes under method.md §5.3's stuck rule: also no robot still for 10 s
+int method_stuck_successes(const std::vector<Seed>& seeds) {
+  return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [](const Seed& s) {
+    return s.outcome == "success" && s.still_10s == 0;
   }));
 }
 
@@ -282,6 +303,11 @@ TEST_P(Outcome, FirstSeedsAgreeWithTheReadmeTable) {
   const int n = successes(seeds);
   EXPECT_GE(n, std::max(0, c.successes - (100 - kFastSeeds))) << outcomes(seeds);
   EXPECT_LE(n, std::min(kFastSeeds, c.successes)) << outcomes(seeds);
+  if (c.method_stuck_successes >= 0) {
+    const int m = method_stuck_successes(seeds);
+    EXPECT_GE(m, std::max(0, c.method_stuck_successes - (100 - kFastSeeds))) << outcomes(seeds);
+    EXPECT_LE(m, std::min(kFastSeeds, c.method_stuck_successes)) << outcomes(seeds);
+  }
   EXPECT_TRUE(safe(seeds));
 }
 
@@ -356,6 +382,19 @@ TEST(OutcomeHow, FormationsDriveRoundTheAppearingStationAgvsWaitForIt) {
   }
 }
 
+// README, "How failures are counted": §4.5 parks a follower (a success) that stood still for
+// 10 s near its slot behind its delivered leader, which §5.3's 10 s rule calls stuck. In
+// transfer_3 seed 0 the right-wing follower R1 stops behind the leader's slow final approach
+// and parks so: it succeeds, still for exactly park_time.
+TEST(OutcomeHow, AParkedFollowerIsStillForTenSecondsWhichSection53CallsStuck) {
+  const SeedResult r = run_seed(load_scenario("transfer_3"), 0, no_trajectory());
+  ASSERT_EQ(r.outcome, "success");
+  const RobotResult& f = r.robots.at(1);
+  ASSERT_EQ(f.name, "R1");
+  EXPECT_EQ(f.outcome, "success");
+  EXPECT_NEAR(f.longest_still_s, kMethodStuckTime_s, 1e-6);
+}
+
 // The blocking rule of src/run/run.cpp: wedge followers held still side by side at the 1 m gap
 // fall in one behind the other. With the default vpf controller slot seeking hides it
 // (narrow_passage 100/100 either way), but under the paper's reactive law the rule is what
@@ -421,6 +460,11 @@ TEST_P(OutcomeBars, HundredSeedsGiveTheReadmeCount) {
     EXPECT_EQ(n, c.successes) << outcomes(seeds);
   } else {
     EXPECT_NEAR(n, c.successes, kBarTolerance) << outcomes(seeds);
+  }
+  if (c.method_stuck_successes == 0) {
+    EXPECT_EQ(method_stuck_successes(seeds), 0);
+  } else if (c.method_stuck_successes > 0) {
+    EXPECT_NEAR(method_stuck_successes(seeds), c.method_stuck_successes, kBarTolerance);
   }
   EXPECT_TRUE(safe(seeds));
   if (!std::isnan(c.median_s)) {

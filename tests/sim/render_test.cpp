@@ -789,10 +789,11 @@ TEST(RenderCsvTest, ReadsTheRowsOfOneSeedFromRobotsCsv) {
 }
 
 TEST(RenderCsvTest, ReadsRobotsCsvWithTheWaitingColumnsOfIssue8) {
-  const std::string header = std::string(kRobotsCsvHeader) + "\n";
-  const fs::path p = write_file("robots8.csv", header +
-                                                   "0,0,A,single,timeout,200,3,0.4,0.6,0,0,0,0,0,0,"
-                                                   "0,180.5,1\n"
+  // the header of issue #8, before issue #17 appended longest_still_s
+  const std::string header8(kRobotsCsvHeader.substr(0, kRobotsCsvHeader.rfind(',')));
+  const fs::path p = write_file("robots8.csv", header8 +
+                                                   "\n0,0,A,single,timeout,200,3,0.4,0.6,0,0,0,0,0,"
+                                                   "0,0,180.5,1\n"
                                                    "0,1,F1,follower,crashed,,,,,,,,,,,,,\n");
   const auto r = read_robots_csv(p.string(), 0);
   ASSERT_EQ(r.size(), 2U);
@@ -801,7 +802,21 @@ TEST(RenderCsvTest, ReadsRobotsCsvWithTheWaitingColumnsOfIssue8) {
   EXPECT_FALSE(r[1].blocked);
   // 16 columns under the 18-column header are a broken file, not an old one
   const fs::path q =
-      write_file("robots8_short.csv", header + "0,0,A,single,success,1,1,1,1,0,0,0,0,0,0,1\n");
+      write_file("robots8_short.csv", header8 + "\n0,0,A,single,success,1,1,1,1,0,0,0,0,0,0,1\n");
+  EXPECT_THROW((void)read_robots_csv(q.string(), 0), std::runtime_error);
+}
+
+TEST(RenderCsvTest, ReadsTheLongestStillnessOfIssue17) {
+  const std::string header = std::string(kRobotsCsvHeader) + "\n";
+  const fs::path p = write_file(
+      "robots17.csv", header + "0,0,A,single,success,20,3,0.4,0.6,0,0,0,0,0,1,1,0.5,0,12.5\n");
+  const auto r = read_robots_csv(p.string(), 0);
+  ASSERT_EQ(r.size(), 1U);
+  EXPECT_DOUBLE_EQ(r[0].longest_still_s, 12.5);
+  EXPECT_EQ(r[0].circulation_episodes, 1);
+  // 18 columns under the 19-column header are a broken file, not an old one
+  const fs::path q = write_file("robots17_short.csv",
+                                header + "0,0,A,single,success,20,3,0.4,0.6,0,0,0,0,0,1,1,0.5,0\n");
   EXPECT_THROW((void)read_robots_csv(q.string(), 0), std::runtime_error);
 }
 

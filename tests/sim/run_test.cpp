@@ -437,6 +437,36 @@ TEST(RunTest, RobotInsideAWallCollides) {
   EXPECT_NEAR(r.robots[0].min_clearance_static_m, -0.1 - 0.25, 1e-9);  // 0.1 inside the box
 }
 
+// method.md §5.3: leaving circulation by its time limit is a failure, and its own outcome.
+// u_trap/vpf seed 0 circulates from 17 s to 41 s; a T_circ of 5 s ends the episode at 22 s.
+TEST(RunTest, ACirculationThatTimesOutIsAFailureOfItsOwn) {
+  const SeedResult ok = run_seed(load_scenario("u_trap"), 0);
+  ASSERT_EQ(ok.outcome, "success");
+  ASSERT_GE(ok.robots[0].circulation_episodes, 1);
+  const SeedResult r =
+      run_seed(load_scenario("u_trap", {{"controller.circulation_timeout", "5"}}), 0);
+  ASSERT_EQ(r.robots.size(), 1u);
+  EXPECT_EQ(r.robots[0].outcome, "circulation_failed");
+  EXPECT_EQ(r.outcome, "circulation_failed");
+  EXPECT_LT(r.time_s, 25.0);  // stopped there, not at t_max
+  EXPECT_EQ(r.collisions, 0);
+}
+
+// robots.csv's longest_still_s is method.md §5.3's stuck measure: stillness in any mode. The
+// run's own stuck rule (20 s, circulation exempt) ends vpf-kt0 in front of the wall; the
+// stillness it measured reaches that rule's 20 s.
+TEST(RunTest, LongestStillnessIsMeasuredInEveryMode) {
+  const SeedResult stuck = run_seed(load_scenario("wall", {}, "vpf-kt0"), 0);
+  ASSERT_EQ(stuck.robots[0].outcome, "stuck");
+  EXPECT_NEAR(stuck.robots[0].longest_still_s, 20.0, 0.11);
+  const SeedResult free = run_seed(load_scenario("transfer_1"), 0);
+  ASSERT_EQ(free.outcome, "success");
+  for (const auto& rb : free.robots) {
+    EXPECT_LT(rb.longest_still_s, 10.0) << rb.name;
+    EXPECT_GE(rb.longest_still_s, 0.0) << rb.name;
+  }
+}
+
 TEST(RunTest, FarGoalTimesOut) {
   Scenario s = base();
   s.termination.t_max = 2.0;

@@ -17,12 +17,14 @@
 namespace vpf::sim {
 
 /// The header of robots.csv, one column per RobotResult field. A public contract (issues
-/// #5/#6): columns are only ever appended (waiting_time_s, blocked: issue #8). vpfsim writes
+/// #5/#6): columns are only ever appended (waiting_time_s, blocked: issue #8; longest_still_s:
+/// issue #17). vpfsim writes
 /// it; the renderer reads it back for pictures.
 inline constexpr std::string_view kRobotsCsvHeader =
     "seed,robot,name,role,outcome,time_s,path_length_m,min_clearance_static_m,"
     "min_clearance_robot_m,collisions,formation_rms_l_m,formation_max_l_m,formation_rms_psi_rad,"
-    "formation_max_psi_rad,circulation_episodes,pallets_delivered,waiting_time_s,blocked";
+    "formation_max_psi_rad,circulation_episodes,pallets_delivered,waiting_time_s,blocked,"
+    "longest_still_s";
 
 /// A bad scenario file or override. what() is "file:line:col: message" (key named in message).
 class ScenarioError : public std::runtime_error {
@@ -80,7 +82,7 @@ struct RobotResult {
   int robot = 0;
   std::string name;
   std::string role;     ///< single|leader|follower
-  std::string outcome;  ///< success|stuck|collision|timeout|crashed
+  std::string outcome;  ///< success|stuck|collision|timeout|circulation_failed|crashed
   double time_s = 0;    ///< time at which it stopped (or the end of the run)
   double path_length_m = 0;
   double min_clearance_static_m = 0;
@@ -92,6 +94,9 @@ struct RobotResult {
   int pallets_delivered = 0;
   double waiting_time_s = 0;  ///< time not done with commanded |v| < 0.02 m/s (AGV: safety stop)
   bool blocked = false;       ///< one stop lasted stuck_time, or it ended stopped and not done
+  /// The longest time it stayed within stuck_distance of one point while not done, in any mode
+  /// (circulating, an AGV's safety stop): method.md §5.3 calls >= 10 s stuck (issue #17).
+  double longest_still_s = 0;
 };
 
 /// Everything one seed produced. Depends only on (scenario, seed, options): byte-identical
