@@ -21,11 +21,12 @@ __extension__ typedef unsigned __int128 U128;  // NOLINT(modernize-use-using)
 
 /// What a stream is used for (part of the stream key; never renumber).
 enum class Purpose : std::uint64_t {
-  kStartPose = 1,  ///< start-pose jitter
-  kLaser = 2,      ///< range-sensor noise (range, dropout, angular jitter)
-  kLeader = 3,     ///< leader-measurement noise
-  kClutter = 4,    ///< procedural clutter (world-level: robot = kWorldStream)
-  kEvents = 5,     ///< scripted events (reserved)
+  kStartPose = 1,     ///< start-pose jitter
+  kLaser = 2,         ///< range-sensor noise (range, dropout, angular jitter)
+  kLeader = 3,        ///< leader-measurement noise
+  kClutter = 4,       ///< procedural clutter (world-level: robot = kWorldStream)
+  kEvents = 5,        ///< scripted events (reserved)
+  kLocalisation = 7,  ///< localisation fix error and odometry drift (issue #19)
 };
 
 /// Robot index used for streams that belong to the world rather than a robot.

@@ -87,6 +87,7 @@
 
 #include "common/rng.hpp"
 #include "run/mission.hpp"
+#include "run/robot_model.hpp"
 #include "world/clearance.hpp"
 #include "world/sensor.hpp"
 #include "world/world.hpp"
@@ -140,6 +141,9 @@ struct Bot {
   std::unique_ptr<AgvCtl> agv_ctl;  ///< controller "agv": the route follower (issue #8)
   Rng laser_rng{0, 0, Purpose::kLaser};
   Rng leader_rng{0, 0, Purpose::kLeader};
+  Localiser loc;                   ///< the pose its controller gets (issue #19)
+  Drive drive;                     ///< how its wheels follow the commands
+  vpf::Command<double> applied{};  ///< the velocity it drives with in this tick
   vpf::Command<double> cmd{};
   vpf::Command<double> prev_cmd{};
   vpf::Mode mode = vpf::Mode::kStopped;
@@ -323,6 +327,8 @@ struct Simulation::Impl {
       const std::uint64_t key = robot_key(b.spec->name.c_str());
       b.laser_rng = Rng(seed, key, Purpose::kLaser);
       b.leader_rng = Rng(seed, key, Purpose::kLeader);
+      b.loc = Localiser(b.spec->localisation, tc, Rng(seed, key, Purpose::kLocalisation));
+      b.drive = Drive(b.spec->actuators, tc);
       if (b.spec->controller == "agv") {
         routes[i] = agv_route(i, routes);
         b.agv_ctl = std::make_unique<AgvCtl>(b.params);
@@ -566,11 +572,12 @@ struct Simulation::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       Bot& b = bots[i];
       const int ii = static_cast<int>(i);
-      const Pose2d pose = world->robot_pose(ii);
       b.cmd = {};
       if (b.done) {
         continue;
       }
+      // the controller knows its pose from localisation; the laser is cast from the true one
+      const Pose2d pose = b.loc.update(world->robot_pose(ii));
       scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, scan);
       if (b.follow_ctl) {
         control_follower(b, ii, pose);
@@ -661,6 +668,9 @@ struct Simulation::Impl {
 
   /// Integrates all robots for T_c in sub-steps, clearance after every sub-step.
   void integrate() {
+    for (auto& b : bots) {
+      b.applied = b.done ? vpf::Command<double>{} : b.drive.step(b.cmd);
+    }
     for (int s = 0; s < substeps; ++s) {
       for (std::size_t i = 0; i < n; ++i) {
         Bot& b = bots[i];
@@ -669,7 +679,7 @@ struct Simulation::Impl {
         }
         const int ii = static_cast<int>(i);
         const Pose2d p0 = world->robot_pose(ii);
-        const Pose2d p1 = vpf::integrate_unicycle(p0, b.cmd, h);
+        const Pose2d p1 = vpf::integrate_unicycle(p0, b.applied, h);
         if (world->set_robot_pose(ii, p1)) {
           b.path += (p1.position() - p0.position()).norm();
         }
@@ -677,7 +687,7 @@ struct Simulation::Impl {
       check_clearance(t + static_cast<double>(s + 1) * h);
     }
     for (auto& b : bots) {
-      b.prev_cmd = b.cmd;
+      b.prev_cmd = b.applied;  // what its odometry measured: the velocity others are told
     }
   }
 

@@ -209,6 +209,18 @@ std::string render(const Scenario& sc) {
       e.num("max_range", l.max_range);
       e.boolean("line_of_sight", l.line_of_sight);
     }
+    e.section("[robots.localisation]");
+    const LocalisationSpec& lo = r.localisation;
+    e.str("mode", lo.mode == LocalisationSpec::Mode::kOracle ? "oracle" : "model");
+    e.num("rate_hz", lo.rate_hz);
+    e.num("sigma_xy", lo.sigma_xy);
+    e.num("sigma_theta", lo.sigma_theta);
+    e.num("correlation_time", lo.correlation_time);
+    e.num("odometry_sigma", lo.odometry_sigma);
+    e.section("[robots.actuators]");
+    e.num("a_max", r.actuators.a_max);
+    e.num("alpha_max", r.actuators.alpha_max);
+    e.num("latency", r.actuators.latency);
   }
   for (const WorldEvent& ev : sc.events) {
     e.section("[[events]]");

@@ -29,7 +29,10 @@ void Builder::read_robots(Tab& top) {
   def_follower_controller = top.get("follower_controller");
   def_sensor = top.get("sensor");
   def_leader_sensor = top.get("leader_sensor");
-  for (auto* d : {&def_controller, &def_follower_controller, &def_sensor, &def_leader_sensor}) {
+  def_localisation = top.get("localisation");
+  def_actuators = top.get("actuators");
+  for (auto* d : {&def_controller, &def_follower_controller, &def_sensor, &def_leader_sensor,
+                  &def_localisation, &def_actuators}) {
     if (*d) {
       (void)(*d)->table();
     }
@@ -143,6 +146,19 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
   if (auto it = t.get("leader_sensor")) {
     it->require(follower, "only followers measure a leader");
     read_leader_sensor(ctx, it->table(), it->path, s.leader_sensor);
+  }
+  // what the robot knows of its own pose, and how its drive follows a command (issue #19)
+  if (def_localisation) {
+    read_localisation(ctx, def_localisation->table(), "localisation", s.localisation);
+  }
+  if (auto it = t.get("localisation")) {
+    read_localisation(ctx, it->table(), it->path, s.localisation);
+  }
+  if (def_actuators) {
+    read_actuators(ctx, def_actuators->table(), "actuators", sc.control_period, s.actuators);
+  }
+  if (auto it = t.get("actuators")) {
+    read_actuators(ctx, it->table(), it->path, sc.control_period, s.actuators);
   }
 
   // pose, goal, formation slot

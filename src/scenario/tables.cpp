@@ -5,6 +5,7 @@
 
 #include "scenario/tables.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -212,6 +213,51 @@ void read_leader_sensor(const Ctx& ctx, const toml::table& t, const std::string&
   }
   const std::string deg = "angles are given in degrees: add _deg to the key";
   tab.finish({{"bearing_sigma", deg}, {"heading_sigma", deg}});
+}
+
+void read_localisation(const Ctx& ctx, const toml::table& t, const std::string& path,
+                       LocalisationSpec& s) {
+  Tab tab(ctx, t, path);
+  if (auto it = tab.get("mode")) {
+    s.mode = it->choice({"model", "oracle"}) == 0 ? LocalisationSpec::Mode::kModel
+                                                  : LocalisationSpec::Mode::kOracle;
+  }
+  if (auto it = tab.get("rate_hz")) {
+    s.rate_hz = positive(*it);
+  }
+  if (auto it = tab.get("sigma_xy")) {
+    s.sigma_xy = non_negative(*it);
+  }
+  if (auto it = tab.get("sigma_theta_deg")) {
+    s.sigma_theta = non_negative(*it) * kDegToRad;
+  }
+  if (auto it = tab.get("correlation_time")) {
+    s.correlation_time = non_negative(*it);
+  }
+  if (auto it = tab.get("odometry_sigma")) {
+    s.odometry_sigma = non_negative(*it);
+  }
+  tab.finish({{"sigma_theta", "angles are given in degrees: add _deg to the key"}});
+}
+
+void read_actuators(const Ctx& ctx, const toml::table& t, const std::string& path,
+                    double control_period, ActuatorSpec& s) {
+  Tab tab(ctx, t, path);
+  if (auto it = tab.get("a_max")) {
+    s.a_max = non_negative(*it);
+  }
+  if (auto it = tab.get("alpha_max")) {
+    s.alpha_max = non_negative(*it);
+  }
+  if (auto it = tab.get("latency")) {
+    const double x = non_negative(*it);
+    const double ticks = x / control_period;
+    it->require(std::abs(ticks - std::round(ticks)) < 1e-6 && ticks <= 10.5,
+                "must be a whole number of control periods (" + fmt(control_period) +
+                    " s), at most 10 of them, got " + fmt(x));
+    s.latency = x;
+  }
+  tab.finish();
 }
 
 }  // namespace vpf::sim::loader

@@ -44,4 +44,10 @@ void read_sensor(const Ctx& ctx, const toml::table& t, const std::string& path, 
 void read_leader_sensor(const Ctx& ctx, const toml::table& t, const std::string& path,
                         LeaderSensorSpec& s);
 
+/// [localisation] and [actuators] (issue #19); `control_period` checks the latency.
+void read_localisation(const Ctx& ctx, const toml::table& t, const std::string& path,
+                       LocalisationSpec& s);
+void read_actuators(const Ctx& ctx, const toml::table& t, const std::string& path,
+                    double control_period, ActuatorSpec& s);
+
 }  // namespace vpf::sim::loader

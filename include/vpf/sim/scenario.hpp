@@ -97,6 +97,33 @@ struct LeaderSensorSpec {
   bool line_of_sight = true;                    ///< occlusion by static geometry and other robots
 };
 
+/// Where a robot's controller gets its pose from (issue #19): a localisation system that
+/// fixes the pose `rate_hz` times a second with a slowly varying error (first-order
+/// Gauss-Markov: AMCL on a map, fiducials or UWB anchors wander rather than jump), and
+/// wheel odometry between fixes, with an error that grows with the distance driven and the
+/// angle turned. `kOracle` hands the controller the true pose. The default stays kOracle until
+/// the shipped bars are re-measured with the model (issue #19); the model's defaults are the
+/// realistic values.
+struct LocalisationSpec {
+  enum class Mode : std::uint8_t { kModel, kOracle };
+  Mode mode = Mode::kOracle;
+  double rate_hz = 5.0;                       ///< fixes per second, > 0
+  double sigma_xy = 0.03;                     ///< fix error per axis [m], >= 0
+  double sigma_theta = 0.017453292519943295;  ///< fix heading error [rad] (1 degree)
+  double correlation_time = 2.0;              ///< of the fix error [s], >= 0 (0: white)
+  double odometry_sigma = 0.02;               ///< odometry error per metre / radian, >= 0
+};
+
+/// The drive between a command and the wheels (issue #19): a command takes effect `latency`
+/// after the controller computed it, and the velocity changes at most by a_max / alpha_max.
+/// Zero disables a limit. The defaults are an ideal drive until the shipped bars are
+/// re-measured with a real one (issue #19: a_max 1, alpha_max 3, latency one period).
+struct ActuatorSpec {
+  double a_max = 0;      ///< [m/s^2], >= 0
+  double alpha_max = 0;  ///< [rad/s^2], >= 0
+  double latency = 0;    ///< [s], >= 0, a whole number of control periods, at most 10
+};
+
 /// One robot. Invariants: unique name; start pose finite and not overlapping any static shape
 /// or other robot; radius > 0; v_max * control_period < 2 m; goal (if any) not inside an
 /// obstacle; a follower's leader exists and the leader graph has no cycle.
@@ -118,6 +145,8 @@ struct RobotSpec {
   double slot_range = 1.0;                  ///< l_d [m]
   double slot_bearing = 3.141592653589793;  ///< psi_d [rad]
   LeaderSensorSpec leader_sensor;
+  LocalisationSpec localisation;
+  ActuatorSpec actuators;
   std::vector<Vec2d> route;  ///< AGV floor trace (controller "agv"), >= 2 points
 };
 
