@@ -424,8 +424,8 @@ TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
   }
 }
 
-// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (990 of 1,000 on seed 0
-// at 900 s, 292 by 300 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
+// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (926 of 1,000 on seed 0
+// at 900 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
 // four flows to leave the docks and meet. Measured on the commit that added this test: 37,579 m
 // driven by the 1,000 robots (0.31 m/s each on average against v_max 0.4), no collision,
@@ -504,15 +504,19 @@ TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
   EXPECT_TRUE(safe(b));
 }
 
-// README, "At scale": seed 0 of warehouse_1000 delivers 990 of 1,000 within 900 s with zero
-// collisions (data/scenarios/README.md lists every seed); about 7 minutes on one core. The
-// issue's bar is 90 %; the tolerance, 1 % of the robots, is for another libm.
+// README, "At scale": seed 0 of warehouse_1000 delivers 926 of 1,000 within 900 s with zero
+// collisions, 43 robots circulation_failed (data/scenarios/README.md); about 7 minutes on one
+// core. The bar is 90 %; the tolerance, 1 % of the robots, is for another libm.
 TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
   const SeedResult r = run_seed(load_scenario("warehouse_1000"), 0, no_trajectory());
   ASSERT_EQ(r.robots.size(), 1000u);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_clearance_m, kClearanceFloor);
-  EXPECT_NEAR(r.pallets_delivered, 990, 10);
+  EXPECT_NEAR(r.pallets_delivered, 926, 10);
+  const auto failed = std::count_if(r.robots.begin(), r.robots.end(), [](const RobotResult& b) {
+    return b.outcome == "circulation_failed";
+  });
+  EXPECT_NEAR(static_cast<double>(failed), 43, 10);
 }
 
 }  // namespace
