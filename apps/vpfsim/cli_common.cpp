@@ -153,6 +153,7 @@ Loaded load(const RunArgs& a, const std::vector<std::string>& argv) {
                                 : r.role == Role::kFollower ? "follower"
                                                             : "single"});
   }
+  p.control_period = l.scenario.control_period;
   p.trajectories = !a.no_trajectories;
   p.argv = argv;
   p.vpf_version = VPF_VERSION_STRING;

@@ -42,6 +42,7 @@ int merge_command(const std::vector<std::string>& dirs, const std::string& out, 
     t.trajectories = res.plan.trajectories;
     t.wall_s = res.report.wall_s;
     t.wall_note = "merge only";
+    t.binary = res.plan.binary.describe();
     std::cout << vpfsim::render_table(t, res.report.records) << std::flush;
   }
   return res.report.crashed > 0 ? kExitCrashed : kExitOk;

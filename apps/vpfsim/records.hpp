@@ -32,12 +32,14 @@
 namespace vpfsim {
 
 // The columns of issues #5/#6 are a public contract: new ones are only ever appended
-// (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult).
+// (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult;
+// robots_delivered_fraction = robots_succeeded / robots, empty without robots or for a crashed
+// seed: issue #26).
 inline constexpr std::string_view kSummaryHeader =
     "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,robots,"
     "robots_succeeded,robots_stuck,robots_collided,robots_timed_out,circulation_episodes,"
-    "crash_reason,waiting_time_s,robots_blocked";
-inline constexpr std::size_t kSummaryColumns = 16;
+    "crash_reason,waiting_time_s,robots_blocked,robots_delivered_fraction";
+inline constexpr std::size_t kSummaryColumns = 17;
 
 inline constexpr std::string_view kRobotsHeader = vpf::sim::kRobotsCsvHeader;
 inline constexpr std::size_t kRobotsColumns = 18;
@@ -149,6 +151,11 @@ inline std::string summary_row(const vpf::sim::SeedResult& r) {
       .empty()
       .num(r.waiting_time_s)
       .integer(r.robots_blocked);
+  if (r.robots.empty()) {
+    row.empty();
+  } else {
+    row.num(static_cast<double>(succeeded) / static_cast<double>(r.robots.size()));
+  }
   return row.line();
 }
 
@@ -164,12 +171,16 @@ inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb
       .num(rb.path_length_m)
       .num(rb.min_clearance_static_m)
       .num(rb.min_clearance_robot_m)
-      .integer(rb.collisions)
-      .num(rb.formation_rms_l_m)
-      .num(rb.formation_max_l_m)
-      .num(rb.formation_rms_psi_rad)
-      .num(rb.formation_max_psi_rad)
-      .integer(rb.circulation_episodes)
+      .integer(rb.collisions);
+  if (rb.role == "follower") {
+    row.num(rb.formation_rms_l_m)
+        .num(rb.formation_max_l_m)
+        .num(rb.formation_rms_psi_rad)
+        .num(rb.formation_max_psi_rad);
+  } else {
+    row.empty().empty().empty().empty();  // no slot, no formation error (not a zero one)
+  }
+  row.integer(rb.circulation_episodes)
       .integer(rb.pallets_delivered)
       .num(rb.waiting_time_s)
       .integer(rb.blocked ? 1 : 0);
@@ -196,7 +207,7 @@ inline std::string make_crash_record(const RecordKeys& keys, std::uint64_t seed,
                                      const std::string& reason) {
   CsvRow s;
   s.integer(seed).str("crashed").empty().empty().empty().empty().empty().integer(robots.size());
-  s.empty().empty().empty().empty().empty().str(reason).empty().empty();
+  s.empty().empty().empty().empty().empty().str(reason).empty().empty().empty();
   std::string out = record_head(keys);
   out.append("\n");
   out.append(kSummaryHeader).append("\n").append(s.line()).append("\n");
@@ -226,6 +237,8 @@ struct SeedRecord {
   std::optional<int> collisions;
   std::optional<double> min_clearance_m;
   std::string crash_reason;
+  int robots = 0;
+  std::optional<int> robots_succeeded;  ///< nullopt for a crashed seed
 
   [[nodiscard]] bool crashed() const { return outcome == "crashed"; }
 };
@@ -265,6 +278,8 @@ inline std::optional<SeedRecord> parse_record(std::string_view text) {
   rec.collisions = parse_int((*fields)[3]);
   rec.min_clearance_m = parse_double((*fields)[4]);
   rec.crash_reason = (*fields)[13];
+  rec.robots = static_cast<int>(*robots);
+  rec.robots_succeeded = parse_int((*fields)[8]);
   for (std::size_t i = 4; i + 1 < lines.size(); ++i) {
     const auto rf = split_csv_line(lines[i]);
     if (!rf || rf->size() != kRobotsColumns || parse_u64((*rf)[0]) != rec.seed) {

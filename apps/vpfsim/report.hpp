@@ -32,6 +32,7 @@ struct TableInput {
   bool trajectories = true;
   double wall_s = 0;
   std::string wall_note;  ///< e.g. "2 jobs, 3 seeds resumed"
+  std::string binary;     ///< BinaryIdentity::describe() of the binary that ran it ("" = none)
 };
 
 inline std::string fmt(const char* f, double x) {
@@ -45,6 +46,7 @@ inline std::string render_table(const TableInput& in, const std::vector<SeedReco
   std::map<std::string, int> outcomes;
   std::vector<double> success_times;
   int successes = 0, collisions = 0, seeds_with_collisions = 0;
+  long long robots = 0, delivered = 0;
   double min_clear = std::nan("");
   std::uint64_t min_clear_seed = 0;
   for (const auto& r : records) {
@@ -54,6 +56,10 @@ inline std::string render_table(const TableInput& in, const std::vector<SeedReco
       if (r.time_s) {
         success_times.push_back(*r.time_s);
       }
+    }
+    if (r.robots_succeeded) {
+      robots += r.robots;
+      delivered += *r.robots_succeeded;
     }
     if (r.collisions && *r.collisions > 0) {
       collisions += *r.collisions;
@@ -70,6 +76,13 @@ inline std::string render_table(const TableInput& in, const std::vector<SeedReco
   t += "  seeds          " + std::to_string(n) + "\n";
   t += "  success rate   " + std::to_string(successes) + "/" + std::to_string(n) +
        (n > 0 ? fmt(" (%.1f %%)", 100.0 * successes / static_cast<double>(n)) : std::string()) +
+       "\n";
+  // per robot: a seed of 1,000 robots fails when one of them does, which says little alone
+  t += "  robots         " + std::to_string(delivered) + "/" + std::to_string(robots) +
+       " succeeded" +
+       (robots > 0 ? fmt(" (%.1f %%)",
+                         100.0 * static_cast<double>(delivered) / static_cast<double>(robots))
+                   : std::string()) +
        "\n";
   std::string oc;
   for (const auto& [k, v] : outcomes) {
@@ -96,6 +109,9 @@ inline std::string render_table(const TableInput& in, const std::vector<SeedReco
        "\n";
   t += "  wall time      " + fmt("%.1f", in.wall_s) + " s" +
        (in.wall_note.empty() ? std::string() : " (" + in.wall_note + ")") + "\n";
+  if (!in.binary.empty()) {
+    t += "  binary         " + in.binary + "\n";
+  }
   t += "  files          " + in.out_dir + "/{summary.csv,robots.csv," +
        (in.trajectories ? "trajectories/," : "") + "manifest.json}\n";
   return t;

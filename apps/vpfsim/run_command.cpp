@@ -159,6 +159,7 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
     t.trajectories = p.trajectories;
     t.wall_s = r.wall_s;
     t.wall_note = std::to_string(p.jobs) + (p.jobs == 1 ? " job" : " jobs");
+    t.binary = p.binary.describe();
     if (r.resumed > 0) {
       t.wall_note += ", " + std::to_string(r.resumed) + " seeds from the previous run";
     }

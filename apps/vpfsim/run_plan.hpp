@@ -36,6 +36,7 @@ struct RunPlan {
   std::optional<Shard> shard;
   std::vector<std::uint64_t> seeds;  ///< this invocation's part of all_seeds
   std::vector<RobotLabel> robots;
+  double control_period = 0.1;  ///< [s]: trajectory times print as tick x control_period
   bool trajectories = true;
   int jobs = 1;
   bool quiet = false;

@@ -173,8 +173,8 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     if (plan.trajectories) {
       trajectory.emplace(paths.trajectory(seed));
       put(std::string(kTrajectoryHeader) + "\n");
-      sink = [&put, line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
-        line = trajectory_row(sample);
+      sink = [&put, &plan, line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
+        line = trajectory_row(sample, plan.control_period);
         line += '\n';
         put(line);
       };

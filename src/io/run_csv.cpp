@@ -19,6 +19,7 @@
 #include <vpf/sim/csv.hpp>
 #include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
 #include <vpf/sim/trajectory.hpp>
 
 namespace vpf::sim {
@@ -94,13 +95,19 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::string& path) {
         path, 1,
         "empty file (expected the header '" + std::string(kTrajectoryCsvHeaderBeforeTarget) + "')");
   }
-  const bool with_target = lines[0] == kTrajectoryCsvHeader;
-  if (lines[0] != kTrajectoryCsvHeaderBeforeTarget && !with_target) {
+  // the current header, or that of a file written before `seed,name,tick` or `target`
+  std::size_t cols = 0;
+  if (lines[0] == kTrajectoryCsvHeader) {
+    cols = kTrajectoryCsvColumns;
+  } else if (lines[0] == kTrajectoryCsvHeaderBeforeSeed) {
+    cols = kTrajectoryCsvColumns - 3;
+  } else if (lines[0] == kTrajectoryCsvHeaderBeforeTarget) {
+    cols = kTrajectoryCsvColumns - 4;
+  } else {
     csv_fail(path, 1,
              "unexpected header '" + lines[0] + "' (expected '" +
-                 std::string(kTrajectoryCsvHeaderBeforeTarget) + "')");
+                 std::string(kTrajectoryCsvHeader) + "')");
   }
-  const std::size_t cols = with_target ? kTrajectoryCsvColumns : kTrajectoryCsvColumns - 1;
   std::vector<TrajectorySample> out;
   out.reserve(lines.size() - 1);
   for (std::size_t k = 1; k < lines.size(); ++k) {
@@ -128,11 +135,22 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::string& path) {
     s.mode = f[7];
     s.status = f[8];
     s.clearance_m = parse_num(f[9], path, ln, "clearance_m");
-    s.formation_error_m = parse_num(f[10], path, ln, "formation_error_m");
-    s.formation_error_rad = parse_num(f[11], path, ln, "formation_error_rad");
-    if (with_target) {
+    // empty for a robot without a formation slot
+    s.formation_error_m = parse_num(f[10], path, ln, "formation_error_m", true);
+    s.formation_error_rad = parse_num(f[11], path, ln, "formation_error_rad", true);
+    if (cols > 12) {
       s.target = static_cast<int>(
           std::clamp(parse_integer(f[12], path, ln, "target", true), -1LL, 100000000LL));
+    }
+    if (cols > 13) {
+      const auto seed = csv::parse_u64(f[13]);
+      if (!seed) {
+        csv_fail(path, ln, "column seed: not an unsigned integer: '" + f[13] + "'");
+      }
+      s.seed = *seed;
+      s.name = f[14];
+      s.tick = std::clamp(parse_integer(f[15], path, ln, "tick"), -1LL,
+                          static_cast<long long>(kMaxTicksPerSeed));
     }
     if (!std::isfinite(s.time_s) || !std::isfinite(s.x_m) || !std::isfinite(s.y_m)) {
       csv_fail(path, ln, "time and position must be finite");

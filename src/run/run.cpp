@@ -641,6 +641,9 @@ struct Simulation::Impl {
       s.formation_error_m = b.leader >= 0 ? b.err_l : 0.0;
       s.formation_error_rad = b.leader >= 0 ? b.err_psi : 0.0;
       s.target = b.leader >= 0 ? b.target : -1;
+      s.seed = seed;
+      s.name = b.spec->name;
+      s.tick = tick;
       if (options.on_sample) {
         options.on_sample(s);
       } else {

@@ -396,6 +396,9 @@ sim::SeedResult fake_result(std::uint64_t seed) {
     s.x_m = static_cast<double>(seed) + 0.5 * k;
     s.mode = "free";
     s.status = "ok";
+    s.seed = seed;
+    s.name = k % 2 == 0 ? "L" : "F,1";
+    s.tick = k;
     r.trajectory.push_back(s);
   }
   return r;
@@ -418,6 +421,16 @@ TEST(RecordTest, RoundTripsAndHasExactHeaders) {
   EXPECT_EQ(rec->summary_line.rfind("42,success,", 0), 0U);
   EXPECT_NE(rec->robot_lines[1].find("\"F,1\""), std::string::npos);
   EXPECT_NE(rec->robot_lines[0].find(",inf,"), std::string::npos);
+  // a leader has no slot: its formation columns are empty, not 0; a follower's are numbers
+  EXPECT_NE(rec->robot_lines[0].find(",0,,,,,0,"), std::string::npos) << rec->robot_lines[0];
+  EXPECT_NE(rec->robot_lines[1].find(",0,0,0,0,0,0,"), std::string::npos) << rec->robot_lines[1];
+  // robots_delivered_fraction: both robots succeeded
+  EXPECT_EQ(rec->summary_line.substr(rec->summary_line.rfind(',')), ",1");
+  EXPECT_EQ(rec->robots, 2);
+  EXPECT_EQ(rec->robots_succeeded, 2);
+  const auto half = vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, fake_result(1)));
+  ASSERT_TRUE(half.has_value());
+  EXPECT_EQ(half->summary_line.substr(half->summary_line.rfind(',')), ",0.5");
   // the headers are the public contract
   EXPECT_EQ(
       std::string(vpfsim::kSummaryHeader)
@@ -429,7 +442,10 @@ TEST(RecordTest, RoundTripsAndHasExactHeaders) {
   EXPECT_EQ(vpfsim::split_csv_line(vpfsim::kRobotsHeader)->size(), vpfsim::kRobotsColumns);
   EXPECT_EQ(std::string(vpfsim::kTrajectoryHeader),
             "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
-            "formation_error_m,formation_error_rad,target");
+            "formation_error_m,formation_error_rad,target,seed,name,tick");
+  EXPECT_EQ(std::string(vpfsim::kSummaryHeader)
+                .substr(vpfsim::kSummaryHeader.rfind(",robots_blocked,") + 1),
+            "robots_blocked,robots_delivered_fraction");
 }
 
 TEST(RecordTest, EveryTruncationIsRejected) {
@@ -478,7 +494,7 @@ TEST(RecordTest, CrashRecordIsCompleteAndMarksEveryRobot) {
   EXPECT_EQ(rec->crash_reason, "SIGSEGV");
   EXPECT_FALSE(rec->time_s.has_value());
   // the columns appended after crash_reason (waiting_time_s, robots_blocked / blocked) stay empty
-  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,");
+  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,,");
   ASSERT_EQ(rec->robot_lines.size(), 2U);
   EXPECT_EQ(rec->robot_lines[1], "5,1,F,follower,crashed,,,,,,,,,,,,,");
 }
@@ -497,9 +513,11 @@ TEST(RecordTest, AssembledFilesAreHeaderPlusRowsInOrder) {
   EXPECT_EQ(lines[1].substr(0, 2), "1,");
   EXPECT_EQ(lines[2].substr(0, 2), "2,");
   EXPECT_EQ(vpfsim::split_lines(vpfsim::assemble_robots(recs), nullptr).size(), 5U);
-  const std::string traj = vpfsim::trajectory_csv(fake_result(3).trajectory);
+  const std::string traj = vpfsim::trajectory_csv(fake_result(3).trajectory, 0.1);
   EXPECT_EQ(traj.substr(0, traj.find('\n')), vpfsim::kTrajectoryHeader);
-  EXPECT_NE(traj.find("\n0.1,1,3.5,0,0,0,0,free,ok,0,0,0,-1\n"), std::string::npos) << traj;
+  // the time from the tick, no formation error without a slot, then seed, name and tick
+  EXPECT_NE(traj.find("\n0.1,1,3.5,0,0,0,0,free,ok,0,,,-1,3,\"F,1\",1\n"), std::string::npos)
+      << traj;
 }
 
 TEST(HashTest, Fnv1a64KnownVectors) {
@@ -621,8 +639,14 @@ TEST(ReportTest, PercentileAndTable) {
   vpfsim::TableInput in;
   in.title = "t";
   in.out_dir = "runs/x";
+  in.binary = "vpf 9.9.9, commit 0123456789ab, executable sha256:0123456789abcdef";
   const std::string t = vpfsim::render_table(in, recs);
   EXPECT_NE(t.find("success rate   2/3 (66.7 %)"), std::string::npos) << t;
+  // per robot too, and the identity of the binary that made the numbers
+  EXPECT_NE(t.find("robots         5/6 succeeded (83.3 %)"), std::string::npos) << t;
+  EXPECT_NE(t.find("binary         vpf 9.9.9, commit 0123456789ab, executable sha256:"),
+            std::string::npos)
+      << t;
   EXPECT_NE(t.find("outcomes       stuck 1, success 2"), std::string::npos) << t;
   EXPECT_NE(t.find("collisions     2 in 2 seeds"), std::string::npos) << t;
   EXPECT_NE(t.find("runs/x/"), std::string::npos) << t;
@@ -720,7 +744,7 @@ TEST(RunnerTest, StreamedTrajectoriesEqualTheBufferedOnesAndTheRecordNamesTheirH
   (void)vpfsim::execute(fake_plan(b, seeds, 2), streaming_run);
   EXPECT_EQ(tree(a), tree(b));
   const std::string traj = slurp(b / "trajectories" / "seed_000002.csv");
-  EXPECT_EQ(traj, vpfsim::trajectory_csv(fake_result(2).trajectory));
+  EXPECT_EQ(traj, vpfsim::trajectory_csv(fake_result(2).trajectory, 0.1));
   const auto rec = vpfsim::parse_record(slurp(b / "seeds" / "seed_000002.csv"));
   ASSERT_TRUE(rec.has_value());
   EXPECT_EQ(rec->trajectory_sha256, vpfsim::sha256_hex(traj));

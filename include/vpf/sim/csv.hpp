@@ -32,6 +32,54 @@ std::string format_int(Int x) {
   return std::string(buf, r.ptr);
 }
 
+/// The decimal text of `ticks` x `period`, computed in integers from the period's shortest
+/// decimal text, so that 234 ticks of 0.1 s print as `23.4` (the product in double arithmetic
+/// is 23.400000000000002). Falls back to format_double(ticks * period) when ticks < 0, the
+/// period is not finite and positive, or the product does not fit 64 bits.
+inline std::string format_ticks(long long ticks, double period) {
+  if (ticks < 0 || !(period > 0) || !(period < 1e300)) {
+    return format_double(static_cast<double>(ticks) * period);
+  }
+  // the period as m x 10^exponent, from its shortest text ("0.1", "2.5e-07")
+  const std::string p = format_double(period);
+  const std::size_t e_at = p.find('e');
+  const std::string mantissa = p.substr(0, e_at);
+  int exponent = e_at == std::string::npos ? 0 : std::stoi(p.substr(e_at + 1));
+  std::uint64_t m = 0;
+  for (const char c : mantissa) {
+    if (c != '.') {
+      m = m * 10 + static_cast<std::uint64_t>(c - '0');
+    }
+  }
+  if (const std::size_t dot = mantissa.find('.'); dot != std::string::npos) {
+    exponent -= static_cast<int>(mantissa.size() - dot - 1);
+  }
+  const auto t = static_cast<std::uint64_t>(ticks);
+  if (m != 0 && t > UINT64_MAX / m) {
+    return format_double(static_cast<double>(ticks) * period);
+  }
+  // digits x 10^exponent, written out in fixed notation without trailing zeros
+  std::string digits = format_int(t * m);
+  if (digits == "0") {
+    return digits;
+  }
+  if (exponent >= 0) {
+    return digits + std::string(static_cast<std::size_t>(exponent), '0');
+  }
+  const auto frac = static_cast<std::size_t>(-exponent);
+  if (digits.size() <= frac) {
+    digits.insert(0, frac - digits.size() + 1, '0');
+  }
+  digits.insert(digits.size() - frac, ".");
+  while (digits.back() == '0') {
+    digits.pop_back();
+  }
+  if (digits.back() == '.') {
+    digits.pop_back();
+  }
+  return digits;
+}
+
 /// Parses a whole field as a number of type T with std::from_chars (a double in any form
 /// format_double writes, or a decimal integer: an optional '-' for signed types, no '+', no
 /// spaces); nullopt when it is empty, not a number, out of range or followed by anything.

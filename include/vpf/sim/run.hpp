@@ -71,8 +71,11 @@ struct TrajectorySample {
   double clearance_m = 0;             ///< nearest body-to-anything clearance this tick
   double formation_error_m = 0;       ///< l - l_d for followers, 0 otherwise
   double formation_error_rad = 0;     ///< wrap(psi_d - psi) for followers, 0 otherwise
-  int target = -1;  ///< follower: robot it follows this tick (its leader, or the robot ahead
-                    ///< while the leader is occluded); -1 for other robots
+  int target = -1;         ///< follower: robot it follows this tick (its leader, or the robot ahead
+                           ///< while the leader is occluded); -1 for other robots
+  std::uint64_t seed = 0;  ///< the seed of the run
+  std::string name;        ///< the robot's name (as in robots.csv)
+  long long tick = -1;     ///< control tick (time_s = tick x control_period); -1 when unknown
 };
 
 /// Metrics of one robot over one seed (robots.csv; method.md §5.3, issue #5).
