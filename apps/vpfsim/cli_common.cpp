@@ -16,6 +16,7 @@
 #include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
+#include <vpf/sim/suggest.hpp>
 
 #include "commands.hpp"
 #include "deps.hpp"
@@ -88,7 +89,8 @@ void check_controller(const std::string& c) {
     }
     list += (list.empty() ? "" : ", ") + n;
   }
-  throw vpfsim::UsageError("--controller '" + c + "' is not one of: " + list);
+  throw vpfsim::UsageError("--controller '" + c + "' is not one of: " + list +
+                           vpf::sim::did_you_mean(c, names));
 }
 
 int default_jobs() {

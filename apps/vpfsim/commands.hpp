@@ -130,6 +130,9 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
 
 int list_command();
 
+/// `vpfsim show NAME`: the built-in scenario's file on stdout, byte for byte.
+int show_command(const std::string& name);
+
 int merge_command(const std::vector<std::string>& dirs, const std::string& out, bool quiet,
                   const std::vector<std::string>& argv);
 

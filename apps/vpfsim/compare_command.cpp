@@ -16,6 +16,7 @@
 
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
+#include <vpf/sim/suggest.hpp>
 
 #include "commands.hpp"
 #include "compare.hpp"
@@ -54,7 +55,8 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
   const auto known = vpf::sim::controller_names();
   for (const auto& ctl : controllers) {
     if (std::find(known.begin(), known.end(), ctl) == known.end()) {
-      throw vpfsim::UsageError("--controllers: unknown controller '" + ctl + "'");
+      throw vpfsim::UsageError("--controllers: unknown controller '" + ctl + "'" +
+                               vpf::sim::did_you_mean(ctl, known));
     }
   }
   // every scenario must load (with the overrides) before anything runs or is written; agv

@@ -5,6 +5,7 @@
 // exit statuses: 0 every seed reached an outcome, 2 bad usage or scenario (nothing written),
 // 3 some seeds crashed, 1 anything else.
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include <vpf/sim/run.hpp>
+#include <vpf/sim/suggest.hpp>
 
 #include "commands.hpp"
 #include "deps.hpp"
@@ -51,12 +53,64 @@ scenario (message on stderr, nothing written), 3 some seeds crashed (recorded as
 what is done, says how to continue (--resume), and ends by that same signal, so the shell
 reports 128 + the signal: 130 (^C), 143 (kill), 129 (hang-up), and a script's loop stops too.
 
+With no arguments vpfsim prints this text and exits with status 2 (a script that lost its
+arguments fails); unknown options, subcommands, scenario names and scenario keys are answered
+with the nearest known one ("did you mean ...?").
+
 Examples:
   vpfsim --scenario narrow_passage
+  vpfsim show narrow_passage > narrow_passage.toml    # a built-in scenario, to copy and edit
   vpfsim --scenario narrow_passage --seeds 0:1000 --jobs 8 --no-trajectories --out runs/np
   vpfsim --scenario narrow_passage --seeds 0:1000 --out runs/np --resume     # after a crash
   vpfsim --scenario my.toml --set controller.k_t=0.3 --controller vpf-reactive
   vpfsim slurm --scenario narrow_passage --seeds 0:10000 --tasks 100 --out /scratch/np | bash)";
+
+/// The options of `app` as they are typed (--long, -s).
+std::vector<std::string> option_names(const CLI::App& app) {
+  std::vector<std::string> out;
+  for (const CLI::Option* o : app.get_options()) {
+    for (const auto& l : o->get_lnames()) {
+      out.push_back("--" + l);
+    }
+    for (const auto& s : o->get_snames()) {
+      out.push_back("-" + s);
+    }
+  }
+  return out;
+}
+
+/// What the command line had that `app` (or its parsed subcommand) does not know, each with
+/// the nearest option or subcommand; "" when nothing was left over. CLI11's own message lists
+/// the leftovers in reverse order and suggests nothing.
+std::string unknown_arguments(const CLI::App& app, const std::vector<CLI::App*>& subcommands) {
+  std::vector<std::string> sub_names;
+  const CLI::App* where = &app;
+  for (const CLI::App* s : subcommands) {
+    sub_names.push_back(s->get_name());
+    if (s->parsed()) {
+      where = s;
+    }
+  }
+  std::vector<std::string> left = app.remaining();
+  if (where != &app) {
+    const auto more = where->remaining();
+    left.insert(left.end(), more.begin(), more.end());
+  }
+  const std::vector<std::string> options = option_names(*where);
+  std::string flags, words;
+  for (const auto& a : left) {
+    if (a.size() > 1 && a[0] == '-') {
+      const std::string name = a.substr(0, a.find('='));
+      flags += (flags.empty() ? "" : "; ") + ("unknown option '" + name + "'") +
+               vpf::sim::did_you_mean(name, options);
+    } else if (words.empty()) {
+      words = "unexpected argument '" + a + "'" +
+              (where == &app ? vpf::sim::did_you_mean(a, sub_names) : std::string());
+    }
+  }
+  // a value after an unknown option is that option's, not a mistake of its own
+  return flags.empty() ? words : flags;
+}
 
 }  // namespace
 
@@ -98,6 +152,15 @@ int vpfsim_main(int argc, char** argv) {
 
   CLI::App* list =
       app.add_subcommand("list", "List the built-in scenarios with a one-line description");
+
+  std::string show_name;
+  CLI::App* show = app.add_subcommand(
+      "show",
+      "Print a built-in scenario's TOML file byte for byte, to copy and edit (save it as "
+      "NAME.toml: a scenario's name is its file name, and part of its hash)");
+  show->add_option("name", show_name, "Built-in scenario (see vpfsim list)")
+      ->required()
+      ->type_name("NAME");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out;
@@ -196,6 +259,12 @@ int vpfsim_main(int argc, char** argv) {
   slurm->footer(
       "Example: vpfsim slurm --scenario narrow_passage --seeds 0:10000 --tasks 100 "
       "--out /scratch/np > submit.sh && bash submit.sh");
+  const std::vector<CLI::App*> subcommands = {list, show, merge, slurm, compare, render, field};
+  if (argc <= 1) {
+    // no arguments: the usage, not an error about the first missing option
+    std::cout << app.help() << std::flush;
+    return kExitUsage;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -205,7 +274,10 @@ int vpfsim_main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    return fail(kExitUsage, std::string(e.what()) + " (see vpfsim --help)");
+    // an unknown option explains most other complaints (a required one "missing", say)
+    const std::string unknown = unknown_arguments(app, subcommands);
+    return fail(kExitUsage,
+                (unknown.empty() ? std::string(e.what()) : unknown) + " (see vpfsim --help)");
   }
 
   mo.out_given = out_option->count() > 0;
@@ -214,15 +286,20 @@ int vpfsim_main(int argc, char** argv) {
         !run.scenario.empty() || !run.seeds.empty() || !run.controller.empty() ||
         !run.sets.empty() || run.no_trajectories || mo.jobs != 0 || !mo.out.empty() || mo.resume ||
         mo.overwrite || !mo.shard.empty() || mo.quiet || mo.no_pictures;
-    if ((list->parsed() || merge->parsed() || slurm->parsed() || compare->parsed() ||
-         render->parsed() || field->parsed()) &&
-        run_opts_given) {
+    const bool any_subcommand =
+        std::any_of(subcommands.begin(), subcommands.end(), [](const CLI::App* s) {
+          return s->parsed();
+        });
+    if (any_subcommand && run_opts_given) {
       throw vpfsim::UsageError(
           "run options go without a subcommand (vpfsim --scenario ...); "
           "see vpfsim <subcommand> --help");
     }
     if (list->parsed()) {
       return list_command();
+    }
+    if (show->parsed()) {
+      return show_command(show_name);
     }
     if (compare->parsed()) {
       return compare_command(cargs, args);

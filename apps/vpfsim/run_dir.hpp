@@ -6,10 +6,14 @@
 /// configuration and binary, --overwrite of a vpfsim run), and --overwrite removing only what the
 /// recorded run wrote (issue #16).
 
+#include <algorithm>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "fsutil.hpp"
 #include "identity.hpp"
@@ -33,6 +37,65 @@ inline bool is_missing_or_fresh(const fs::path& dir) {
     }
   }
   return !ec;
+}
+
+/// Where two canonical scenario texts first differ, line by line: the setting's key path and
+/// both values, e.g. `robots[1].params.k_t = 0.2 there, 0.3 now`; "" when no line differs.
+/// The path follows the [table] and [[array]] headers above the line (the same in both texts up
+/// to there).
+inline std::string canonical_difference(std::string_view there, std::string_view now) {
+  const auto a = split_lines(there, nullptr);
+  const auto b = split_lines(now, nullptr);
+  std::map<std::string, int> elements;  // [[array]] name -> elements so far
+  std::string table;
+  // "robots.params" under [[robots]] is robots[<its element>].params
+  const auto path_of = [&elements](const std::string& dotted) {
+    std::string path, prefix;
+    std::size_t start = 0;
+    while (start <= dotted.size()) {
+      const std::size_t dot = std::min(dotted.find('.', start), dotted.size());
+      const std::string part = dotted.substr(start, dot - start);
+      prefix += (prefix.empty() ? "" : ".") + part;
+      path += (path.empty() ? "" : ".") + part;
+      if (const auto it = elements.find(prefix); it != elements.end()) {
+        path += "[" + std::to_string(it->second - 1) + "]";
+      }
+      start = dot + 1;
+    }
+    return path;
+  };
+  const auto header = [](std::string_view l) {
+    return l.size() > 2 && l.front() == '[' && l.back() == ']';
+  };
+  for (std::size_t i = 0; i < std::max(a.size(), b.size()); ++i) {
+    const std::string_view la = i < a.size() ? a[i] : std::string_view("(nothing)");
+    const std::string_view lb = i < b.size() ? b[i] : std::string_view("(nothing)");
+    if (la != lb) {
+      if (header(la) || header(lb)) {
+        return "the tables differ under " + (table.empty() ? std::string("the top level") : table) +
+               ": " + std::string(la) + " there, " + std::string(lb) + " now";
+      }
+      const auto key_of = [](std::string_view l) {
+        return std::string(l.substr(0, std::min(l.find(" = "), l.size())));
+      };
+      const auto value_of = [](std::string_view l) {
+        const std::size_t eq = l.find(" = ");
+        return std::string(eq == std::string_view::npos ? l : l.substr(eq + 3));
+      };
+      const std::string key = key_of(la) == key_of(lb) ? key_of(la) : key_of(la) + "/" + key_of(lb);
+      return (table.empty() ? key : table + "." + key) + " = " + value_of(la) + " there, " +
+             value_of(lb) + " now";
+    }
+    if (header(la)) {
+      const bool array = la.size() > 4 && la[1] == '[';
+      const std::string name(la.substr(array ? 2 : 1, la.size() - (array ? 4 : 2)));
+      if (array) {
+        ++elements[name];
+      }
+      table = path_of(name);
+    }
+  }
+  return "";
 }
 
 /// Checks that an existing DIR may be resumed with `plan`; throws UsageError otherwise. Reads
@@ -82,6 +145,16 @@ inline void check_resumable(const RunPlan& plan) {
                          "); use the same options or a new --out");
       }
     };
+    // which setting differs, with both values, rather than two hashes
+    if (plain(json_find(id, "scenario_hash")) != plan.hash) {
+      const auto canonical = json_string(json_find(m, "scenario"), "canonical");
+      const std::string where = canonical ? canonical_difference(*canonical, plan.canonical) : "";
+      if (!where.empty()) {
+        throw UsageError("--resume: the scenario (after --set overrides) differs from the run in " +
+                         plan.out.string() + ": " + where +
+                         "; use the same options or a new --out");
+      }
+    }
     diff("scenario_hash", "the scenario (after --set overrides; canonical-text hash)", plain);
     diff("controller", "--controller", plain);
     diff("trajectories", "--no-trajectories", trajectories);

@@ -21,6 +21,7 @@
 #include <vpf/params.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
+#include <vpf/sim/suggest.hpp>
 
 #include "scenario/parse.hpp"
 
@@ -63,6 +64,23 @@ bool valid_scenario_name(const std::string& s) {
   });
 }
 
+/// The names of the scenarios in the search path (file stems; nothing is parsed).
+std::vector<std::string> scenario_names() {
+  std::vector<std::string> names;
+  for (const fs::path& d : scenario_dirs()) {
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(d, ec)) {
+      const std::string stem = entry.path().stem().string();
+      if (entry.path().extension() == ".toml" && valid_scenario_name(stem)) {
+        names.push_back(stem);
+      }
+    }
+  }
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
 }  // namespace
 
 fs::path resolve(const std::string& name_or_path) {
@@ -79,7 +97,7 @@ fs::path resolve(const std::string& name_or_path) {
     searched += (searched.empty() ? "" : ", ") + d.string();
   }
   throw ScenarioError(name_or_path + ": no scenario of that name (searched " + searched +
-                      "; see vpfsim list)");
+                      "; see vpfsim list)" + did_you_mean(name_or_path, scenario_names()));
 }
 
 std::string read_file(const fs::path& p) {

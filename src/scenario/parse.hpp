@@ -14,7 +14,9 @@ namespace vpf::sim::loader {
 
 // ---- files, bytes, overrides ----
 
-/// Rejects bytes toml++ 3.3.0 mishandles (>= 0x80) and control characters, with line:col.
+/// Rejects, with line:col, control characters, bytes that are not valid UTF-8, and non-ASCII
+/// text anywhere but in comments and string values (keys stay ASCII, quoted ones too), plus the
+/// few places inside strings where toml++ 3.3.0 mishandles it (dependencies.md §4.4).
 void screen_bytes(const std::string& file, const std::string& text);
 
 /// The key a syntax error at `line` is most likely in: the last `key =` at or before that line,

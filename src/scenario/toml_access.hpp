@@ -6,6 +6,7 @@
 /// limits, error locations ("file:line:col: key: message"), Item (one node and its key path)
 /// and Tab (a table whose unknown keys are refused), plus the common value checks.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -15,8 +16,10 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <vpf/sim/scenario.hpp>
+#include <vpf/sim/suggest.hpp>
 
 #include "scenario/geometry.hpp"
 
@@ -170,14 +173,17 @@ struct Item {
     const std::string s = string();
     std::size_t i = 0;
     std::string list;
+    std::vector<std::string> names;
     for (const char* c : choices) {
       if (s == c) {
         return i;
       }
       list += (i == 0 ? "" : ", ") + std::string("\"") + c + "\"";
+      names.emplace_back(c);
       ++i;
     }
-    fail("unknown value \"" + s + "\" (expected one of " + list + ")");
+    fail("unknown value \"" + s + "\" (expected one of " + list + ")" +
+         did_you_mean(s, names, "\""));
   }
 };
 
@@ -241,8 +247,30 @@ class Tab {
       if (f != forbidden.end()) {
         loader::fail(*ctx_, src, key_path(key), f->second);
       }
-      loader::fail(*ctx_, src, key_path(key), "unknown key");
+      loader::fail(*ctx_, src, key_path(key), "unknown key" + known_keys_hint(key));
     }
+  }
+
+  /// "; did you mean 'k_t'?" for a near miss of a key this table has, else the keys it has
+  /// (those the reader asked for: the schema of this table).
+  [[nodiscard]] std::string known_keys_hint(const std::string& key) const {
+    const std::vector<std::string> known(used_.begin(), used_.end());
+    if (known.empty()) {
+      return "";
+    }
+    if (std::string hint = did_you_mean(key, known); !hint.empty()) {
+      return hint;
+    }
+    constexpr std::size_t kListed = 12;
+    std::string list;
+    for (std::size_t i = 0; i < known.size() && i < kListed; ++i) {
+      list += (i == 0 ? "" : ", ") + known[i];
+    }
+    if (known.size() > kListed) {
+      list +=
+          ", ... (" + std::to_string(known.size() - kListed) + " more; data/scenarios/README.md)";
+    }
+    return " (keys here: " + list + ")";
   }
 
   void forbid(std::string_view key, const std::string& why) {

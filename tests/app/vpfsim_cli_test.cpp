@@ -144,5 +144,126 @@ TEST_F(VpfsimE2E, NoLockIsLeftBehind) {
   EXPECT_EQ(find_named(dir_, ".lock"), std::vector<fs::path>{});
 }
 
+TEST_F(VpfsimE2E, ShowPrintsTheBuiltInFileByteForByteAndItRuns) {
+  const Result s = run({"show", "narrow_passage"}, dir_);
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_EQ(s.out, slurp(fs::path(VPF_SOURCE_DIR) / "data" / "scenarios" / "narrow_passage.toml"));
+  EXPECT_NE(s.err.find("save it as narrow_passage.toml"), std::string::npos) << s.err;
+  // saved under its name it is the same scenario: the same hash as the built-in one
+  fs::create_directories(dir_ / "copy");
+  { std::ofstream(dir_ / "copy" / "narrow_passage.toml", std::ios::binary) << s.out; }
+  const auto args = std::vector<std::string>{"--seeds", "0",     "--no-trajectories",
+                                             "--quiet", "--set", "termination.t_max=2"};
+  ASSERT_EQ(run(cat({"--scenario", "narrow_passage", "--out", "builtin"}, args), dir_).status, 0);
+  const Result c =
+      run(cat({"--scenario", "copy/narrow_passage.toml", "--out", "copied"}, args), dir_);
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto hash = [](const std::string& manifest) {
+    const std::size_t at = manifest.find("\"hash\": \"fnv1a64:");
+    return at == std::string::npos ? std::string("none") : manifest.substr(at, 34);
+  };
+  EXPECT_EQ(hash(slurp(dir_ / "builtin" / "manifest.json")),
+            hash(slurp(dir_ / "copied" / "manifest.json")));
+  EXPECT_EQ(slurp(dir_ / "builtin" / "summary.csv"), slurp(dir_ / "copied" / "summary.csv"));
+  // a name that is not built in: exit 2 and the nearest one
+  const Result bad = run({"show", "narow_passage"}, dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("did you mean 'narrow_passage'?"), std::string::npos) << bad.err;
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+}
+
+TEST_F(VpfsimE2E, NoArgumentsPrintTheUsageAndExitTwo) {
+  const Result r = run({}, dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("Usage:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--scenario"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Exit status"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(VpfsimE2E, MistypedNamesGetTheNearestKnownOne) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      // an option (in the order typed: the old message listed `narrow_passage --scenaro`)
+      {{"--scenaro", "narrow_passage"}, "unknown option '--scenaro'; did you mean '--scenario'?"},
+      {{"--scenario", "narrow_passage", "--seed", "0:2"}, "did you mean '--seeds'?"},
+      // an option of a subcommand, also when a required one then seems missing
+      {{"render", "--runn", "x", "--out", "y.svg"},
+       "unknown option '--runn'; did you mean '--run'?"},
+      // a subcommand
+      {{"lst"}, "unexpected argument 'lst'; did you mean 'list'?"},
+      {{"comapre", "--out", "x"}, "did you mean 'compare'?"},
+      // a scenario name and a controller
+      {{"--scenario", "narow_passage"}, "did you mean 'narrow_passage'?"},
+      {{"--scenario", "narrow_passage", "--controller", "vfp"}, "did you mean 'vpf'?"},
+      // a key in --set, and one with no near miss lists the table's keys
+      {{"--scenario", "narrow_passage", "--set", "controller.kt=0.3"}, "did you mean 'k_t'?"},
+      {{"--scenario", "narrow_passage", "--set", "termination.zzzzzz=1"}, "(keys here: "},
+      {{"--scenario", "narrow_passage", "--set", "termination.mode=\"papre\""},
+       "did you mean \"paper\"?"},
+  };
+  for (const auto& [args, want] : cases) {
+    const Result r = run(cat(args, {"--quiet"}), dir_);
+    EXPECT_EQ(r.status, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << args[0] << " " << args[1] << ": " << r.err;
+  }
+  // a key in a file
+  std::string text = slurp(fs::path(VPF_SOURCE_DIR) / "data" / "scenarios" / "narrow_passage.toml");
+  const std::size_t at = text.find("noise_sigma");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "noise_sigam");
+  { std::ofstream(dir_ / "typo.toml", std::ios::binary) << text; }
+  const Result f = run({"--scenario", "typo.toml", "--quiet"}, dir_);
+  EXPECT_EQ(f.status, 2);
+  EXPECT_NE(f.err.find("noise_sigam: unknown key; did you mean 'noise_sigma'?"), std::string::npos)
+      << f.err;
+  fs::remove(dir_ / "typo.toml");
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(VpfsimE2E, Utf8InCommentsAndStringsRunsAndKeysStayAscii) {
+  std::string text = slurp(fs::path(VPF_SOURCE_DIR) / "data" / "scenarios" / "wall.toml");
+  // a degree sign in a comment, accents in the description
+  text = "# heading 90\xc2\xb0, caf\xc3\xa9 \xe2\x80\x94 \xf0\x9f\xa4\x96\n" + text;
+  const std::size_t d = text.find("description = \"");
+  ASSERT_NE(d, std::string::npos);
+  text.insert(d + 15, "Mur \xc3\xa0 franchir: ");
+  { std::ofstream(dir_ / "wall.toml", std::ios::binary) << text; }
+  const Result r = run({"--scenario", "wall.toml", "--seeds", "0", "--set", "termination.t_max=2",
+                        "--no-trajectories", "--quiet", "--out", "run"},
+                       dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("Mur \xc3\xa0 franchir"), std::string::npos);
+  // a non-ASCII key, bare or quoted, and bytes that are not UTF-8, are refused with a location
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"caf\xc3\xa9 = 1\n", "k1.toml:2:4: byte 0xC3 is not ASCII"},
+      {"\"caf\xc3\xa9\" = 1\n", "k2.toml:2:5: byte 0xC3 is not ASCII (keys are ASCII"},
+      {"# caf\xe9\n", "k3.toml:2:6: byte 0xE9 is not valid UTF-8"},
+      {"x = \"\"\"a\\ \n\xc3\xa9\"\"\"\n", "k4.toml:3:1: byte 0xC3 is not ASCII and follows"},
+  };
+  int n = 0;
+  for (const auto& [line, want] : bad) {
+    const std::string name = "k" + std::to_string(++n) + ".toml";
+    { std::ofstream(dir_ / name, std::ios::binary) << "# bad\n" << line << text; }
+    const Result b = run({"--scenario", name, "--seeds", "0", "--quiet", "--out", "b"}, dir_);
+    EXPECT_EQ(b.status, 2) << line;
+    EXPECT_NE(b.err.find(want), std::string::npos) << line << ": " << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / "b"));
+  }
+}
+
+TEST_F(VpfsimE2E, RefusedResumeNamesTheSettingWithBothValues) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "run"}), dir_).status, 0);
+  const Result r =
+      run(cat(args, {"--out", "run", "--resume", "--set", "controller.k_t=0.3"}), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("robots[0].params.k_t = 0.2 there, 0.3 now"), std::string::npos) << r.err;
+  const Result t =
+      run(cat(args, {"--out", "run", "--resume", "--set", "termination.t_max=30"}), dir_);
+  EXPECT_EQ(t.status, 2);
+  EXPECT_NE(t.err.find("termination.t_max = 25.0 there, 30.0 now"), std::string::npos) << t.err;
+}
+
 }  // namespace
 }  // namespace vpf

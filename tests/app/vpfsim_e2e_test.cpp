@@ -481,7 +481,7 @@ TEST_F(VpfsimE2E, CrashingSeedCostsOnlyThatSeed) {
   for (const std::size_t i : {0U, 1U, 2U, 4U}) {
     EXPECT_EQ(got[i], ref[i]);  // header and the other seeds untouched
   }
-  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,");
+  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,,");
   EXPECT_FALSE(fs::exists(dir_ / "run" / "trajectories" / "seed_000002.csv"));
   const std::string robots = slurp(dir_ / "run" / "robots.csv");
   EXPECT_NE(robots.find("\n2,0,"), std::string::npos);
@@ -500,8 +500,8 @@ TEST_F(VpfsimE2E, BadUsageExitsTwoAndWritesNothing) {
   const fs::path existing = dir_ / "existing";
   fs::create_directories(existing);
   std::ofstream(existing / "keep.txt") << "mine";
+  // (no arguments at all print the usage: vpfsim_cli_test.cpp)
   const std::vector<std::vector<std::string>> cases = {
-      {},
       {"--scenario"},
       {"--scenario", "no_such_scenario"},
       {"--scenario", bad.string()},

@@ -574,7 +574,10 @@ TEST(ScenarioTest, BadOverridesNameTheSetKey) {
   EXPECT_TRUE(mentions(err({{"world.min.x", "1"}}), "--set world.min.x: 'world.min' is an array"));
   EXPECT_TRUE(mentions(err({{"world.max", "[1, 2"}}),
                        "--set world.max: the value '[1, 2' is not a TOML value"));
-  EXPECT_TRUE(mentions(err({{"description", "\"caf\xc3\xa9\""}}), "--set description:1:"));
+  // UTF-8 is allowed in string values, also in --set (keys stay ASCII)
+  EXPECT_EQ(sim::load_scenario("transfer_2", {{"description", "\"caf\xc3\xa9\""}}).description,
+            "caf\xc3\xa9");
+  EXPECT_TRUE(mentions(err({{"description", "caf\xc3\xa9"}}), "--set description:1:"));
   // an override error never points into the file
   EXPECT_EQ(err({{"termination.t_max", "-1"}}).find(".toml:"), std::string::npos);
 }
