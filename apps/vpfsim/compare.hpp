@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "csv.hpp"
@@ -214,7 +215,15 @@ inline std::string compare_md(const std::vector<PairStats>& pairs, const std::st
   return t;
 }
 
-/// A grouped bar chart of success rates with Wilson intervals, one group per scenario.
+/// Width of `text` at `font_px` in DejaVu Sans, estimated on the safe side (0.62 em a character:
+/// the font's average is below that for the names and titles drawn here).
+inline double text_width(std::string_view text, double font_px) {
+  return 0.62 * font_px * static_cast<double>(text.size());
+}
+
+/// A grouped bar chart of success rates with Wilson intervals, one group per scenario. It sizes
+/// itself to its content: at least 500 px wide, wide enough for the title, the bars and a
+/// legend that wraps into as many rows as it needs, tall enough for the slanted scenario names.
 inline std::string compare_svg(const std::vector<PairStats>& pairs) {
   std::vector<std::string> scenarios, controllers;
   for (const auto& p : pairs) {
@@ -228,28 +237,53 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
   // Okabe-Ito, colour-blind safe
   static const char* kColours[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
                                    "#D55E00", "#56B4E9", "#F0E442", "#000000"};
-  const double bar = 14, gap = 18, left = 60, top = 50, height = 240;
-  const double group = bar * static_cast<double>(controllers.size()) + gap;
-  const double width = left + group * static_cast<double>(scenarios.size()) + 20;
-  const double legend_h = 22.0 * static_cast<double>((controllers.size() + 3) / 4);
-  const double total_h = top + height + 90 + legend_h;
+  const std::string title = "Success rate per scenario and controller (95 % Wilson interval)";
+  constexpr double kBar = 14, kGap = 18, kTop = 50, kHeight = 240, kMargin = 20;
+  constexpr double kLabelPx = 11, kLegendPx = 12, kSlant = 0.5735764363510462;  // sin 35°
+  const double group = kBar * static_cast<double>(controllers.size()) + kGap;
+  // the slanted scenario names reach left of their group and below the axis
+  double label_len = 0;
+  for (const auto& sc : scenarios) {
+    label_len = std::max(label_len, text_width(sc, kLabelPx));
+  }
+  const double first_centre = kGap / 2 + kBar * static_cast<double>(controllers.size()) / 2;
+  const double min_left = std::max(60.0, kMargin + label_len * 0.8191520442889918 - first_centre);
+  const double plot_w = group * static_cast<double>(scenarios.size());
+  const double width =
+      std::max({500.0, min_left + plot_w + kMargin, text_width(title, 16) + 2 * kMargin});
+  // the plot in the middle when the title or the minimum width make the picture wider
+  const double left = std::max(min_left, (width - plot_w) / 2);
+  // the legend: entries flow into rows as wide as the picture
+  std::vector<std::pair<double, double>> legend_at;
+  double lx = min_left, row = 0;
+  for (const auto& c : controllers) {
+    const double w = 18 + text_width(c, kLegendPx) + 24;
+    if (lx > min_left && lx + w > width - kMargin) {
+      lx = min_left;
+      ++row;
+    }
+    legend_at.emplace_back(lx, row);
+    lx += w;
+  }
+  const double labels_h = 24 + label_len * kSlant;
+  const double legend_top = kTop + kHeight + labels_h + 20;
+  const double total_h = legend_top + 22.0 * (row + 1) + 10;
   std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt("%.0f", width) + "\" height=\"" +
        fmt("%.0f", total_h) + "\" viewBox=\"0 0 " + fmt("%.0f", width) + " " +
        fmt("%.0f", total_h) + "\" font-family=\"DejaVu Sans, sans-serif\">\n";
   s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   s += "<text x=\"" + fmt("%.0f", width / 2) +
-       "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">Success rate per scenario and "
-       "controller (95 % Wilson interval)</text>\n";
+       "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">" + title + "</text>\n";
   for (int pct = 0; pct <= 100; pct += 25) {
-    const double y = top + height * (1 - pct / 100.0);
-    s += "<line x1=\"" + fmt("%.1f", left) + "\" x2=\"" + fmt("%.1f", width - 10) + "\" y1=\"" +
+    const double y = kTop + kHeight * (1 - pct / 100.0);
+    s += "<line x1=\"" + fmt("%.1f", left) + "\" x2=\"" + fmt("%.1f", left + plot_w) + "\" y1=\"" +
          fmt("%.1f", y) + "\" y2=\"" + fmt("%.1f", y) + "\" stroke=\"#ddd\"/>\n";
     s += "<text x=\"" + fmt("%.1f", left - 6) + "\" y=\"" + fmt("%.1f", y + 4) +
          "\" text-anchor=\"end\" font-size=\"11\">" + std::to_string(pct) + " %</text>\n";
   }
   for (std::size_t g = 0; g < scenarios.size(); ++g) {
-    const double x0 = left + gap / 2 + group * static_cast<double>(g);
+    const double x0 = left + kGap / 2 + group * static_cast<double>(g);
     for (std::size_t c = 0; c < controllers.size(); ++c) {
       const auto it = std::find_if(pairs.begin(), pairs.end(), [&](const PairStats& p) {
         return p.scenario == scenarios[g] && p.controller == controllers[c];
@@ -257,26 +291,26 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
       if (it == pairs.end()) {
         continue;
       }
-      const double x = x0 + bar * static_cast<double>(c);
-      const double h = height * it->success_rate;
-      s += "<rect x=\"" + fmt("%.1f", x) + "\" y=\"" + fmt("%.1f", top + height - h) +
-           "\" width=\"" + fmt("%.1f", bar - 2) + "\" height=\"" + fmt("%.1f", h) + "\" fill=\"" +
+      const double x = x0 + kBar * static_cast<double>(c);
+      const double h = kHeight * it->success_rate;
+      s += "<rect x=\"" + fmt("%.1f", x) + "\" y=\"" + fmt("%.1f", kTop + kHeight - h) +
+           "\" width=\"" + fmt("%.1f", kBar - 2) + "\" height=\"" + fmt("%.1f", h) + "\" fill=\"" +
            kColours[c % 8] + "\"><title>" + it->scenario + " / " + it->controller + ": " +
            std::to_string(it->successes) + "/" + std::to_string(it->seeds) + "</title></rect>\n";
-      const double xm = x + (bar - 2) / 2;
+      const double xm = x + (kBar - 2) / 2;
       s += "<line x1=\"" + fmt("%.1f", xm) + "\" x2=\"" + fmt("%.1f", xm) + "\" y1=\"" +
-           fmt("%.1f", top + height * (1 - it->wilson_low)) + "\" y2=\"" +
-           fmt("%.1f", top + height * (1 - it->wilson_high)) +
+           fmt("%.1f", kTop + kHeight * (1 - it->wilson_low)) + "\" y2=\"" +
+           fmt("%.1f", kTop + kHeight * (1 - it->wilson_high)) +
            "\" stroke=\"#333\" stroke-width=\"1.2\"/>\n";
     }
-    const double xl = x0 + bar * static_cast<double>(controllers.size()) / 2;
-    s += "<text x=\"" + fmt("%.1f", xl) + "\" y=\"" + fmt("%.1f", top + height + 14) +
+    const double xl = x0 + kBar * static_cast<double>(controllers.size()) / 2;
+    s += "<text x=\"" + fmt("%.1f", xl) + "\" y=\"" + fmt("%.1f", kTop + kHeight + 14) +
          "\" font-size=\"11\" text-anchor=\"end\" transform=\"rotate(-35 " + fmt("%.1f", xl) + " " +
-         fmt("%.1f", top + height + 14) + ")\">" + scenarios[g] + "</text>\n";
+         fmt("%.1f", kTop + kHeight + 14) + ")\">" + scenarios[g] + "</text>\n";
   }
   for (std::size_t c = 0; c < controllers.size(); ++c) {
-    const double x = left + 140.0 * static_cast<double>(c % 4);
-    const double y = top + height + 80 + 22.0 * static_cast<double>(c / 4);
+    const double x = legend_at[c].first;
+    const double y = legend_top + 22.0 * legend_at[c].second + 12;
     s += "<rect x=\"" + fmt("%.1f", x) + "\" y=\"" + fmt("%.1f", y - 10) +
          "\" width=\"12\" height=\"12\" fill=\"" + kColours[c % 8] + "\"/>\n";
     s += "<text x=\"" + fmt("%.1f", x + 18) + "\" y=\"" + fmt("%.1f", y) + "\" font-size=\"12\">" +

@@ -226,7 +226,10 @@ int vpfsim_main(int argc, char** argv) {
       ->type_name("DIR");
   render->add_option("--seed", rargs.seed, "Seed to draw (default: the first with a trajectory)")
       ->type_name("N");
-  render->add_option("--out,-o", rargs.out, "Output file (.svg; .html with --animate)")
+  render
+      ->add_option("--out,-o", rargs.out,
+                   "Output file: .svg or .png (rasterised by rsvg-convert); with --animate .svg "
+                   "(SMIL) or .html")
       ->required()
       ->type_name("FILE");
   render->add_flag("--animate", rargs.animate, "An animation instead of a still figure");
@@ -248,7 +251,9 @@ int vpfsim_main(int argc, char** argv) {
       ->type_name("T");
   field->add_option("--cell", fargs.cell_m, "Grid spacing [m] (default 0.25)")->type_name("M");
   field->add_option("--set", fargs.sets, "Override a scenario key")->type_name("KEY=VALUE");
-  field->add_option("--out,-o", fargs.out, "Output SVG")->required()->type_name("FILE");
+  field->add_option("--out,-o", fargs.out, "Output file: .svg or .png (rsvg-convert)")
+      ->required()
+      ->type_name("FILE");
 
   // the long explanation only under the top-level --help (set after the subcommands, which
   // would otherwise inherit it)

@@ -19,6 +19,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "commands.hpp"
+#include "picture.hpp"
 #include "seeds.hpp"
 
 namespace vpfsim::cli {
@@ -71,6 +72,8 @@ std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uin
 }
 
 int render_command(const RenderArgs& a) {
+  // the format from the name, before anything is read, drawn or written
+  const vpfsim::PictureFormat format = vpfsim::picture_format(a.out, a.animate);
   const path dir(a.run);
   const vpf::sim::Scenario sc = scenario_of_run(dir);
   std::uint64_t seed = 0;
@@ -104,18 +107,19 @@ int render_command(const RenderArgs& a) {
     vpf::sim::RenderOptions o;
     o.seed = seed;
     o.rays = a.rays;
-    const bool html = a.out.size() > 5 && a.out.substr(a.out.size() - 5) == ".html";
-    doc = html ? vpf::sim::render_animation_html(sc, traj, robots, o)
-               : vpf::sim::render_animation_svg(sc, traj, robots, o);
+    doc = format == vpfsim::PictureFormat::kHtml
+              ? vpf::sim::render_animation_html(sc, traj, robots, o)
+              : vpf::sim::render_animation_svg(sc, traj, robots, o);
   } else {
     doc = seed_picture(sc, dir, seed);
   }
-  vpfsim::atomic_write(a.out, doc);
+  vpfsim::write_picture(a.out, doc, format);
   std::cout << a.out << "\n";
   return kExitOk;
 }
 
 int field_command(const FieldArgs& a) {
+  const vpfsim::PictureFormat format = vpfsim::picture_format(a.out, false);
   if (a.scenario.empty() == a.flow.empty()) {
     throw vpfsim::UsageError("field takes exactly one of --scenario NAME and --flow NAME");
   }
@@ -142,7 +146,7 @@ int field_command(const FieldArgs& a) {
     o.cell_m = a.cell_m;
     doc = vpf::sim::render_field_svg(sc, a.robot, a.time_s, o);
   }
-  vpfsim::atomic_write(a.out, doc);
+  vpfsim::write_picture(a.out, doc, format);
   std::cout << a.out << "\n";
   return kExitOk;
 }

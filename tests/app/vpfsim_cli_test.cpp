@@ -265,5 +265,41 @@ TEST_F(VpfsimE2E, RefusedResumeNamesTheSettingWithBothValues) {
   EXPECT_NE(t.err.find("termination.t_max = 25.0 there, 30.0 now"), std::string::npos) << t.err;
 }
 
+TEST_F(VpfsimE2E, RenderAndFieldWritePngAndRefuseOtherExtensions) {
+  ASSERT_EQ(run(cat(kShort, {"--seeds", "0", "--quiet", "--out", "r"}), dir_).status, 0);
+  const auto is_png = [](const std::string& bytes) {
+    return bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+  };
+  const Result r = run({"render", "--run", "r", "--out", "seed0.png"}, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(is_png(slurp(dir_ / "seed0.png")));
+  const Result f = run({"field", "--flow", "uniform+source", "--out", "flow.png"}, dir_);
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_TRUE(is_png(slurp(dir_ / "flow.png")));
+  // the SVG is still the SVG
+  ASSERT_EQ(run({"render", "--run", "r", "--out", "seed0.svg"}, dir_).status, 0);
+  EXPECT_NE(slurp(dir_ / "seed0.svg").find("<svg"), std::string::npos);
+  // anything else: exit 2, a clear message, nothing written
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"render", "--run", "r", "--out", "x.jpg"},
+           {"render", "--run", "r", "--out", "x"},
+           {"render", "--run", "r", "--animate", "--out", "x.png"},
+           {"render", "--run", "r", "--animate", "--out", "x.gif"},
+           {"field", "--flow", "vortex", "--out", "x.pdf"},
+           {"field", "--flow", "vortex", "--out", "x.html"}}) {
+    const Result b = run(args, dir_);
+    EXPECT_EQ(b.status, 2) << args.back() << ": " << b.err;
+    EXPECT_NE(b.err.find("--out " + args.back() + ": "), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("nothing was written"), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / args.back())) << args.back();
+  }
+  // without rsvg-convert: a clear error (exit 1) and no file
+  const Result m =
+      run({"field", "--flow", "vortex", "--out", "v.png"}, dir_, {{"PATH", "/nonexistent"}});
+  EXPECT_EQ(m.status, 1) << m.err;
+  EXPECT_NE(m.err.find("librsvg2-bin"), std::string::npos) << m.err;
+  EXPECT_FALSE(fs::exists(dir_ / "v.png"));
+}
+
 }  // namespace
 }  // namespace vpf
