@@ -55,6 +55,8 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
   p.quiet = m.quiet;
   p.progress = !m.quiet && ::isatty(STDERR_FILENO) != 0;
+  p.seed_lines = !m.quiet && !p.progress;
+  p.t_max_s = l.scenario.termination.t_max;
   p.resume = m.resume;
   p.overwrite = m.overwrite;
 

@@ -40,7 +40,9 @@ struct RunPlan {
   bool trajectories = true;
   int jobs = 1;
   bool quiet = false;
-  bool progress = false;
+  bool progress = false;    ///< the redrawn progress line (stderr is a terminal)
+  bool seed_lines = false;  ///< one line per finished seed instead (stderr is not a terminal)
+  double t_max_s = 0;       ///< the scenario's t_max, for the ETA of seeds in flight
   fs::path out;
   bool resume = false;
   bool overwrite = false;

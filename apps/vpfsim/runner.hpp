@@ -14,6 +14,8 @@
 /// worker of those seeds raise SIGSEGV before running; VPFSIM_TEST_SEED_DELAY_MS=D makes every
 /// worker sleep D ms after its trajectory and before its record (to kill runs mid-way).
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -39,6 +41,7 @@
 #include "run_plan.hpp"
 #include "seeds.hpp"
 
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -52,54 +55,135 @@ namespace vpfsim {
 using SeedFn =
     std::function<vpf::sim::SeedResult(std::uint64_t seed, const vpf::sim::SampleSink& on_sample)>;
 
-/// Progress bar on stderr (only used when stderr is a terminal and not --quiet).
+/// Simulated time of each worker's seed, in memory shared with the forked workers (one slot
+/// per worker, -1 while it has none): what the progress line shows of the seeds in flight.
+class SimClocks {
+ public:
+  explicit SimClocks(std::size_t slots) {
+    void* p = slots == 0 ? MAP_FAILED
+                         : ::mmap(nullptr, slots * sizeof(std::atomic<double>),
+                                  PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) {
+      return;  // no clocks: the line shows no simulated time
+    }
+    slots_ = static_cast<std::atomic<double>*>(p);
+    n_ = slots;
+    for (std::size_t i = 0; i < n_; ++i) {
+      new (&slots_[i]) std::atomic<double>(-1.0);
+    }
+  }
+
+  SimClocks(const SimClocks&) = delete;
+  SimClocks& operator=(const SimClocks&) = delete;
+
+  ~SimClocks() {
+    if (slots_ != nullptr) {
+      ::munmap(slots_, n_ * sizeof(std::atomic<double>));
+    }
+  }
+
+  /// The clock of worker slot `i`, or nullptr.
+  [[nodiscard]] std::atomic<double>* slot(std::size_t i) const {
+    return i < n_ ? &slots_[i] : nullptr;
+  }
+
+ private:
+  std::atomic<double>* slots_ = nullptr;
+  std::size_t n_ = 0;
+};
+
+/// Progress on stderr (issue #26). kBar (a terminal): one line redrawn about every 0.5 s with
+/// the seeds done of all, the simulated time of the seeds in flight, the elapsed time and an
+/// ETA; kLines (a pipe or a file): one plain line per finished seed; kOff (--quiet): nothing.
 class Progress {
  public:
-  Progress(bool enabled, std::size_t total, std::size_t already)
-      : enabled_(enabled)
+  enum class Mode { kOff, kLines, kBar };
+
+  Progress(Mode mode, std::size_t total, std::size_t already, double t_max_s)
+      : mode_(mode)
       , total_(total)
       , done_(already)
       , already_(already)
+      , t_max_s_(t_max_s)
       , start_(std::chrono::steady_clock::now()) {
-    draw();
+    draw({});
   }
 
-  void advance(int crashed_so_far) {
+  /// Whether the line is redrawn while seeds run (the pool then polls instead of blocking).
+  [[nodiscard]] bool redraws() const { return mode_ == Mode::kBar; }
+
+  /// Redraws the line when 0.5 s have passed since it was last drawn.
+  void tick(const std::vector<double>& in_flight_s) {
+    if (mode_ == Mode::kBar &&
+        std::chrono::steady_clock::now() - drawn_ >= std::chrono::milliseconds(500)) {
+      draw(in_flight_s);
+    }
+  }
+
+  /// One more seed finished (`outcome` of seed `seed`).
+  void advance(int crashed_so_far, std::uint64_t seed, const std::string& outcome,
+               const std::vector<double>& in_flight_s) {
     ++done_;
     crashed_ = crashed_so_far;
-    draw();
+    if (mode_ == Mode::kLines) {
+      std::fprintf(stderr, "vpfsim: %zu/%zu seeds done (seed %llu: %s), %s\n", done_, total_,
+                   static_cast<unsigned long long>(seed), outcome.c_str(), times({}).c_str());
+      std::fflush(stderr);
+    }
+    draw(in_flight_s);
   }
 
   void finish() {
-    if (enabled_) {
+    if (mode_ == Mode::kBar) {
       std::fputs("\r\033[K", stderr);
       std::fflush(stderr);
     }
   }
 
  private:
-  void draw() {
-    if (!enabled_) {
-      return;
-    }
+  /// "12 s elapsed, ETA 30 s": the ETA counts a seed in flight by its simulated fraction.
+  [[nodiscard]] std::string times(const std::vector<double>& in_flight_s) const {
     const double el =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const int width = 30;
+    double units = static_cast<double>(done_ - already_);
+    for (const double t : in_flight_s) {
+      units += t_max_s_ > 0 ? std::min(1.0, t / t_max_s_) : 0.0;
+    }
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.0f s elapsed", el);
+    std::string out = buf;
+    if (units > 0 && done_ < total_) {
+      const double left = static_cast<double>(total_ - already_) - units;
+      std::snprintf(buf, sizeof buf, ", ETA %.0f s", el / units * std::max(0.0, left));
+      out += buf;
+    }
+    return out;
+  }
+
+  void draw(const std::vector<double>& in_flight_s) {
+    if (mode_ != Mode::kBar) {
+      return;
+    }
+    drawn_ = std::chrono::steady_clock::now();
+    const int width = 20;
     const double frac =
         total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
-    const int fill = static_cast<int>(frac * width);
-    std::string bar(static_cast<std::size_t>(fill), '#');
+    std::string bar(static_cast<std::size_t>(frac * width), '#');
     bar.resize(static_cast<std::size_t>(width), '.');
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "\r\033[K[%s] %zu/%zu seeds  %.0f s", bar.c_str(), done_, total_,
-                  el);
-    std::string line = buf;
-    const std::size_t ran = done_ - already_;
-    if (ran > 0 && done_ < total_) {
-      const double eta = el / static_cast<double>(ran) * static_cast<double>(total_ - done_);
-      std::snprintf(buf, sizeof buf, ", ETA %.0f s", eta);
-      line += buf;
+    std::string line =
+        "\r\033[K[" + bar + "] " + std::to_string(done_) + "/" + std::to_string(total_) + " seeds";
+    std::string flight;
+    for (const double t : in_flight_s) {
+      if (t >= 0 && flight.size() < 60) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%s%.1f", flight.empty() ? "" : ", ", t);
+        flight += buf;
+      }
     }
+    if (!flight.empty()) {
+      line += "  running at " + flight + " s simulated";
+    }
+    line += "  " + times(in_flight_s);
     if (crashed_ > 0) {
       line += "  " + std::to_string(crashed_) + " crashed";
     }
@@ -107,10 +191,12 @@ class Progress {
     std::fflush(stderr);
   }
 
-  bool enabled_;
+  Mode mode_;
   std::size_t total_, done_, already_;
+  double t_max_s_;
   int crashed_ = 0;
   std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point drawn_{};
 };
 
 namespace detail {
@@ -143,7 +229,7 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
 
 /// The body of a worker process. Never returns.
 [[noreturn]] inline void worker_main(const RunPlan& plan, const SeedFn& fn, std::uint64_t seed,
-                                     pid_t parent) {
+                                     pid_t parent, std::atomic<double>* clock) {
   // die with the parent, even if it already died between fork and prctl
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) {
@@ -173,10 +259,19 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     if (plan.trajectories) {
       trajectory.emplace(paths.trajectory(seed));
       put(std::string(kTrajectoryHeader) + "\n");
-      sink = [&put, &plan, line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
+      sink = [&put, &plan, clock,
+              line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
         line = trajectory_row(sample, plan.control_period);
         line += '\n';
         put(line);
+        if (clock != nullptr) {
+          clock->store(sample.time_s, std::memory_order_relaxed);
+        }
+      };
+    } else if (clock != nullptr) {
+      // only for the progress line on a terminal: the samples carry the simulated time
+      sink = [clock](const vpf::sim::TrajectorySample& sample) {
+        clock->store(sample.time_s, std::memory_order_relaxed);
       };
     }
     vpf::sim::SeedResult r = fn(seed, sink);
@@ -267,6 +362,7 @@ class StopSignals {
 struct Running {
   std::uint64_t seed = 0;
   std::chrono::steady_clock::time_point start;
+  std::size_t slot = 0;  ///< its SimClocks slot
 };
 
 /// The live workers. The destructor kills and reaps whatever is left, also when an exception
@@ -280,8 +376,29 @@ class Workers {
 
   ~Workers() { kill_all(); }
 
-  void add(pid_t pid, std::uint64_t seed) {
-    running_.emplace(pid, Running{seed, std::chrono::steady_clock::now()});
+  /// The first SimClocks slot no running worker has.
+  [[nodiscard]] std::size_t free_slot() const {
+    std::size_t slot = 0;
+    while (std::any_of(running_.begin(), running_.end(), [slot](const auto& r) {
+      return r.second.slot == slot;
+    })) {
+      ++slot;
+    }
+    return slot;
+  }
+
+  void add(pid_t pid, std::uint64_t seed, std::size_t slot) {
+    running_.emplace(pid, Running{seed, std::chrono::steady_clock::now(), slot});
+  }
+
+  /// The simulated time of every running worker's seed (-1 where it has none yet).
+  [[nodiscard]] std::vector<double> sim_times(const SimClocks& clocks) const {
+    std::vector<double> out;
+    for (const auto& [pid, r] : running_) {
+      const std::atomic<double>* c = clocks.slot(r.slot);
+      out.push_back(c != nullptr ? c->load(std::memory_order_relaxed) : -1.0);
+    }
+    return out;
   }
 
   [[nodiscard]] std::size_t size() const { return running_.size(); }
@@ -394,12 +511,14 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
                             Progress& progress, RunReport& report) {
   const pid_t self = ::getpid();
   const std::size_t jobs = static_cast<std::size_t>(std::max(1, plan.jobs));
+  const SimClocks clocks(progress.redraws() ? jobs : 0);
   std::size_t next = 0;
   while ((next < pending.size() || !workers.empty()) && g_stop_signal == 0) {
     // keep J workers busy
     while (next < pending.size() && workers.size() < jobs && g_stop_signal == 0) {
       std::fflush(stdout);
       std::fflush(stderr);
+      const std::size_t slot = workers.free_slot();
       const pid_t pid = ::fork();
       if (pid < 0) {
         if (workers.empty()) {
@@ -411,12 +530,22 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
         if (g_lock_fd >= 0) {
           ::close(g_lock_fd);  // only the parent holds the directory lock
         }
-        worker_main(plan, fn, pending[next], self);
+        std::atomic<double>* clock = clocks.slot(slot);
+        if (clock != nullptr) {
+          clock->store(-1.0, std::memory_order_relaxed);
+        }
+        worker_main(plan, fn, pending[next], self, clock);
       }
-      workers.add(pid, pending[next++]);
+      workers.add(pid, pending[next++], slot);
     }
     int st = 0;
-    const pid_t pid = ::waitpid(-1, &st, 0);
+    // on a terminal poll, so that the line is redrawn while long seeds run
+    const pid_t pid = ::waitpid(-1, &st, progress.redraws() ? WNOHANG : 0);
+    if (pid == 0) {
+      progress.tick(workers.sim_times(clocks));
+      ::usleep(50000);  // a stop signal cuts it short
+      continue;
+    }
     if (pid < 0) {
       if (errno == EINTR) {
         continue;
@@ -436,11 +565,14 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
       return "seed " + std::to_string(r->seed) + " could not write its outputs in " +
              plan.out.string() + " (see above); the run stopped, continue it with --resume";
     }
-    if (const std::string why = crash_reason(paths, r->seed, st); !why.empty()) {
+    const std::string why = crash_reason(paths, r->seed, st);
+    if (!why.empty()) {
       record_crash(plan, paths, pid, *r, why);
       ++report.crashed;
     }
-    progress.advance(report.crashed);
+    const auto rec = why.empty() ? load_record(paths, r->seed) : std::nullopt;
+    progress.advance(report.crashed, r->seed, rec ? rec->outcome : std::string("crashed"),
+                     workers.sim_times(clocks));
   }
   return "";
 }
@@ -461,7 +593,11 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   {
     // stop cleanly on ^C / TERM / HUP: kill the workers, keep what is done
     const detail::StopSignals stop_signals;
-    Progress progress(plan.progress, plan.seeds.size(), static_cast<std::size_t>(report.resumed));
+    const Progress::Mode mode = plan.progress     ? Progress::Mode::kBar
+                                : plan.seed_lines ? Progress::Mode::kLines
+                                                  : Progress::Mode::kOff;
+    Progress progress(mode, plan.seeds.size(), static_cast<std::size_t>(report.resumed),
+                      plan.t_max_s);
     detail::Workers workers(paths);
     const std::string io_failure =
         detail::run_pool(plan, fn, paths, pending, workers, progress, report);

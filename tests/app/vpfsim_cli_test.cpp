@@ -6,6 +6,8 @@
 // the usage and the suggestions of bad command lines and scenarios, and the pictures.
 
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -299,6 +301,62 @@ TEST_F(VpfsimE2E, RenderAndFieldWritePngAndRefuseOtherExtensions) {
   EXPECT_EQ(m.status, 1) << m.err;
   EXPECT_NE(m.err.find("librsvg2-bin"), std::string::npos) << m.err;
   EXPECT_FALSE(fs::exists(dir_ / "v.png"));
+}
+
+/// Runs `command` under `script` (a pseudo-terminal: vpfsim's stderr is a terminal) in `cwd`;
+/// what the terminal showed.
+std::string on_a_terminal(const std::string& command, const fs::path& cwd) {
+  const std::string line =
+      "cd '" + cwd.string() + "' && script -qec \"" + command + "\" /dev/null 2>&1 </dev/null";
+  std::string out;
+  if (FILE* p = ::popen(line.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n = 0; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) {
+      out.append(buf, n);
+    }
+    ::pclose(p);
+  }
+  return out;
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+TEST_F(VpfsimE2E, ProgressIsRedrawnOnATerminalOneLinePerSeedOnAPipeAndNothingQuiet) {
+  if (std::system("script --version >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no script(1) (util-linux) for a pseudo-terminal";
+  }
+  // seeds that take a while: the line is redrawn while they run, with their simulated time
+  const std::string args = std::string(" --scenario narrow_passage --set termination.t_max=25") +
+                           " --seeds 0:2 --jobs 1 --no-pictures";
+  const std::string tty = on_a_terminal(
+      "VPFSIM_TEST_SEED_DELAY_MS=1600 " + std::string(VPFSIM_EXE) + args + " --out tty", dir_);
+  EXPECT_GE(count(tty, "\r\033[K[....................] 0/2 seeds"), 3U) << tty;
+  EXPECT_NE(tty.find("1/2 seeds"), std::string::npos) << tty;
+  EXPECT_NE(tty.find(" s simulated"), std::string::npos) << tty;
+  EXPECT_NE(tty.find(" s elapsed"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("ETA "), std::string::npos) << tty;
+  EXPECT_NE(tty.find("success rate"), std::string::npos) << tty;  // then the table
+  // on a pipe: one plain line per finished seed, nothing redrawn
+  const Result pipe = run(cat(kShort, {"--seeds", "0:3", "--no-pictures", "--out", "pipe"}), dir_);
+  ASSERT_EQ(pipe.status, 0) << pipe.err;
+  EXPECT_EQ(pipe.err.find('\r'), std::string::npos) << pipe.err;
+  EXPECT_EQ(count(pipe.err, " seeds done (seed "), 3U) << pipe.err;
+  EXPECT_NE(pipe.err.find("vpfsim: 3/3 seeds done (seed "), std::string::npos) << pipe.err;
+  // --quiet: nothing at all, on a terminal neither
+  const Result quiet = run(cat(kShort, {"--seeds", "0:2", "--quiet", "--out", "quiet"}), dir_);
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, "");
+  const std::string tty_quiet =
+      on_a_terminal(std::string(VPFSIM_EXE) + args + " --quiet --out tty_quiet", dir_);
+  EXPECT_EQ(tty_quiet, "");
+  // the progress never changes the outputs
+  EXPECT_EQ(slurp(dir_ / "tty" / "summary.csv"), slurp(dir_ / "quiet" / "summary.csv"));
 }
 
 }  // namespace
