@@ -19,7 +19,9 @@ set -euo pipefail
 #   libgtest-dev libgmock-dev   unit tests
 #   libbenchmark-dev            benchmarks registered in ctest
 #   clang-format                format check in CI
-#   librsvg2-bin libxml2-utils  picture tests rasterize and parse the SVG we write
+#   librsvg2-bin libxml2-utils  rsvg-convert: `vpfsim render/field --out x.png`; picture tests
+#                               rasterize and parse the SVG we write
+#   bsdutils (script, essential) the progress test runs vpfsim on a pseudo-terminal
 #   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib   the core links into a Cortex-M4F image
 #   slurm-wlm munge python3     the cluster test runs a real single-node Slurm; python3 (3.11,
 #                               tomllib) also writes the hostile-scenario family of the app tests
