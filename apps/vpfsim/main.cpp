@@ -42,6 +42,10 @@ constexpr const char* kFooter =
 Columns carry units (_s, _m, _rad, _mps, _radps); time_s is simulated time. Numbers are
 locale-independent and round-trip exactly. Same seed, same bytes: whatever --jobs or --shard.
 
+Progress goes to stderr: on a terminal one line redrawn about every 0.5 s (seeds done, the
+simulated time of the seeds in flight, elapsed time, ETA); on a pipe or file one line per
+finished seed; nothing with --quiet. The table on stdout ends with the binary's identity.
+
 Sharding: --shard K/N runs the seeds at positions K, K+N, K+2N, ... of the sorted seed list.
 Inside a Slurm array task it defaults to (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) /
 SLURM_ARRAY_TASK_COUNT; stepped or sparse arrays are refused. `vpfsim slurm` writes a submit

@@ -147,7 +147,7 @@ class Progress {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     double units = static_cast<double>(done_ - already_);
     for (const double t : in_flight_s) {
-      units += t_max_s_ > 0 ? std::min(1.0, t / t_max_s_) : 0.0;
+      units += t_max_s_ > 0 && t > 0 ? std::min(1.0, t / t_max_s_) : 0.0;  // -1: not started
     }
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.0f s elapsed", el);
