@@ -16,6 +16,7 @@
 #include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
+#include <vpf/sim/suggest.hpp>
 
 #include "commands.hpp"
 #include "deps.hpp"
@@ -88,7 +89,8 @@ void check_controller(const std::string& c) {
     }
     list += (list.empty() ? "" : ", ") + n;
   }
-  throw vpfsim::UsageError("--controller '" + c + "' is not one of: " + list);
+  throw vpfsim::UsageError("--controller '" + c + "' is not one of: " + list +
+                           vpf::sim::did_you_mean(c, names));
 }
 
 int default_jobs() {
@@ -153,6 +155,7 @@ Loaded load(const RunArgs& a, const std::vector<std::string>& argv) {
                                 : r.role == Role::kFollower ? "follower"
                                                             : "single"});
   }
+  p.control_period = l.scenario.control_period;
   p.trajectories = !a.no_trajectories;
   p.argv = argv;
   p.vpf_version = VPF_VERSION_STRING;

@@ -55,6 +55,8 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
   p.quiet = m.quiet;
   p.progress = !m.quiet && ::isatty(STDERR_FILENO) != 0;
+  p.seed_lines = !m.quiet && !p.progress;
+  p.t_max_s = l.scenario.termination.t_max;
   p.resume = m.resume;
   p.overwrite = m.overwrite;
 
@@ -159,6 +161,7 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
     t.trajectories = p.trajectories;
     t.wall_s = r.wall_s;
     t.wall_note = std::to_string(p.jobs) + (p.jobs == 1 ? " job" : " jobs");
+    t.binary = p.binary.describe();
     if (r.resumed > 0) {
       t.wall_note += ", " + std::to_string(r.resumed) + " seeds from the previous run";
     }

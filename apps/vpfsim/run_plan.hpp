@@ -36,10 +36,13 @@ struct RunPlan {
   std::optional<Shard> shard;
   std::vector<std::uint64_t> seeds;  ///< this invocation's part of all_seeds
   std::vector<RobotLabel> robots;
+  double control_period = 0.1;  ///< [s]: trajectory times print as tick x control_period
   bool trajectories = true;
   int jobs = 1;
   bool quiet = false;
-  bool progress = false;
+  bool progress = false;    ///< the redrawn progress line (stderr is a terminal)
+  bool seed_lines = false;  ///< one line per finished seed instead (stderr is not a terminal)
+  double t_max_s = 0;       ///< the scenario's t_max, for the ETA of seeds in flight
   fs::path out;
   bool resume = false;
   bool overwrite = false;

@@ -1,0 +1,363 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// End-to-end tests of vpfsim as people use it (issue #26): what the outputs say (seed, name and
+// tick in trajectories, decimal times, empty formation errors without a slot, the per-robot
+// delivery fraction, the binary's identity in the table, no lock left behind), `vpfsim show`,
+// the usage and the suggestions of bad command lines and scenarios, and the pictures.
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "vpfsim_process.hpp"
+
+#include <unistd.h>
+
+namespace vpf {
+namespace {
+
+using namespace e2e;  // NOLINT(google-build-using-namespace): the helpers of every test here
+
+/// "23.4" for 234 ticks of 0.1 s: the decimal text the trajectory must show.
+std::string tenths(long long ticks) {
+  const std::string whole = std::to_string(ticks / 10);
+  return ticks % 10 == 0 ? whole : whole + "." + std::to_string(ticks % 10);
+}
+
+/// Every file named `name` under `d`.
+std::vector<fs::path> find_named(const fs::path& d, const std::string& name) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::recursive_directory_iterator(d)) {
+    if (e.path().filename() == name) {
+      out.push_back(e.path());
+    }
+  }
+  return out;
+}
+
+TEST_F(VpfsimE2E, TrajectoriesNameTheSeedTheRobotAndTheTick) {
+  const Result a = run(cat(kShort, {"--seeds", "3:5", "--jobs", "2", "--out", "a"}), dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  const auto traj = lines_of(slurp(dir_ / "a" / "trajectories" / "seed_000004.csv"));
+  ASSERT_GT(traj.size(), 100U);
+  EXPECT_EQ(traj[0],
+            "time_s,robot,x_m,y_m,theta_rad,v_mps,omega_radps,mode,status,clearance_m,"
+            "formation_error_m,formation_error_rad,target,seed,name,tick");
+  // the names as robots.csv has them
+  std::map<std::string, std::string> names;
+  for (const auto& l : lines_of(slurp(dir_ / "a" / "robots.csv"))) {
+    const auto f = fields_of(l);
+    if (f[0] == "4") {
+      names[f[1]] = f[2];
+    }
+  }
+  ASSERT_EQ(names.size(), 3U);
+  int leader_rows = 0, follower_rows = 0;
+  for (std::size_t i = 1; i < traj.size(); ++i) {
+    const auto f = fields_of(traj[i]);
+    ASSERT_EQ(f.size(), 16U) << traj[i];
+    EXPECT_EQ(f[13], "4") << traj[i];
+    EXPECT_EQ(f[14], names[f[1]]) << traj[i];
+    const long long tick = std::stoll(f[15]);
+    // time from the integer tick: 23.4, never 23.400000000000002
+    EXPECT_EQ(f[0], tenths(tick)) << traj[i];
+    if (f[12] == "-1") {
+      ++leader_rows;  // no slot: no formation error, not a zero one
+      EXPECT_EQ(f[10], "") << traj[i];
+      EXPECT_EQ(f[11], "") << traj[i];
+    } else {
+      ++follower_rows;
+      EXPECT_NE(f[10], "") << traj[i];
+      EXPECT_NE(f[11], "") << traj[i];
+    }
+  }
+  EXPECT_GT(leader_rows, 0);
+  EXPECT_GT(follower_rows, 0);
+  // robots.csv: the leader's formation columns are empty too
+  for (const auto& l : lines_of(slurp(dir_ / "a" / "robots.csv"))) {
+    const auto f = fields_of(l);
+    if (f[3] == "leader") {
+      EXPECT_EQ(f[10] + f[11] + f[12] + f[13], "") << l;
+    }
+  }
+  // the summary's delivery fraction is robots_succeeded / robots
+  const auto summary = lines_of(slurp(dir_ / "a" / "summary.csv"));
+  ASSERT_EQ(summary.size(), 3U);
+  EXPECT_EQ(fields_of(summary[0]).back(), "robots_delivered_fraction");
+  for (std::size_t i = 1; i < summary.size(); ++i) {
+    const auto f = fields_of(summary[i] + ",");  // getline drops a last empty field
+    const double want = std::stod(f[8]) / std::stod(f[7]);
+    EXPECT_DOUBLE_EQ(std::stod(f[17]), want) << summary[i];
+  }
+  // the table ends with the identity of the binary that made the numbers (as the manifest)
+  EXPECT_NE(a.out.find("\n  binary         vpf "), std::string::npos) << a.out;
+  const std::string manifest = slurp(dir_ / "a" / "manifest.json");
+  const std::size_t at = manifest.find("\"executable_sha256\": \"sha256:");
+  ASSERT_NE(at, std::string::npos);
+  const std::string sha_prefix = manifest.substr(at + 22, 23);
+  EXPECT_NE(a.out.find("executable " + sha_prefix), std::string::npos) << a.out << sha_prefix;
+  EXPECT_NE(a.out.find("robots         "), std::string::npos) << a.out;
+
+  // the same bytes with one job; and the renderer reads the new files
+  const Result b =
+      run(cat(kShort, {"--seeds", "3:5", "--jobs", "1", "--quiet", "--out", "b"}), dir_);
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_TRUE(same_outputs(dir_ / "a", dir_ / "b"));
+  const Result r = run({"render", "--run", "a", "--seed", "4", "--out", "r.svg"}, dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(dir_ / "r.svg").find("<svg"), std::string::npos);
+}
+
+TEST_F(VpfsimE2E, NoLockIsLeftBehind) {
+  const auto args = cat(kShort, {"--seeds", "0:4", "--quiet"});
+  // a clean run, a resumed one, a merge, a compare
+  ASSERT_EQ(run(cat(args, {"--out", "clean"}), dir_).status, 0);
+  ASSERT_EQ(run(cat(args, {"--out", "clean", "--resume"}), dir_).status, 0);
+  ASSERT_EQ(run(cat(args, {"--shard", "0/2", "--out", "s0"}), dir_).status, 0);
+  ASSERT_EQ(run(cat(args, {"--shard", "1/2", "--out", "s1"}), dir_).status, 0);
+  ASSERT_EQ(run({"merge", "s0", "s1", "--out", "merged", "--quiet"}, dir_).status, 0);
+  ASSERT_EQ(run({"compare", "--scenarios", "wall", "--controllers", "vpf,apf", "--seeds", "0:1",
+                 "--set", "termination.t_max=5", "--quiet", "--out", "cmp"},
+                dir_)
+                .status,
+            0);
+  EXPECT_EQ(find_named(dir_, ".lock"), std::vector<fs::path>{});
+  // killed with -9 (which leaves the lock: nothing runs at a SIGKILL), then resumed
+  const Proc k =
+      spawn(cat(args, {"--out", "killed"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
+  ::usleep(600000);
+  ::kill(k.pid, SIGKILL);
+  (void)wait_for(k);
+  ASSERT_EQ(run(cat(args, {"--out", "killed", "--resume"}), dir_).status, 0);
+  // stopped by SIGTERM
+  const Proc t =
+      spawn(cat(args, {"--out", "stopped"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
+  ::usleep(600000);
+  ::kill(t.pid, SIGTERM);
+  EXPECT_EQ(wait_for(t).status, 128 + SIGTERM);
+  EXPECT_EQ(find_named(dir_, ".lock"), std::vector<fs::path>{});
+}
+
+TEST_F(VpfsimE2E, ShowPrintsTheBuiltInFileByteForByteAndItRuns) {
+  const Result s = run({"show", "narrow_passage"}, dir_);
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_EQ(s.out, slurp(fs::path(VPF_SOURCE_DIR) / "data" / "scenarios" / "narrow_passage.toml"));
+  EXPECT_NE(s.err.find("save it as narrow_passage.toml"), std::string::npos) << s.err;
+  // saved under its name it is the same scenario: the same hash as the built-in one
+  fs::create_directories(dir_ / "copy");
+  { std::ofstream(dir_ / "copy" / "narrow_passage.toml", std::ios::binary) << s.out; }
+  const auto args = std::vector<std::string>{"--seeds", "0",     "--no-trajectories",
+                                             "--quiet", "--set", "termination.t_max=2"};
+  ASSERT_EQ(run(cat({"--scenario", "narrow_passage", "--out", "builtin"}, args), dir_).status, 0);
+  const Result c =
+      run(cat({"--scenario", "copy/narrow_passage.toml", "--out", "copied"}, args), dir_);
+  ASSERT_EQ(c.status, 0) << c.err;
+  const auto hash = [](const std::string& manifest) {
+    const std::size_t at = manifest.find("\"hash\": \"fnv1a64:");
+    return at == std::string::npos ? std::string("none") : manifest.substr(at, 34);
+  };
+  EXPECT_EQ(hash(slurp(dir_ / "builtin" / "manifest.json")),
+            hash(slurp(dir_ / "copied" / "manifest.json")));
+  EXPECT_EQ(slurp(dir_ / "builtin" / "summary.csv"), slurp(dir_ / "copied" / "summary.csv"));
+  // a name that is not built in: exit 2 and the nearest one
+  const Result bad = run({"show", "narow_passage"}, dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("did you mean 'narrow_passage'?"), std::string::npos) << bad.err;
+  EXPECT_TRUE(bad.out.empty()) << bad.out;
+}
+
+TEST_F(VpfsimE2E, NoArgumentsPrintTheUsageAndExitTwo) {
+  const Result r = run({}, dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("Usage:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("--scenario"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Exit status"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(VpfsimE2E, MistypedNamesGetTheNearestKnownOne) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      // an option (in the order typed: the old message listed `narrow_passage --scenaro`)
+      {{"--scenaro", "narrow_passage"}, "unknown option '--scenaro'; did you mean '--scenario'?"},
+      {{"--scenario", "narrow_passage", "--seed", "0:2"}, "did you mean '--seeds'?"},
+      // an option of a subcommand, also when a required one then seems missing
+      {{"render", "--runn", "x", "--out", "y.svg"},
+       "unknown option '--runn'; did you mean '--run'?"},
+      // a subcommand
+      {{"lst"}, "unexpected argument 'lst'; did you mean 'list'?"},
+      {{"comapre", "--out", "x"}, "did you mean 'compare'?"},
+      // a scenario name and a controller
+      {{"--scenario", "narow_passage"}, "did you mean 'narrow_passage'?"},
+      {{"--scenario", "narrow_passage", "--controller", "vfp"}, "did you mean 'vpf'?"},
+      // a key in --set, and one with no near miss lists the table's keys
+      {{"--scenario", "narrow_passage", "--set", "controller.kt=0.3"}, "did you mean 'k_t'?"},
+      {{"--scenario", "narrow_passage", "--set", "termination.zzzzzz=1"}, "(keys here: "},
+      {{"--scenario", "narrow_passage", "--set", "termination.mode=\"papre\""},
+       "did you mean \"paper\"?"},
+  };
+  for (const auto& [args, want] : cases) {
+    const Result r = run(cat(args, {"--quiet"}), dir_);
+    EXPECT_EQ(r.status, 2) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find(want), std::string::npos) << args[0] << " " << args[1] << ": " << r.err;
+  }
+  // a key in a file
+  std::string text = slurp(fs::path(VPF_SOURCE_DIR) / "data" / "scenarios" / "narrow_passage.toml");
+  const std::size_t at = text.find("noise_sigma");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 11, "noise_sigam");
+  { std::ofstream(dir_ / "typo.toml", std::ios::binary) << text; }
+  const Result f = run({"--scenario", "typo.toml", "--quiet"}, dir_);
+  EXPECT_EQ(f.status, 2);
+  EXPECT_NE(f.err.find("noise_sigam: unknown key; did you mean 'noise_sigma'?"), std::string::npos)
+      << f.err;
+  fs::remove(dir_ / "typo.toml");
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(VpfsimE2E, Utf8InCommentsAndStringsRunsAndKeysStayAscii) {
+  std::string text = slurp(fs::path(VPF_SOURCE_DIR) / "data" / "scenarios" / "wall.toml");
+  // a degree sign in a comment, accents in the description
+  text = "# heading 90\xc2\xb0, caf\xc3\xa9 \xe2\x80\x94 \xf0\x9f\xa4\x96\n" + text;
+  const std::size_t d = text.find("description = \"");
+  ASSERT_NE(d, std::string::npos);
+  text.insert(d + 15, "Mur \xc3\xa0 franchir: ");
+  { std::ofstream(dir_ / "wall.toml", std::ios::binary) << text; }
+  const Result r = run({"--scenario", "wall.toml", "--seeds", "0", "--set", "termination.t_max=2",
+                        "--no-trajectories", "--quiet", "--out", "run"},
+                       dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(dir_ / "run" / "manifest.json").find("Mur \xc3\xa0 franchir"), std::string::npos);
+  // a non-ASCII key, bare or quoted, and bytes that are not UTF-8, are refused with a location
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"caf\xc3\xa9 = 1\n", "k1.toml:2:4: byte 0xC3 is not ASCII"},
+      {"\"caf\xc3\xa9\" = 1\n", "k2.toml:2:5: byte 0xC3 is not ASCII (keys are ASCII"},
+      {"# caf\xe9\n", "k3.toml:2:6: byte 0xE9 is not valid UTF-8"},
+      {"x = \"\"\"a\\ \n\xc3\xa9\"\"\"\n", "k4.toml:3:1: byte 0xC3 is not ASCII and follows"},
+  };
+  int n = 0;
+  for (const auto& [line, want] : bad) {
+    const std::string name = "k" + std::to_string(++n) + ".toml";
+    { std::ofstream(dir_ / name, std::ios::binary) << "# bad\n" << line << text; }
+    const Result b = run({"--scenario", name, "--seeds", "0", "--quiet", "--out", "b"}, dir_);
+    EXPECT_EQ(b.status, 2) << line;
+    EXPECT_NE(b.err.find(want), std::string::npos) << line << ": " << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / "b"));
+  }
+}
+
+TEST_F(VpfsimE2E, RefusedResumeNamesTheSettingWithBothValues) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories"});
+  ASSERT_EQ(run(cat(args, {"--out", "run"}), dir_).status, 0);
+  const Result r =
+      run(cat(args, {"--out", "run", "--resume", "--set", "controller.k_t=0.3"}), dir_);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("robots[0].params.k_t = 0.2 there, 0.3 now"), std::string::npos) << r.err;
+  const Result t =
+      run(cat(args, {"--out", "run", "--resume", "--set", "termination.t_max=30"}), dir_);
+  EXPECT_EQ(t.status, 2);
+  EXPECT_NE(t.err.find("termination.t_max = 25.0 there, 30.0 now"), std::string::npos) << t.err;
+}
+
+TEST_F(VpfsimE2E, RenderAndFieldWritePngAndRefuseOtherExtensions) {
+  ASSERT_EQ(run(cat(kShort, {"--seeds", "0", "--quiet", "--out", "r"}), dir_).status, 0);
+  const auto is_png = [](const std::string& bytes) {
+    return bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0;
+  };
+  const Result r = run({"render", "--run", "r", "--out", "seed0.png"}, dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(is_png(slurp(dir_ / "seed0.png")));
+  const Result f = run({"field", "--flow", "uniform+source", "--out", "flow.png"}, dir_);
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_TRUE(is_png(slurp(dir_ / "flow.png")));
+  // the SVG is still the SVG
+  ASSERT_EQ(run({"render", "--run", "r", "--out", "seed0.svg"}, dir_).status, 0);
+  EXPECT_NE(slurp(dir_ / "seed0.svg").find("<svg"), std::string::npos);
+  // anything else: exit 2, a clear message, nothing written
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"render", "--run", "r", "--out", "x.jpg"},
+           {"render", "--run", "r", "--out", "x"},
+           {"render", "--run", "r", "--animate", "--out", "x.png"},
+           {"render", "--run", "r", "--animate", "--out", "x.gif"},
+           {"field", "--flow", "vortex", "--out", "x.pdf"},
+           {"field", "--flow", "vortex", "--out", "x.html"}}) {
+    const Result b = run(args, dir_);
+    EXPECT_EQ(b.status, 2) << args.back() << ": " << b.err;
+    EXPECT_NE(b.err.find("--out " + args.back() + ": "), std::string::npos) << b.err;
+    EXPECT_NE(b.err.find("nothing was written"), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / args.back())) << args.back();
+  }
+  // without rsvg-convert: a clear error (exit 1) and no file
+  const Result m =
+      run({"field", "--flow", "vortex", "--out", "v.png"}, dir_, {{"PATH", "/nonexistent"}});
+  EXPECT_EQ(m.status, 1) << m.err;
+  EXPECT_NE(m.err.find("librsvg2-bin"), std::string::npos) << m.err;
+  EXPECT_FALSE(fs::exists(dir_ / "v.png"));
+}
+
+/// Runs `command` under `script` (a pseudo-terminal: vpfsim's stderr is a terminal) in `cwd`;
+/// what the terminal showed.
+std::string on_a_terminal(const std::string& command, const fs::path& cwd) {
+  const std::string line =
+      "cd '" + cwd.string() + "' && script -qec \"" + command + "\" /dev/null 2>&1 </dev/null";
+  std::string out;
+  if (FILE* p = ::popen(line.c_str(), "r")) {
+    char buf[4096];
+    for (std::size_t n = 0; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) {
+      out.append(buf, n);
+    }
+    ::pclose(p);
+  }
+  return out;
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = s.find(what); at != std::string::npos; at = s.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+TEST_F(VpfsimE2E, ProgressIsRedrawnOnATerminalOneLinePerSeedOnAPipeAndNothingQuiet) {
+  if (std::system("script --version >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no script(1) (util-linux) for a pseudo-terminal";
+  }
+  // seeds that take a while: the line is redrawn while they run, with their simulated time
+  const std::string args = std::string(" --scenario narrow_passage --set termination.t_max=25") +
+                           " --seeds 0:2 --jobs 1 --no-pictures";
+  const std::string tty = on_a_terminal(
+      "VPFSIM_TEST_SEED_DELAY_MS=1600 " + std::string(VPFSIM_EXE) + args + " --out tty", dir_);
+  EXPECT_GE(count(tty, "\r\033[K[....................] 0/2 seeds"), 3U) << tty;
+  EXPECT_NE(tty.find("1/2 seeds"), std::string::npos) << tty;
+  EXPECT_NE(tty.find(" s simulated"), std::string::npos) << tty;
+  EXPECT_NE(tty.find(" s elapsed"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("ETA "), std::string::npos) << tty;
+  EXPECT_NE(tty.find("success rate"), std::string::npos) << tty;  // then the table
+  // on a pipe: one plain line per finished seed, nothing redrawn
+  const Result pipe = run(cat(kShort, {"--seeds", "0:3", "--no-pictures", "--out", "pipe"}), dir_);
+  ASSERT_EQ(pipe.status, 0) << pipe.err;
+  EXPECT_EQ(pipe.err.find('\r'), std::string::npos) << pipe.err;
+  EXPECT_EQ(count(pipe.err, " seeds done (seed "), 3U) << pipe.err;
+  EXPECT_NE(pipe.err.find("vpfsim: 3/3 seeds done (seed "), std::string::npos) << pipe.err;
+  // --quiet: nothing at all, on a terminal neither
+  const Result quiet = run(cat(kShort, {"--seeds", "0:2", "--quiet", "--out", "quiet"}), dir_);
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, "");
+  const std::string tty_quiet =
+      on_a_terminal(std::string(VPFSIM_EXE) + args + " --quiet --out tty_quiet", dir_);
+  EXPECT_EQ(tty_quiet, "");
+  // the progress never changes the outputs
+  EXPECT_EQ(slurp(dir_ / "tty" / "summary.csv"), slurp(dir_ / "quiet" / "summary.csv"));
+}
+
+}  // namespace
+}  // namespace vpf
