@@ -11,15 +11,17 @@ namespace vpf {
 
 /// Result of a core step.
 enum class Status : std::uint8_t {
-  kOk = 0,           ///< command computed
-  kDelivered,        ///< goal reached (rho_G < eps_G): stopped on purpose
-  kInvalidParams,    ///< validate(params) failed: stop
-  kNonFiniteInput,   ///< NaN/inf pose, goal or leader data: stop
-  kInvalidDt,        ///< dt <= 0 or not finite: stop
-  kScanOverflow,     ///< the scan claims more rays than the compile-time capacity: stop
-  kClusterOverflow,  ///< more obstacle clusters than capacity: the closest ones are used
-  kInvalidScan,      ///< scan angles not finite or not sorted: stop
-  kLeaderUnknown,    ///< follower has never observed its leader: stop
+  kOk = 0,             ///< command computed
+  kDelivered,          ///< goal reached (rho_G < eps_G): stopped on purpose
+  kInvalidParams,      ///< validate(params) failed: stop
+  kNonFiniteInput,     ///< NaN/inf pose, goal or leader data: stop
+  kInvalidDt,          ///< dt <= 0 or not finite: stop
+  kScanOverflow,       ///< the scan claims more rays than the compile-time capacity: stop
+  kClusterOverflow,    ///< more obstacle clusters than capacity: the closest ones are used
+  kInvalidScan,        ///< scan angles not finite or not sorted: stop
+  kLeaderUnknown,      ///< follower has never observed its leader: stop
+  kInvalidMessage,     ///< a neighbour message with a non-finite field, id < 0 or radius < 0
+  kNeighbourOverflow,  ///< neighbour table full: the farthest entry gave way or the message did
 };
 
 /// Short lower-case name of a status, for logs and CSV (no allocation).
@@ -43,6 +45,10 @@ constexpr const char* to_string(Status s) noexcept {
       return "invalid_scan";
     case Status::kLeaderUnknown:
       return "leader_unknown";
+    case Status::kInvalidMessage:
+      return "invalid_message";
+    case Status::kNeighbourOverflow:
+      return "neighbour_overflow";
   }
   return "unknown";
 }

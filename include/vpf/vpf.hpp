@@ -12,6 +12,7 @@
 #include <vpf/goal_controller.hpp>
 #include <vpf/kinematics.hpp>
 #include <vpf/leader_estimator.hpp>
+#include <vpf/neighbours.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>

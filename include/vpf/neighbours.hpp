@@ -1,0 +1,281 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// What a robot's own firmware knows of the robots around it (method.md §3, issue #19): a
+/// fixed-capacity NeighbourTable filled from a radio broadcast (each neighbour's pose and
+/// velocity), predicted forward at constant velocity between messages, and the classifier that
+/// labels the returns of an unlabelled range scan: a return whose hit point lies within
+/// r_j + margin of the predicted centre of neighbour j is a return of robot j.
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+
+#include <vpf/config.hpp>
+#include <vpf/kinematics.hpp>
+#include <vpf/scan.hpp>
+#include <vpf/status.hpp>
+#include <vpf/types.hpp>
+
+namespace vpf {
+
+/// One broadcast of a neighbour as the radio delivers it.
+template <class T>
+struct NeighbourMessage {
+  std::int32_t id = -1;  ///< sender's id, >= 0 (the robot_id its returns are labelled with)
+  Pose2<T> pose{};       ///< sender's pose in the world when it sent [m, m, rad]
+  T v = T(0);            ///< sender's forward speed [m/s]
+  T omega = T(0);        ///< sender's turn rate [rad/s]
+  T radius = T(0);       ///< sender's body radius [m], >= 0; 0: unknown (NeighbourParams::radius)
+  T stamp = T(0);        ///< when `pose` was measured, on the receiver's clock [s]
+};
+
+/// Parameters of a NeighbourTable and its classifier.
+template <class T>
+struct NeighbourParams {
+  T margin = T(0.1);    ///< a hit within r_j + margin of j's predicted centre is j's [m], >= 0
+  T stale_time = T(1);  ///< an entry older than this is not used [s], > 0
+  T radius = T(0.25);   ///< radius of a neighbour whose message gives none [m], > 0
+  std::int32_t self_id = -1;  ///< own id: messages from it (a radio echo) are ignored; -1 none
+};
+
+/// The defaults of method.md §3: margin 0.1 m, entries stale after 1 s, radius 0.25 m.
+template <class T>
+constexpr NeighbourParams<T> default_neighbour_params() noexcept {
+  return NeighbourParams<T>{};
+}
+
+/// kOk when every field of `p` is finite and in range, else kInvalidParams.
+template <class T>
+Status validate(const NeighbourParams<T>& p) noexcept {
+  const bool ok = all_finite(p.margin, p.stale_time, p.radius) && p.margin >= T(0) &&
+                  p.stale_time > T(0) && p.radius > T(0);
+  return ok ? Status::kOk : Status::kInvalidParams;
+}
+
+/// The robots a robot has heard of by radio, at most Capacity of them, stored inline (no heap).
+///
+/// receive() stores the newest message of each id. Between messages an entry is predicted at
+/// constant (v, omega) along the exact arc from its stamp; an entry older than stale_time is
+/// not used (and is the first to be overwritten). When the table is full of fresh entries, a
+/// message from a new id replaces the entry whose last position is farthest from the receiver
+/// if the new one is nearer, else it is dropped; both are reported as kNeighbourOverflow. Why:
+/// the classifier needs the neighbours that can be in the scan, and those are the near ones.
+/// @tparam Capacity compile-time number of neighbours, > 0.
+template <class T, int Capacity>
+class NeighbourTable {
+ public:
+  static_assert(Capacity > 0, "Capacity must be positive");
+  static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
+  static constexpr int kCapacity = Capacity;
+
+  /// A table with the default parameters.
+  NeighbourTable() noexcept = default;
+
+  /// A table with parameters `p` (checked by validate(); invalid ones make every call fail).
+  explicit NeighbourTable(const NeighbourParams<T>& p) noexcept : params_(p) {}
+
+  /// The parameters in use.
+  const NeighbourParams<T>& params() const noexcept { return params_; }
+
+  /// Forgets every neighbour.
+  void reset() noexcept {
+    for (Entry& e : entries_) {
+      e.used = false;
+    }
+  }
+
+  /// Entries stored, fresh or stale (0..Capacity).
+  int size() const noexcept {
+    int n = 0;
+    for (const Entry& e : entries_) {
+      n += e.used ? 1 : 0;
+    }
+    return n;
+  }
+
+  /// Stores message `m`, received while this robot is at `p_W_self` [m] (world).
+  /// @return kOk (stored, or ignored: older than the stored one of its id, or an echo of
+  /// self_id), kInvalidMessage (a non-finite field, id < 0 or radius < 0: nothing stored),
+  /// kNeighbourOverflow (table full: the farthest entry was replaced, or `m` dropped),
+  /// kInvalidParams.
+  [[nodiscard]] Status receive(const NeighbourMessage<T>& m, const Vec2<T>& p_W_self) noexcept {
+    if (validate(params_) != Status::kOk) {
+      return Status::kInvalidParams;
+    }
+    if (!m.pose.finite() || !all_finite(m.v, m.omega, m.radius, m.stamp) || m.id < 0 ||
+        m.radius < T(0)) {
+      return Status::kInvalidMessage;
+    }
+    if (m.id == params_.self_id) {
+      return Status::kOk;
+    }
+    int free_slot = -1;
+    for (int i = 0; i < Capacity; ++i) {
+      Entry& e = entries_[static_cast<std::size_t>(i)];
+      if (e.used && e.msg.id == m.id) {
+        if (m.stamp >= e.msg.stamp) {
+          e.msg = m;  // out-of-order (older) messages are ignored
+        }
+        return Status::kOk;
+      }
+      const bool stale = e.used && m.stamp - e.msg.stamp > params_.stale_time;
+      if (free_slot < 0 && (!e.used || stale)) {
+        free_slot = i;
+      }
+    }
+    if (free_slot >= 0) {
+      store(free_slot, m);
+      return Status::kOk;
+    }
+    // full of fresh entries: the nearest Capacity neighbours are kept
+    int farthest = -1;
+    T far_d = T(-1);
+    for (int i = 0; i < Capacity; ++i) {
+      const T d = (entries_[static_cast<std::size_t>(i)].msg.pose.position() - p_W_self).norm();
+      if (d > far_d) {
+        far_d = d;
+        farthest = i;
+      }
+    }
+    if (farthest >= 0 && (m.pose.position() - p_W_self).norm() < far_d) {
+      store(farthest, m);
+    }
+    return Status::kNeighbourOverflow;
+  }
+
+  /// Drops every entry older than stale_time at time `now` [s] (receive() reuses them anyway;
+  /// this only makes size() count fresh entries). A non-finite `now` drops nothing.
+  void expire(T now) noexcept {
+    for (Entry& e : entries_) {
+      if (e.used && std::isfinite(now) && now - e.msg.stamp > params_.stale_time) {
+        e.used = false;
+      }
+    }
+  }
+
+  /// The pose of neighbour `id` predicted at time `now` [s]; false (and `out` untouched) when
+  /// it is unknown, stale, or `now` is not finite.
+  bool predicted(std::int32_t id, T now, Pose2<T>& out) const noexcept {
+    for (const Entry& e : entries_) {
+      if (e.used && e.msg.id == id) {
+        return predict(e, now, out);
+      }
+    }
+    return false;
+  }
+
+  /// Labels the returns of `scan`, taken at pose `self` (world) at time `now` [s]: a return
+  /// whose hit point (range along its ray from the robot centre; -inf counts as 0) lies within
+  /// r_j + margin of the predicted centre of a fresh neighbour j becomes kRobot with id j (the
+  /// nearest such neighbour's surface wins), every other return becomes kStatic with id -1;
+  /// no-return (kNone, +inf) and invalid (NaN) rays are left as they are. The labels the scan
+  /// came with are ignored. On kNonFiniteInput (`self` or `now` not finite) or kInvalidParams
+  /// every return is kStatic: an unlabelled scan, which every controller accepts.
+  template <int MaxRays>
+  [[nodiscard]] Status classify(const Pose2<T>& self, T now,
+                                RayScan<T, MaxRays>& scan) const noexcept {
+    const int count = scan.count < 0 ? 0 : (scan.count > MaxRays ? MaxRays : scan.count);
+    for (int k = 0; k < count; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      if (scan.hit[ku] != HitClass::kNone) {
+        scan.hit[ku] = HitClass::kStatic;
+      }
+      scan.robot_id[ku] = -1;
+    }
+    if (validate(params_) != Status::kOk) {
+      return Status::kInvalidParams;
+    }
+    if (!self.finite() || !std::isfinite(now)) {
+      return Status::kNonFiniteInput;
+    }
+    // the fresh neighbours that can be in the scan, at their predicted centres
+    std::array<Vec2<T>, Capacity> centre{};
+    std::array<T, Capacity> reach{};
+    std::array<std::int32_t, Capacity> id{};
+    int n = 0;
+    const T horizon = std::isfinite(scan.range_max) ? scan.range_max : kInf<T>;
+    for (const Entry& e : entries_) {
+      Pose2<T> p;
+      if (!e.used || !predict(e, now, p)) {
+        continue;
+      }
+      const T r = e.msg.radius > T(0) ? e.msg.radius : params_.radius;
+      const auto nu = static_cast<std::size_t>(n);
+      centre[nu] = p.position();
+      reach[nu] = r + params_.margin;
+      id[nu] = e.msg.id;
+      if ((centre[nu] - self.position()).norm() <= horizon + reach[nu]) {
+        ++n;
+      }
+    }
+    if (n == 0) {
+      return Status::kOk;
+    }
+    for (int k = 0; k < count; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      T r = scan.range[ku];
+      if (scan.hit[ku] == HitClass::kNone || !std::isfinite(scan.angle[ku]) || std::isnan(r) ||
+          r == kInf<T>) {
+        continue;
+      }
+      if (!(r > T(0))) {
+        r = T(0);  // -inf: too close to measure
+      }
+      const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
+      T best = T(0);
+      int pick = -1;
+      for (int j = 0; j < n; ++j) {
+        const auto ju = static_cast<std::size_t>(j);
+        const T excess = (hit - centre[ju]).norm() - reach[ju];
+        if (excess <= T(0) && (pick < 0 || excess < best)) {
+          best = excess;
+          pick = j;
+        }
+      }
+      if (pick >= 0) {
+        scan.hit[ku] = HitClass::kRobot;
+        scan.robot_id[ku] = id[static_cast<std::size_t>(pick)];
+      }
+    }
+    return Status::kOk;
+  }
+
+ private:
+  struct Entry {
+    bool used = false;
+    NeighbourMessage<T> msg{};
+  };
+
+  void store(int i, const NeighbourMessage<T>& m) noexcept {
+    Entry& e = entries_[static_cast<std::size_t>(i)];
+    e.used = true;
+    e.msg = m;
+  }
+
+  // constant (v, omega) from the stamp to `now`; a message from the future is taken as now
+  bool predict(const Entry& e, T now, Pose2<T>& out) const noexcept {
+    if (!std::isfinite(now)) {
+      return false;
+    }
+    const T age = now - e.msg.stamp;
+    if (!(age <= params_.stale_time)) {
+      return false;
+    }
+    const Pose2<T> p =
+        integrate_unicycle(e.msg.pose, Command<T>{e.msg.v, e.msg.omega}, age > T(0) ? age : T(0));
+    if (!p.finite()) {
+      return false;
+    }
+    out = p;
+    return true;
+  }
+
+  NeighbourParams<T> params_{};
+  std::array<Entry, Capacity> entries_{};
+};
+
+}  // namespace vpf

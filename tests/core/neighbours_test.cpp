@@ -1,0 +1,270 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// The neighbour table and the scan classifier (method.md §3, issue #19): one test per
+// classification rule, in float and double.
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpf/neighbours.hpp>
+
+#include "scalar_names.hpp"
+#include "test_world.hpp"
+
+namespace vpf {
+namespace {
+
+template <class T>
+NeighbourMessage<T> message(std::int32_t id, double x, double y, double theta, double v,
+                            double omega, double stamp, double radius = 0.25) {
+  NeighbourMessage<T> m;
+  m.id = id;
+  m.pose = Pose2<T>{T(x), T(y), T(theta)};
+  m.v = T(v);
+  m.omega = T(omega);
+  m.radius = T(radius);
+  m.stamp = T(stamp);
+  return m;
+}
+
+// a 360-ray scan from `self` with the world's true labels (`truth`) and the same scan with every
+// return unlabelled, as a plain laser gives it (`plain`)
+template <class T>
+struct Scans {
+  RayScan<T, 360> truth, plain;
+};
+
+template <class T>
+Scans<T> scans(const Pose2<T>& self, const std::vector<testing::Segment>& walls,
+               const std::vector<testing::Disc>& robots) {
+  Scans<T> s;
+  testing::scan_at(self, walls, robots, s.truth);
+  s.plain = s.truth;
+  for (int k = 0; k < s.plain.count; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    if (s.plain.hit[ku] == HitClass::kRobot) {
+      s.plain.hit[ku] = HitClass::kStatic;
+    }
+    s.plain.robot_id[ku] = -1;
+  }
+  return s;
+}
+
+// rays labelled robot `id` in `scan`, and rays whose label differs from `truth`
+template <class T>
+int robot_rays(const RayScan<T, 360>& scan, std::int32_t id) {
+  int n = 0;
+  for (int k = 0; k < scan.count; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    n += scan.hit[ku] == HitClass::kRobot && scan.robot_id[ku] == id ? 1 : 0;
+  }
+  return n;
+}
+
+template <class T>
+::testing::AssertionResult same_labels(const RayScan<T, 360>& got, const RayScan<T, 360>& truth) {
+  for (int k = 0; k < got.count; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    if (got.hit[ku] != truth.hit[ku] || got.robot_id[ku] != truth.robot_id[ku]) {
+      return ::testing::AssertionFailure()
+             << "ray " << k << " (angle " << got.angle[ku] << ", range " << got.range[ku]
+             << "): class " << int(got.hit[ku]) << " id " << got.robot_id[ku] << ", truth class "
+             << int(truth.hit[ku]) << " id " << truth.robot_id[ku];
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+template <class T>
+class NeighboursTyped : public ::testing::Test {};
+
+TYPED_TEST_SUITE(NeighboursTyped, testing::Scalars, testing::ScalarNames);
+
+TYPED_TEST(NeighboursTyped, ReturnInsideTheMarginIsTheNeighbours) {
+  using T = TypeParam;
+  const Pose2<T> self{T(0), T(0), T(0.3)};
+  // neighbour 7 1.5 m ahead, reported 0.06 m off its true centre (radio noise < margin)
+  const Scans<T> s = scans(self, testing::box_walls(-4, 4, -4, 4), {{1.5, 0.0, 0.25, 7}});
+  NeighbourTable<T, 8> table;
+  ASSERT_EQ(table.receive(message<T>(7, 1.5, 0.06, 0.0, 0.0, 0.0, 10.0), self.position()),
+            Status::kOk);
+  RayScan<T, 360> got = s.plain;
+  ASSERT_EQ(table.classify(self, T(10), got), Status::kOk);
+  EXPECT_GT(robot_rays(s.truth, 7), 10);
+  EXPECT_TRUE(same_labels(got, s.truth));
+}
+
+TYPED_TEST(NeighboursTyped, WallJustBehindANeighbourStaysStatic) {
+  using T = TypeParam;
+  const Pose2<T> self{T(0), T(0), T(0)};
+  // neighbour at x = 1.5 with its back 0.15 m from a wall at x = 1.9: the wall rays grazing it
+  // hit 0.4 m from its centre, beyond r + margin = 0.35 m
+  const Scans<T> s = scans(self, {{1.9, -4, 1.9, 4}}, {{1.5, 0.0, 0.25, 3}});
+  NeighbourTable<T, 8> table;
+  ASSERT_EQ(table.receive(message<T>(3, 1.5, 0.0, 0.0, 0.0, 0.0, 0.0), self.position()),
+            Status::kOk);
+  RayScan<T, 360> got = s.plain;
+  ASSERT_EQ(table.classify(self, T(0.05), got), Status::kOk);
+  EXPECT_TRUE(same_labels(got, s.truth));
+  int wall = 0;
+  for (int k = 0; k < got.count; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    wall += got.hit[ku] == HitClass::kStatic && std::cos(double(got.angle[ku])) > 0.5 ? 1 : 0;
+  }
+  EXPECT_GT(wall, 50);  // the wall around the neighbour is static
+}
+
+TYPED_TEST(NeighboursTyped, StaleNeighbourIsNotUsed) {
+  using T = TypeParam;
+  const Pose2<T> self{T(0), T(0), T(0)};
+  const Scans<T> s = scans(self, {}, {{1.0, 1.0, 0.25, 4}});
+  NeighbourTable<T, 8> table;  // stale after 1 s
+  ASSERT_EQ(table.receive(message<T>(4, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0), self.position()),
+            Status::kOk);
+  RayScan<T, 360> got = s.plain;
+  ASSERT_EQ(table.classify(self, T(2.9), got), Status::kOk);
+  EXPECT_TRUE(same_labels(got, s.truth));  // 0.9 s old: used
+  got = s.plain;
+  ASSERT_EQ(table.classify(self, T(3.2), got), Status::kOk);
+  EXPECT_EQ(robot_rays(got, 4), 0);  // 1.2 s old: an unlabelled scan
+  EXPECT_TRUE(same_labels(got, s.plain));
+  Pose2<T> p;
+  EXPECT_FALSE(table.predicted(4, T(3.2), p));
+  table.expire(T(3.2));
+  EXPECT_EQ(table.size(), 0);
+}
+
+TYPED_TEST(NeighboursTyped, NeighbourThatStoppedIsStillClassified) {
+  using T = TypeParam;
+  const Pose2<T> self{T(0), T(0), T(0)};
+  // heard at t = 5 driving at 0.4 m/s, then standing (v = 0) from its last message at t = 6
+  NeighbourTable<T, 8> table;
+  ASSERT_EQ(table.receive(message<T>(2, 0.8, -1.2, 0.0, 0.4, 0.0, 5.0), self.position()),
+            Status::kOk);
+  ASSERT_EQ(table.receive(message<T>(2, 1.2, -1.2, 0.0, 0.0, 0.0, 6.0), self.position()),
+            Status::kOk);
+  // an older message arriving late changes nothing
+  ASSERT_EQ(table.receive(message<T>(2, 0.9, -1.2, 0.0, 0.4, 0.0, 5.5), self.position()),
+            Status::kOk);
+  const Scans<T> s = scans(self, {}, {{1.2, -1.2, 0.25, 2}});
+  RayScan<T, 360> got = s.plain;
+  ASSERT_EQ(table.classify(self, T(6.8), got), Status::kOk);
+  EXPECT_GT(robot_rays(got, 2), 5);
+  EXPECT_TRUE(same_labels(got, s.truth));
+  Pose2<T> p;
+  ASSERT_TRUE(table.predicted(2, T(6.8), p));
+  EXPECT_NEAR(double(p.x), 1.2, 1e-5);
+}
+
+TYPED_TEST(NeighboursTyped, MovingNeighbourIsPredictedForward) {
+  using T = TypeParam;
+  const Pose2<T> self{T(0), T(0), T(0)};
+  // sent at t = 1 from x = 0.6 at 0.5 m/s; 0.8 s later it is at x = 1.0 (latency and missed
+  // messages): without the prediction its near face would be 0.4 m from the old centre
+  NeighbourTable<T, 8> table;
+  ASSERT_EQ(table.receive(message<T>(5, 0.6, 1.0, 0.0, 0.5, 0.0, 1.0), self.position()),
+            Status::kOk);
+  const Scans<T> s = scans(self, {}, {{1.0, 1.0, 0.25, 5}});
+  RayScan<T, 360> got = s.plain;
+  ASSERT_EQ(table.classify(self, T(1.8), got), Status::kOk);
+  EXPECT_TRUE(same_labels(got, s.truth));
+  Pose2<T> p;
+  ASSERT_TRUE(table.predicted(5, T(1.8), p));
+  EXPECT_NEAR(double(p.x), 1.0, 1e-5);
+}
+
+TYPED_TEST(NeighboursTyped, FullTableKeepsTheNearestNeighbours) {
+  using T = TypeParam;
+  const Vec2<T> self(T(0), T(0));
+  NeighbourTable<T, 2> table;
+  ASSERT_EQ(table.receive(message<T>(1, 4.0, 0.0, 0.0, 0.0, 0.0, 0.0), self), Status::kOk);
+  ASSERT_EQ(table.receive(message<T>(2, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0), self), Status::kOk);
+  // a nearer third replaces the farthest (id 1); a farther fourth is dropped
+  EXPECT_EQ(table.receive(message<T>(3, 1.0, 0.0, 0.0, 0.0, 0.0, 0.1), self),
+            Status::kNeighbourOverflow);
+  EXPECT_EQ(table.receive(message<T>(4, 6.0, 0.0, 0.0, 0.0, 0.0, 0.1), self),
+            Status::kNeighbourOverflow);
+  EXPECT_EQ(table.size(), 2);
+  Pose2<T> p;
+  EXPECT_FALSE(table.predicted(1, T(0.1), p));
+  EXPECT_TRUE(table.predicted(2, T(0.1), p));
+  EXPECT_TRUE(table.predicted(3, T(0.1), p));
+  EXPECT_FALSE(table.predicted(4, T(0.1), p));
+  // a known id is refreshed without overflow; a stale entry gives way without overflow
+  EXPECT_EQ(table.receive(message<T>(2, 2.1, 0.0, 0.0, 0.0, 0.0, 0.2), self), Status::kOk);
+  EXPECT_EQ(table.receive(message<T>(9, 8.0, 0.0, 0.0, 0.0, 0.0, 1.15), self), Status::kOk);
+  EXPECT_TRUE(table.predicted(9, T(1.15), p));
+  EXPECT_FALSE(table.predicted(3, T(1.15), p));
+}
+
+TYPED_TEST(NeighboursTyped, NonFiniteInputIsRejectedAndTheScanStaysFinite) {
+  using T = TypeParam;
+  const T nan = std::numeric_limits<T>::quiet_NaN();
+  const T inf = std::numeric_limits<T>::infinity();
+  const Vec2<T> self(T(0), T(0));
+  NeighbourTable<T, 4> table;
+  for (const NeighbourMessage<T>& bad :
+       {message<T>(1, double(nan), 0, 0, 0, 0, 0), message<T>(1, 0, 0, double(inf), 0, 0, 0),
+        message<T>(1, 0, 0, 0, double(nan), 0, 0), message<T>(1, 0, 0, 0, 0, double(inf), 0),
+        message<T>(1, 0, 0, 0, 0, 0, double(nan)), message<T>(1, 0, 0, 0, 0, 0, 0, double(nan)),
+        message<T>(1, 0, 0, 0, 0, 0, 0, -0.1), message<T>(-1, 0, 0, 0, 0, 0, 0)}) {
+    EXPECT_EQ(table.receive(bad, self), Status::kInvalidMessage);
+  }
+  EXPECT_EQ(table.size(), 0);
+  // a NaN receiver position never stores into a full table
+  NeighbourTable<T, 1> one;
+  ASSERT_EQ(one.receive(message<T>(1, 1, 0, 0, 0, 0, 0), self), Status::kOk);
+  EXPECT_EQ(one.receive(message<T>(2, 0.5, 0, 0, 0, 0, 0), Vec2<T>(nan, T(0))),
+            Status::kNeighbourOverflow);
+  Pose2<T> p;
+  EXPECT_TRUE(one.predicted(1, T(0), p));
+  // a scan with NaN, -inf and +inf rays, classified at a NaN pose, a NaN time and normally
+  ASSERT_EQ(table.receive(message<T>(1, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0), self), Status::kOk);
+  RayScan<T, 8> scan;
+  for (const T r : {nan, -inf, inf, T(0.75), T(0.75)}) {
+    (void)scan.push_back(T(0), r, std::isinf(r) && r > 0 ? HitClass::kNone : HitClass::kRobot, 3);
+  }
+  scan.angle[4] = nan;
+  RayScan<T, 8> a = scan;
+  EXPECT_EQ(table.classify(Pose2<T>{nan, T(0), T(0)}, T(0), a), Status::kNonFiniteInput);
+  RayScan<T, 8> b = scan;
+  EXPECT_EQ(table.classify(Pose2<T>{}, nan, b), Status::kNonFiniteInput);
+  for (const RayScan<T, 8>* s : {&a, &b}) {
+    for (int k = 0; k < s->count; ++k) {
+      EXPECT_NE(s->hit[static_cast<std::size_t>(k)], HitClass::kRobot);
+      EXPECT_EQ(s->robot_id[static_cast<std::size_t>(k)], -1);
+    }
+  }
+  RayScan<T, 8> c = scan;
+  ASSERT_EQ(table.classify(Pose2<T>{}, T(0.1), c), Status::kOk);
+  EXPECT_EQ(c.hit[0], HitClass::kStatic);  // NaN range: left unlabelled
+  EXPECT_EQ(c.hit[1], HitClass::kStatic);  // -inf: a hit at the own centre, 1 m from it
+  EXPECT_EQ(c.hit[2], HitClass::kNone);
+  EXPECT_EQ(c.hit[3], HitClass::kRobot);
+  EXPECT_EQ(c.robot_id[3], 1);
+  EXPECT_EQ(c.hit[4], HitClass::kStatic);  // NaN angle
+  // invalid parameters: nothing stored, an unlabelled scan
+  NeighbourParams<T> bad = default_neighbour_params<T>();
+  bad.margin = nan;
+  EXPECT_EQ(validate(bad), Status::kInvalidParams);
+  NeighbourTable<T, 4> broken(bad);
+  EXPECT_EQ(broken.receive(message<T>(1, 1, 0, 0, 0, 0, 0), self), Status::kInvalidParams);
+  RayScan<T, 8> d = scan;
+  EXPECT_EQ(broken.classify(Pose2<T>{}, T(0), d), Status::kInvalidParams);
+  EXPECT_EQ(d.hit[3], HitClass::kStatic);
+}
+
+TYPED_TEST(NeighboursTyped, OwnEchoIsIgnored) {
+  using T = TypeParam;
+  NeighbourParams<T> p = default_neighbour_params<T>();
+  p.self_id = 6;
+  NeighbourTable<T, 4> table(p);
+  EXPECT_EQ(table.receive(message<T>(6, 0, 0, 0, 0, 0, 0), Vec2<T>(T(0), T(0))), Status::kOk);
+  EXPECT_EQ(table.size(), 0);
+}
+
+}  // namespace
+}  // namespace vpf
