@@ -26,6 +26,8 @@ enum class Purpose : std::uint64_t {
   kLeader = 3,     ///< leader-measurement noise
   kClutter = 4,    ///< procedural clutter (world-level: robot = kWorldStream)
   kEvents = 5,     ///< scripted events (reserved)
+  kRadio = 6,      ///< noise of a robot's radio broadcasts (issue #19)
+  kChain = 7,      ///< a follower's measurements of chain candidates (issue #19)
 };
 
 /// Robot index used for streams that belong to the world rather than a robot.

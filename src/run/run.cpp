@@ -85,6 +85,7 @@
 
 #include "common/rng.hpp"
 #include "run/mission.hpp"
+#include "run/radio.hpp"
 #include "world/clearance.hpp"
 #include "world/sensor.hpp"
 #include "world/world.hpp"
@@ -138,6 +139,7 @@ struct Bot {
   std::unique_ptr<AgvCtl> agv_ctl;  ///< controller "agv": the route follower (issue #8)
   Rng laser_rng{0, 0, Purpose::kLaser};
   Rng leader_rng{0, 0, Purpose::kLeader};
+  Rng chain_rng{0, 0, Purpose::kChain};
   vpf::Command<double> cmd{};
   vpf::Command<double> prev_cmd{};
   vpf::Mode mode = vpf::Mode::kStopped;
@@ -214,6 +216,8 @@ struct Simulation::Impl {
   std::size_t next_event = 0;
   std::vector<const WorldEvent*> pending;
   Scan scan;
+  std::unique_ptr<Radio> radio;          ///< only when a robot listens (labels "neighbours")
+  std::vector<RadioState> radio_states;  ///< what every robot broadcasts this tick
   std::vector<TrajectorySample> trajectory;
   double t = 0;
   long tick = 0;
@@ -238,6 +242,7 @@ struct Simulation::Impl {
     build_world();
     build_robots();
     build_groups();
+    build_radio();
     radii.resize(n);
     centres.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -318,6 +323,7 @@ struct Simulation::Impl {
       const std::uint64_t key = robot_key(b.spec->name.c_str());
       b.laser_rng = Rng(seed, key, Purpose::kLaser);
       b.leader_rng = Rng(seed, key, Purpose::kLeader);
+      b.chain_rng = Rng(seed, key, Purpose::kChain);
       if (b.spec->controller == "agv") {
         routes[i] = agv_route(i, routes);
         b.agv_ctl = std::make_unique<AgvCtl>(b.params);
@@ -388,6 +394,33 @@ struct Simulation::Impl {
       }
       managers[j] = std::move(m);
     }
+  }
+
+  /// The radio, when some robot classifies its scan from what it hears (issue #19).
+  void build_radio() {
+    std::vector<bool> listens(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      listens[i] = scenario.robots[i].sensor.labels == SensorSpec::Labels::kNeighbours;
+    }
+    if (std::find(listens.begin(), listens.end(), true) != listens.end()) {
+      radio = std::make_unique<Radio>(scenario, seed, listens);
+      radio_states.resize(n);
+    }
+  }
+
+  /// Broadcasts and receptions of this tick: every robot's true state before control.
+  void tick_radio() {
+    if (!radio) {
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      RadioState& s = radio_states[i];
+      s.pose = world->robot_pose(static_cast<int>(i));
+      s.v = bots[i].prev_cmd.v;
+      s.omega = bots[i].prev_cmd.omega;
+      s.radius = bots[i].params.radius;
+    }
+    radio->tick(t, radio_states);
   }
 
   /// A follower that is lost (stuck, collided) frees its slot: the others are re-assigned.
@@ -478,9 +511,45 @@ struct Simulation::Impl {
     return d.norm() <= ls.max_range && (!ls.line_of_sight || line_of_sight(*world, from, to));
   }
 
+  /// Robot j as follower i at `pose` knows it for the chain rule (see the top): with oracle
+  /// labels the true position and line of sight; otherwise what its leader sensor measures of
+  /// j (range and bearing with their noise, occlusion, range limit), from its own stream.
+  vpf::ChainCandidate<double> chain_candidate(Bot& b, int i, int j, const Pose2d& pose) {
+    vpf::ChainCandidate<double> c;
+    c.id = j;
+    if (b.spec->sensor.labels == SensorSpec::Labels::kOracle) {
+      c.position = world->robot_pose(j).position();
+      c.visible = sees(i, j, b.spec->leader_sensor);
+      return c;
+    }
+    LeaderSensorSpec measured = b.spec->leader_sensor;
+    if (measured.estimator == LeaderSensorSpec::Estimator::kOracle) {
+      measured.estimator = LeaderSensorSpec::Estimator::kRangeBearing;
+    }
+    const vpf::LeaderObservation<double> z =
+        observe_leader(*world, i, j, measured, &b.chain_rng, 0.0, 0.0);
+    c.visible = z.visible;
+    c.position = pose.position() + z.range * vpf::unit(pose.theta + z.bearing);
+    return c;
+  }
+
+  /// Where a follower that never saw its leader takes it to be: with oracle labels the truth;
+  /// otherwise the leader's radio broadcasts (neighbour table), else its start in the scenario
+  /// (the group's layout, known before the run).
+  Vec2d unseen_leader_at(const Bot& b) const {
+    if (b.spec->sensor.labels == SensorSpec::Labels::kOracle) {
+      return world->robot_pose(b.leader).position();
+    }
+    Pose2d heard;
+    const std::size_t self = static_cast<std::size_t>(&b - bots.data());
+    if (radio && radio->table(self).predicted(b.leader, t, heard)) {
+      return heard.position();
+    }
+    return scenario.robots[static_cast<std::size_t>(b.leader)].start.position();
+  }
+
   /// Formation manager for follower i: its own leader, or the chain target (see the top).
   void choose_target(Bot& b, int i, const Pose2d& pose, bool leader_seen) {
-    const auto& ls = b.spec->leader_sensor;
     int target = b.target;
     if (b.block_hold_ticks > 0) {
       --b.block_hold_ticks;
@@ -493,15 +562,10 @@ struct Simulation::Impl {
         if (jj == i || bots[j].root != b.root || jj == b.leader) {
           continue;
         }
-        vpf::ChainCandidate<double> c;
-        c.id = jj;
-        c.position = world->robot_pose(jj).position();
-        c.visible = sees(i, jj, ls);
-        cands.push_back(c);
+        cands.push_back(chain_candidate(b, i, jj, pose));
       }
       const auto& est = b.follow_ctl->leader_estimate();
-      const Vec2d leader_at =
-          est.valid ? Vec2d(est.position) : world->robot_pose(b.leader).position();
+      const Vec2d leader_at = est.valid ? Vec2d(est.position) : unseen_leader_at(b);
       const int pick = vpf::chain_target(pose.position(), leader_at, cands.data(),
                                          static_cast<int>(cands.size()));
       if (pick >= 0) {
@@ -553,6 +617,7 @@ struct Simulation::Impl {
   /// Sense and control (the world does not change until integration).
   void sense_and_control() {
     goal_delivered_now = false;
+    tick_radio();
     for (std::size_t i = 0; i < n; ++i) {
       Bot& b = bots[i];
       const int ii = static_cast<int>(i);
@@ -562,6 +627,7 @@ struct Simulation::Impl {
         continue;
       }
       scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, scan);
+      label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, pose, t, scan);
       if (b.follow_ctl) {
         control_follower(b, ii, pose);
       } else {
@@ -850,6 +916,9 @@ std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
   std::uint64_t bytes = kBase;
   for (const RobotSpec& r : scenario.robots) {
     bytes += sizeof(Bot) + kPerRobotRest;
+    if (r.sensor.labels == SensorSpec::Labels::kNeighbours) {
+      bytes += sizeof(NeighbourTableD) + sizeof(RadioState);
+    }
     bytes += r.controller == "agv"                  ? sizeof(AgvCtl)
              : r.role == RobotSpec::Role::kFollower ? sizeof(FollowCtl)
                                                     : sizeof(GoalCtl);

@@ -106,6 +106,9 @@ struct Builder {
   /// With clutter: a route on the bare geometry at the nominal starts, else every draw fails.
   void check_clutter_route() const;
 
+  /// The robot-to-robot radio (issue #19).
+  void read_comms(Tab& top);
+
   /// Sub-steps: v_max * T_c / substeps <= radius / 4 for every robot (issue #4).
   void choose_substeps();
 };

@@ -197,6 +197,10 @@ std::string render(const Scenario& sc) {
     e.num("noise_bias", s.noise_bias);
     e.num("dropout", s.dropout);
     e.num("angle_jitter", s.angle_jitter);
+    e.str("labels", s.labels == SensorSpec::Labels::kNone         ? "none"
+                    : s.labels == SensorSpec::Labels::kNeighbours ? "neighbours"
+                                                                  : "oracle");
+    e.num("label_margin", s.label_margin);
     if (r.role == RobotSpec::Role::kFollower) {
       e.section("[robots.leader_sensor]");
       const LeaderSensorSpec& l = r.leader_sensor;
@@ -250,6 +254,15 @@ std::string render(const Scenario& sc) {
   e.num("stuck_time", t.stuck_time);
   e.num("stuck_distance", t.stuck_distance);
   e.num("park_time", t.park_time);
+  const CommsSpec& radio = sc.comms;
+  e.section("[comms]");
+  e.num("rate_hz", radio.rate_hz);
+  e.num("latency_s", radio.latency_s);
+  e.num("loss", radio.loss);
+  e.num("position_sigma_m", radio.position_sigma);
+  e.num("heading_sigma", radio.heading_sigma);
+  e.num("range_m", radio.range);
+  e.num("stale_s", radio.stale_s);
   return e.text();
 }
 

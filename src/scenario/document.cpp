@@ -50,6 +50,7 @@ void Builder::build() {
   read_events(top, shape_names);
   read_clutter(top);
   check_clutter_route();
+  read_comms(top);
   top.forbid("name", "the scenario's name is its file name; remove this key");
   top.finish();
 }
@@ -335,6 +336,45 @@ void Builder::read_clutter(Tab& top) {
   t.finish();
   clutter_item = it;
   route_inflation_item = t.get("route_inflation");
+}
+
+void Builder::read_comms(Tab& top) {
+  auto it = top.get("comms");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "comms");
+  CommsSpec& c = sc.comms;
+  if (auto m = t.get("rate_hz")) {
+    c.rate_hz = positive(*m);
+    m->require(c.rate_hz <= 1000, "must be <= 1000 Hz, got " + fmt(c.rate_hz));
+  }
+  if (auto m = t.get("latency_s")) {
+    c.latency_s = non_negative(*m);
+    m->require(c.latency_s <= 10, "must be <= 10 s, got " + fmt(c.latency_s));
+  }
+  if (auto m = t.get("loss")) {
+    c.loss = non_negative(*m);
+    m->require(c.loss <= 1, "must be in [0, 1], got " + fmt(c.loss));
+  }
+  if (auto m = t.get("position_sigma_m")) {
+    c.position_sigma = non_negative(*m);
+    m->require(c.position_sigma <= 10, "must be <= 10 m, got " + fmt(c.position_sigma));
+  }
+  if (auto m = t.get("heading_sigma_deg")) {
+    const double x = non_negative(*m);
+    m->require(x <= 180, "must be <= 180 degrees, got " + fmt(x));
+    c.heading_sigma = x * kDegToRad;
+  }
+  if (auto m = t.get("range_m")) {
+    c.range = positive(*m);
+    m->require(c.range <= 1000, "must be <= 1000 m, got " + fmt(c.range));
+  }
+  if (auto m = t.get("stale_s")) {
+    c.stale_s = positive(*m);
+    m->require(c.stale_s <= 60, "must be <= 60 s, got " + fmt(c.stale_s));
+  }
+  t.finish({{"heading_sigma", "angles are given in degrees: use heading_sigma_deg"}});
 }
 
 }  // namespace vpf::sim::loader

@@ -182,6 +182,16 @@ void read_sensor(const Ctx& ctx, const toml::table& t, const std::string& path, 
   if (auto it = tab.get("angle_jitter_deg")) {
     s.angle_jitter = non_negative(*it) * kDegToRad;
   }
+  if (auto it = tab.get("labels")) {
+    const std::size_t k = it->choice({"none", "neighbours", "oracle"});
+    s.labels = k == 0   ? SensorSpec::Labels::kNone
+               : k == 1 ? SensorSpec::Labels::kNeighbours
+                        : SensorSpec::Labels::kOracle;
+  }
+  if (auto it = tab.get("label_margin")) {
+    s.label_margin = non_negative(*it);
+    it->require(s.label_margin <= 1, "must be <= 1 m, got " + fmt(s.label_margin));
+  }
   const std::string deg = "angles are given in degrees: add _deg to the key";
   tab.finish({{"fov", deg}, {"angle_jitter", deg}, {"sonar_cone", deg}, {"sonar_angles", deg}});
 }

@@ -84,6 +84,25 @@ struct SensorSpec {
   double noise_bias = 0;    ///< constant range bias [m]
   double dropout = 0;       ///< probability a ray returns NaN (invalid), [0, 1)
   double angle_jitter = 0;  ///< Gaussian ray-angle noise [rad], >= 0
+  /// What the controller is told a return hit (issue #19): kOracle, the world's truth (static,
+  /// or robot with its id: an ablation); kNone, nothing (every return static, id -1: a plain
+  /// laser); kNeighbours, what the robot's own core infers from its radio neighbour table
+  /// (vpf::NeighbourTable::classify, method.md §3).
+  enum class Labels : std::uint8_t { kOracle, kNone, kNeighbours };
+  Labels labels = Labels::kOracle;
+  double label_margin = 0.1;  ///< kNeighbours: a hit within r_j + this of neighbour j is j's [m]
+};
+
+/// The robot-to-robot radio (issue #19): every robot broadcasts its pose and velocity; robots
+/// whose labels are kNeighbours keep what they hear in a vpf::NeighbourTable.
+struct CommsSpec {
+  double rate_hz = 10;           ///< broadcasts per second, > 0 (at most one per control period)
+  double latency_s = 0.1;        ///< send to receive [s], [0, 10]
+  double loss = 0.05;            ///< probability one receiver misses one message, [0, 1]
+  double position_sigma = 0.05;  ///< Gaussian noise of the sent x and y [m], >= 0
+  double heading_sigma = 0.017453292519943295;  ///< Gaussian noise of the sent heading [rad]
+  double range = 10;                            ///< only receivers this close hear it [m], > 0
+  double stale_s = 1.0;  ///< a neighbour not heard from for this long is dropped [s], > 0
 };
 
 /// How a follower measures its leader (method.md §4.3).
@@ -192,6 +211,7 @@ struct Scenario {
   ClutterSpec clutter;
   Randomization randomization;
   Termination termination;
+  CommsSpec comms;
   std::string canonical;  ///< canonical TOML of the resolved scenario (see canonical_text)
 };
 

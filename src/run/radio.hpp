@@ -1,0 +1,87 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+/// @file
+/// The simulated robot-to-robot radio of issue #19 and the scan labels a robot gets (SensorSpec
+/// ::labels). Every robot broadcasts its pose (with Gaussian noise) and velocity at
+/// CommsSpec::rate_hz, at most once per control tick; a broadcast reaches every listening robot
+/// within CommsSpec::range of the sender after CommsSpec::latency_s unless that receiver misses
+/// it (CommsSpec::loss, independently per receiver and message). Listeners keep what they hear
+/// in the core's vpf::NeighbourTable, which is what their scans are classified with.
+///
+/// Deterministic per seed and independent of --jobs, robot order and of every other stream:
+/// the noise of a robot's broadcasts comes from its own stream (Purpose::kRadio), and whether
+/// receiver j misses message n of sender i is a hash of (seed, i, j, n) (robot keys, not
+/// indices), so no draw depends on who else is in range.
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+#include <vpf/neighbours.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "common/rng.hpp"
+#include "world/world.hpp"
+
+namespace vpf::sim {
+
+/// Neighbours a simulated robot keeps (the nearest ones when more are heard).
+inline constexpr int kNeighbourCapacity = 32;
+
+using NeighbourTableD = vpf::NeighbourTable<double, kNeighbourCapacity>;
+
+/// What a robot puts on the air: its true state (the radio adds the noise).
+struct RadioState {
+  Pose2d pose;
+  double v = 0;
+  double omega = 0;
+  double radius = 0;
+};
+
+/// The radio of one seed.
+class Radio {
+ public:
+  /// `listens[i]`: robot i keeps a neighbour table (its labels are kNeighbours).
+  Radio(const Scenario& scenario, std::uint64_t seed, const std::vector<bool>& listens);
+
+  /// At time t [s]: the broadcasts due now go on the air, then every broadcast whose latency has
+  /// passed is received. `robots` holds every robot's state now, in scenario order.
+  void tick(double t, const std::vector<RadioState>& robots);
+
+  /// The neighbour table of robot i (empty for a robot that does not listen).
+  const NeighbourTableD& table(std::size_t i) const { return tables_[i]; }
+
+ private:
+  struct Broadcast {
+    double arrival = 0;      // when it is received [s]
+    std::uint32_t from = 0;  // sender index
+    std::uint64_t seq = 0;   // sender's message number
+    vpf::NeighbourMessage<double> msg;
+  };
+
+  void receive(const Broadcast& b, const std::vector<RadioState>& robots);
+
+  CommsSpec spec_;
+  std::uint64_t seed_;
+  double period_;
+  std::vector<std::uint64_t> keys_;
+  std::vector<bool> listens_;
+  std::vector<Rng> noise_;
+  std::vector<double> next_send_;
+  std::vector<std::uint64_t> seq_;
+  std::vector<NeighbourTableD> tables_;
+  std::deque<Broadcast> air_;
+  // listeners by grid cell (cell >= range): sorted (cell key, robot index) pairs
+  double cell_ = 1;
+  Vec2d origin_{0, 0};
+  std::vector<std::pair<std::int64_t, std::uint32_t>> cells_;
+};
+
+/// The labels of `spec` applied to a scan taken at `pose` at time t: kOracle keeps the world's,
+/// kNone makes every return static (id -1), kNeighbours classifies with `table` (the core's
+/// rule; a null table gives an unlabelled scan).
+void label_scan(const SensorSpec& spec, const NeighbourTableD* table, const Pose2d& pose, double t,
+                Scan& scan);
+
+}  // namespace vpf::sim
