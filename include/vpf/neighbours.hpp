@@ -39,6 +39,9 @@ struct NeighbourParams {
   T margin = T(0.1);    ///< a hit within r_j + margin of j's predicted centre is j's [m], >= 0
   T stale_time = T(1);  ///< an entry older than this is not used [s], > 0
   T radius = T(0.25);   ///< radius of a neighbour whose message gives none [m], > 0
+  /// weight of a new message against the entry's prediction to its stamp, (0, 1]; 1 keeps
+  /// the newest message as it is
+  T smoothing = T(0.3);
   std::int32_t self_id = -1;  ///< own id: messages from it (a radio echo) are ignored; -1 none
 };
 
@@ -51,19 +54,27 @@ constexpr NeighbourParams<T> default_neighbour_params() noexcept {
 /// kOk when every field of `p` is finite and in range, else kInvalidParams.
 template <class T>
 Status validate(const NeighbourParams<T>& p) noexcept {
-  const bool ok = all_finite(p.margin, p.stale_time, p.radius) && p.margin >= T(0) &&
-                  p.stale_time > T(0) && p.radius > T(0);
+  const bool ok = all_finite(p.margin, p.stale_time, p.radius, p.smoothing) && p.margin >= T(0) &&
+                  p.stale_time > T(0) && p.radius > T(0) && p.smoothing > T(0) &&
+                  p.smoothing <= T(1);
   return ok ? Status::kOk : Status::kInvalidParams;
 }
 
 /// The robots a robot has heard of by radio, at most Capacity of them, stored inline (no heap).
 ///
-/// receive() stores the newest message of each id. Between messages an entry is predicted at
+/// receive() keeps one entry per id: the first message as it is, then each newer one blended
+/// with the entry's prediction to its stamp (weight `smoothing` on the message, on position
+/// and heading; speed, turn rate and radius as sent). Why: the sent pose is noisy (a 5 cm
+/// sigma puts a neighbour's near face outside a 10 cm margin on about 2 % of messages, and its
+/// returns become a static obstacle in front of this robot for a tick), while the sent
+/// velocity is what the neighbour drives, so the prediction is good and averaging over a
+/// few messages removes most of the noise. Between messages an entry is predicted at
 /// constant (v, omega) along the exact arc from its stamp; an entry older than stale_time is
-/// not used (and is the first to be overwritten). When the table is full of fresh entries, a
-/// message from a new id replaces the entry whose last position is farthest from the receiver
-/// if the new one is nearer, else it is dropped; both are reported as kNeighbourOverflow. Why:
-/// the classifier needs the neighbours that can be in the scan, and those are the near ones.
+/// not used (and is the first to be overwritten; a message after that starts afresh). When the
+/// table is full of fresh entries, a message from a new id replaces the entry whose last position
+/// is farthest from the receiver if the new one is nearer, else it is dropped; both are reported as
+/// kNeighbourOverflow. Why: the classifier needs the neighbours that can be in the scan, and those
+/// are the near ones.
 /// @tparam Capacity compile-time number of neighbours, > 0.
 template <class T, int Capacity>
 class NeighbourTable {
@@ -118,7 +129,7 @@ class NeighbourTable {
       Entry& e = entries_[static_cast<std::size_t>(i)];
       if (e.used && e.msg.id == m.id) {
         if (m.stamp >= e.msg.stamp) {
-          e.msg = m;  // out-of-order (older) messages are ignored
+          blend(e, m);  // out-of-order (older) messages are ignored
         }
         return Status::kOk;
       }
@@ -230,8 +241,12 @@ class NeighbourTable {
       int pick = -1;
       for (int j = 0; j < n; ++j) {
         const auto ju = static_cast<std::size_t>(j);
-        const T excess = (hit - centre[ju]).norm() - reach[ju];
-        if (excess <= T(0) && (pick < 0 || excess < best)) {
+        const T d2 = (hit - centre[ju]).squaredNorm();
+        if (!(d2 <= reach[ju] * reach[ju])) {
+          continue;  // the common case, without a square root
+        }
+        const T excess = std::sqrt(d2) - reach[ju];
+        if (pick < 0 || excess < best) {
           best = excess;
           pick = j;
         }
@@ -254,6 +269,22 @@ class NeighbourTable {
     Entry& e = entries_[static_cast<std::size_t>(i)];
     e.used = true;
     e.msg = m;
+  }
+
+  // the entry's prediction to m's stamp moved toward m by `smoothing`; m as it is when the
+  // entry is stale
+  void blend(Entry& e, const NeighbourMessage<T>& m) noexcept {
+    Pose2<T> p;
+    if (!predict(e, m.stamp, p)) {
+      e.msg = m;
+      return;
+    }
+    const T k = params_.smoothing;
+    NeighbourMessage<T> out = m;
+    out.pose.x = p.x + k * (m.pose.x - p.x);
+    out.pose.y = p.y + k * (m.pose.y - p.y);
+    out.pose.theta = wrap(p.theta + k * wrap(m.pose.theta - p.theta));
+    e.msg = out;
   }
 
   // constant (v, omega) from the stamp to `now`; a message from the future is taken as now

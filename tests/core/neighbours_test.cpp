@@ -176,6 +176,37 @@ TYPED_TEST(NeighboursTyped, MovingNeighbourIsPredictedForward) {
   EXPECT_NEAR(double(p.x), 1.0, 1e-5);
 }
 
+TYPED_TEST(NeighboursTyped, NoisyMessagesAreAveragedAlongThePrediction) {
+  using T = TypeParam;
+  const Vec2<T> self(T(0), T(0));
+  // a neighbour driving +x at 0.5 m/s, its sent y alternating +-0.1 m about the truth (y = 1)
+  NeighbourTable<T, 4> table;
+  for (int k = 0; k <= 20; ++k) {
+    const double t = 0.1 * k;
+    const double noise = k % 2 == 0 ? 0.1 : -0.1;
+    ASSERT_EQ(table.receive(message<T>(1, 0.5 * t, 1.0 + noise, 0.0, 0.5, 0.0, t), self),
+              Status::kOk);
+  }
+  Pose2<T> p;
+  ASSERT_TRUE(table.predicted(1, T(2), p));
+  EXPECT_NEAR(double(p.x), 1.0, 1e-4);           // the velocity carries it: no lag
+  EXPECT_LT(std::abs(double(p.y) - 1.0), 0.04);  // a tenth-metre error averaged to < 4 cm
+  // smoothing 1 keeps the newest message as it is
+  NeighbourParams<T> raw = default_neighbour_params<T>();
+  raw.smoothing = T(1);
+  NeighbourTable<T, 4> newest(raw);
+  ASSERT_EQ(newest.receive(message<T>(1, 0.0, 0.9, 0.0, 0.0, 0.0, 0.0), self), Status::kOk);
+  ASSERT_EQ(newest.receive(message<T>(1, 0.0, 1.1, 0.0, 0.0, 0.0, 0.1), self), Status::kOk);
+  ASSERT_TRUE(newest.predicted(1, T(0.1), p));
+  EXPECT_NEAR(double(p.y), 1.1, 1e-6);
+  // after a silence longer than stale_time a message starts afresh
+  ASSERT_EQ(table.receive(message<T>(1, 5.0, 1.0, 0.0, 0.0, 0.0, 4.0), self), Status::kOk);
+  ASSERT_TRUE(table.predicted(1, T(4), p));
+  EXPECT_NEAR(double(p.x), 5.0, 1e-5);
+  raw.smoothing = T(0);
+  EXPECT_EQ(validate(raw), Status::kInvalidParams);
+}
+
 TYPED_TEST(NeighboursTyped, FullTableKeepsTheNearestNeighbours) {
   using T = TypeParam;
   const Vec2<T> self(T(0), T(0));

@@ -389,6 +389,60 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   }
 }
 
+TEST(ScenarioTest, ScanLabelsAndCommsAreReadPerRobotAndCanonical) {
+  // the default is the oracle (issue #19), written out like every resolved key
+  const Scenario np = sim::load_scenario("narrow_passage");
+  for (const auto& r : np.robots) {
+    EXPECT_EQ(r.sensor.labels, sim::SensorSpec::Labels::kOracle) << r.name;
+  }
+  const std::string canon = sim::canonical_text(np);
+  EXPECT_NE(canon.find("\nlabels = \"oracle\"\nlabel_margin = 0.1\n"), std::string::npos);
+  EXPECT_NE(canon.find("\n[comms]\nrate_hz = 10.0\nlatency_s = 0.1\nloss = 0.05\n"),
+            std::string::npos);
+  TempDir dir;
+  const std::string path = dir.write("labels.toml", std::string(R"(description = "labels"
+[world]
+min = [0, 0]
+max = [10, 10]
+[sensor]
+labels = "neighbours"
+[comms]
+rate_hz = 5
+latency_s = 0.2
+loss = 0.1
+position_sigma_m = 0.02
+heading_sigma_deg = 2
+range_m = 8
+stale_s = 0.5
+[[robots]]
+name = "A"
+start = { x = 1, y = 1 }
+goal = [8, 8]
+[[robots]]
+name = "B"
+start = { x = 8, y = 1 }
+goal = [1, 8]
+[robots.sensor]
+labels = "none"
+label_margin = 0.2
+)"));
+  const Scenario s = sim::load_scenario(path);
+  EXPECT_EQ(s.robots[0].sensor.labels, sim::SensorSpec::Labels::kNeighbours);
+  EXPECT_EQ(s.robots[1].sensor.labels, sim::SensorSpec::Labels::kNone);
+  EXPECT_DOUBLE_EQ(s.robots[1].sensor.label_margin, 0.2);
+  EXPECT_DOUBLE_EQ(s.comms.rate_hz, 5);
+  EXPECT_DOUBLE_EQ(s.comms.latency_s, 0.2);
+  EXPECT_DOUBLE_EQ(s.comms.loss, 0.1);
+  EXPECT_DOUBLE_EQ(s.comms.position_sigma, 0.02);
+  EXPECT_NEAR(s.comms.heading_sigma, 2 * kDeg, 1e-15);
+  EXPECT_DOUBLE_EQ(s.comms.range, 8);
+  EXPECT_DOUBLE_EQ(s.comms.stale_s, 0.5);
+  // an override changes the labels of every robot that does not set its own, and the hash
+  const Scenario o = sim::load_scenario("narrow_passage", {{"sensor.labels", "\"none\""}});
+  EXPECT_EQ(o.robots[0].sensor.labels, sim::SensorSpec::Labels::kNone);
+  EXPECT_NE(sim::canonical_text(o), canon);
+}
+
 TEST(ScenarioTest, VortexSignIsTheWarehouseTrafficRuleAndGoalElsewhere) {
   const Scenario wh = sim::load_scenario("warehouse_1000");
   ASSERT_FALSE(wh.robots.empty());
@@ -764,6 +818,20 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
       {"bad vortex sign", m + "\n[robots.controller]\nvortex_sign = \"right\"\n", ":14:15: ",
        "robots[0].controller.vortex_sign: unknown value \"right\" (expected one of \"goal\", "
        "\"ccw\", \"cw\")"},
+      {"bad labels", m + "\n[robots.sensor]\nlabels = \"truth\"\n", ":14:10: ",
+       "robots[0].sensor.labels: unknown value \"truth\" (expected one of \"none\", "
+       "\"neighbours\", \"oracle\")"},
+      {"label margin", m + "\n[sensor]\nlabel_margin = 2\n",
+       ":14:16: ", "sensor.label_margin: must be <= 1 m"},
+      {"comms loss over 1", m + "\n[comms]\nloss = 1.5\n",
+       ":14:8: ", "comms.loss: must be in [0, 1]"},
+      {"comms rate 0", m + "\n[comms]\nrate_hz = 0\n", ":14:11: ", "comms.rate_hz: must be > 0"},
+      {"comms latency", m + "\n[comms]\nlatency_s = -1\n",
+       ":14:13: ", "comms.latency_s: must be >= 0"},
+      {"comms unknown key", m + "\n[comms]\nbandwidth = 1\n",
+       ":14:1: ", "comms.bandwidth: unknown key"},
+      {"comms radians", m + "\n[comms]\nheading_sigma = 1\n",
+       ":14:1: ", "comms.heading_sigma: angles are given in degrees"},
       {"world inverted", "description = \"x\"\n[world]\nmin = [0, 0]\nmax = [0, 10]\n",
        ":4:7: ", "world.max: world max must exceed min"},
       {"world min not a pair", "description = \"x\"\n[world]\nmin = [0]\nmax = [1, 1]\n",
