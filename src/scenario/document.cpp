@@ -345,34 +345,28 @@ void Builder::read_comms(Tab& top) {
   }
   Tab t(ctx, it->table(), "comms");
   CommsSpec& c = sc.comms;
-  if (auto m = t.get("rate_hz")) {
-    c.rate_hz = positive(*m);
-    m->require(c.rate_hz <= 1000, "must be <= 1000 Hz, got " + fmt(c.rate_hz));
-  }
-  if (auto m = t.get("latency_s")) {
-    c.latency_s = non_negative(*m);
-    m->require(c.latency_s <= 10, "must be <= 10 s, got " + fmt(c.latency_s));
+  // a key with its lower bound (> 0 or >= 0) and an upper one in its unit
+  const auto bounded = [&](const char* key, double (*lower)(const Item&), double max,
+                           const char* unit, double& out) {
+    auto m = t.get(key);
+    if (m) {
+      out = lower(*m);
+      m->require(out <= max, "must be <= " + fmt(max) + " " + unit + ", got " + fmt(out));
+    }
+    return m.has_value();
+  };
+  bounded("rate_hz", positive, 1000, "Hz", c.rate_hz);
+  bounded("latency_s", non_negative, 10, "s", c.latency_s);
+  bounded("position_sigma_m", non_negative, 10, "m", c.position_sigma);
+  bounded("range_m", positive, 1000, "m", c.range);
+  bounded("stale_s", positive, 60, "s", c.stale_s);
+  double heading_deg = 0;
+  if (bounded("heading_sigma_deg", non_negative, 180, "degrees", heading_deg)) {
+    c.heading_sigma = heading_deg * kDegToRad;
   }
   if (auto m = t.get("loss")) {
     c.loss = non_negative(*m);
     m->require(c.loss <= 1, "must be in [0, 1], got " + fmt(c.loss));
-  }
-  if (auto m = t.get("position_sigma_m")) {
-    c.position_sigma = non_negative(*m);
-    m->require(c.position_sigma <= 10, "must be <= 10 m, got " + fmt(c.position_sigma));
-  }
-  if (auto m = t.get("heading_sigma_deg")) {
-    const double x = non_negative(*m);
-    m->require(x <= 180, "must be <= 180 degrees, got " + fmt(x));
-    c.heading_sigma = x * kDegToRad;
-  }
-  if (auto m = t.get("range_m")) {
-    c.range = positive(*m);
-    m->require(c.range <= 1000, "must be <= 1000 m, got " + fmt(c.range));
-  }
-  if (auto m = t.get("stale_s")) {
-    c.stale_s = positive(*m);
-    m->require(c.stale_s <= 60, "must be <= 60 s, got " + fmt(c.stale_s));
   }
   t.finish({{"heading_sigma", "angles are given in degrees: use heading_sigma_deg"}});
 }

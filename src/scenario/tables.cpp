@@ -183,10 +183,9 @@ void read_sensor(const Ctx& ctx, const toml::table& t, const std::string& path, 
     s.angle_jitter = non_negative(*it) * kDegToRad;
   }
   if (auto it = tab.get("labels")) {
-    const std::size_t k = it->choice({"none", "neighbours", "oracle"});
-    s.labels = k == 0   ? SensorSpec::Labels::kNone
-               : k == 1 ? SensorSpec::Labels::kNeighbours
-                        : SensorSpec::Labels::kOracle;
+    constexpr SensorSpec::Labels kLabels[] = {
+        SensorSpec::Labels::kNone, SensorSpec::Labels::kNeighbours, SensorSpec::Labels::kOracle};
+    s.labels = kLabels[it->choice({"none", "neighbours", "oracle"})];
   }
   if (auto it = tab.get("label_margin")) {
     s.label_margin = non_negative(*it);

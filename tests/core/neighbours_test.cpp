@@ -78,6 +78,25 @@ template <class T>
   return ::testing::AssertionSuccess();
 }
 
+// the plain scan of `s` classified by `table` at `now` has the true labels
+template <class T, int C>
+::testing::AssertionResult labels_as_truth(const NeighbourTable<T, C>& table, const Pose2<T>& self,
+                                           T now, const Scans<T>& s) {
+  RayScan<T, 360> got = s.plain;
+  const Status st = table.classify(self, now, got);
+  if (st != Status::kOk) {
+    return ::testing::AssertionFailure() << "classify: " << to_string(st);
+  }
+  return same_labels(got, s.truth);
+}
+
+// x [m] of neighbour `id` predicted at `now`; NaN when the table does not know it
+template <class T, int C>
+double predicted_x(const NeighbourTable<T, C>& table, std::int32_t id, T now) {
+  Pose2<T> p;
+  return table.predicted(id, now, p) ? double(p.x) : std::nan("");
+}
+
 template <class T>
 class NeighboursTyped : public ::testing::Test {};
 
@@ -91,10 +110,8 @@ TYPED_TEST(NeighboursTyped, ReturnInsideTheMarginIsTheNeighbours) {
   NeighbourTable<T, 8> table;
   ASSERT_EQ(table.receive(message<T>(7, 1.5, 0.06, 0.0, 0.0, 0.0, 10.0), self.position()),
             Status::kOk);
-  RayScan<T, 360> got = s.plain;
-  ASSERT_EQ(table.classify(self, T(10), got), Status::kOk);
   EXPECT_GT(robot_rays(s.truth, 7), 10);
-  EXPECT_TRUE(same_labels(got, s.truth));
+  EXPECT_TRUE(labels_as_truth(table, self, T(10), s));
 }
 
 TYPED_TEST(NeighboursTyped, WallJustBehindANeighbourStaysStatic) {
@@ -124,10 +141,8 @@ TYPED_TEST(NeighboursTyped, StaleNeighbourIsNotUsed) {
   NeighbourTable<T, 8> table;  // stale after 1 s
   ASSERT_EQ(table.receive(message<T>(4, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0), self.position()),
             Status::kOk);
+  EXPECT_TRUE(labels_as_truth(table, self, T(2.9), s));  // 0.9 s old: used
   RayScan<T, 360> got = s.plain;
-  ASSERT_EQ(table.classify(self, T(2.9), got), Status::kOk);
-  EXPECT_TRUE(same_labels(got, s.truth));  // 0.9 s old: used
-  got = s.plain;
   ASSERT_EQ(table.classify(self, T(3.2), got), Status::kOk);
   EXPECT_EQ(robot_rays(got, 4), 0);  // 1.2 s old: an unlabelled scan
   EXPECT_TRUE(same_labels(got, s.plain));
@@ -150,13 +165,9 @@ TYPED_TEST(NeighboursTyped, NeighbourThatStoppedIsStillClassified) {
   ASSERT_EQ(table.receive(message<T>(2, 0.9, -1.2, 0.0, 0.4, 0.0, 5.5), self.position()),
             Status::kOk);
   const Scans<T> s = scans(self, {}, {{1.2, -1.2, 0.25, 2}});
-  RayScan<T, 360> got = s.plain;
-  ASSERT_EQ(table.classify(self, T(6.8), got), Status::kOk);
-  EXPECT_GT(robot_rays(got, 2), 5);
-  EXPECT_TRUE(same_labels(got, s.truth));
-  Pose2<T> p;
-  ASSERT_TRUE(table.predicted(2, T(6.8), p));
-  EXPECT_NEAR(double(p.x), 1.2, 1e-5);
+  EXPECT_GT(robot_rays(s.truth, 2), 5);
+  EXPECT_TRUE(labels_as_truth(table, self, T(6.8), s));
+  EXPECT_NEAR(predicted_x(table, 2, T(6.8)), 1.2, 1e-5);
 }
 
 TYPED_TEST(NeighboursTyped, MovingNeighbourIsPredictedForward) {
@@ -168,12 +179,8 @@ TYPED_TEST(NeighboursTyped, MovingNeighbourIsPredictedForward) {
   ASSERT_EQ(table.receive(message<T>(5, 0.6, 1.0, 0.0, 0.5, 0.0, 1.0), self.position()),
             Status::kOk);
   const Scans<T> s = scans(self, {}, {{1.0, 1.0, 0.25, 5}});
-  RayScan<T, 360> got = s.plain;
-  ASSERT_EQ(table.classify(self, T(1.8), got), Status::kOk);
-  EXPECT_TRUE(same_labels(got, s.truth));
-  Pose2<T> p;
-  ASSERT_TRUE(table.predicted(5, T(1.8), p));
-  EXPECT_NEAR(double(p.x), 1.0, 1e-5);
+  EXPECT_TRUE(labels_as_truth(table, self, T(1.8), s));
+  EXPECT_NEAR(predicted_x(table, 5, T(1.8)), 1.0, 1e-5);
 }
 
 TYPED_TEST(NeighboursTyped, NoisyMessagesAreAveragedAlongThePrediction) {
