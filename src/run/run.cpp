@@ -913,11 +913,19 @@ std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
   constexpr std::uint64_t kBase = 48ULL << 20;         // process, libraries, empty world
   constexpr std::uint64_t kPerRobotRest = 4ULL << 10;  // Box2D, FCL, scans, metrics
   constexpr std::uint64_t kPerShape = 2ULL << 10;      // an obstacle or station in both engines
+  constexpr std::uint64_t kPerBroadcast = 128;         // a radio message on the air (issue #19)
   std::uint64_t bytes = kBase;
+  // with a listener, the radio: a table per robot and every robot's broadcasts on the air
+  // (one per tick each, for the latency)
+  const bool radio = std::any_of(scenario.robots.begin(), scenario.robots.end(), [](const auto& r) {
+    return r.sensor.labels == SensorSpec::Labels::kNeighbours;
+  });
+  const double on_air = std::ceil(scenario.comms.latency_s / scenario.control_period) + 1;
   for (const RobotSpec& r : scenario.robots) {
     bytes += sizeof(Bot) + kPerRobotRest;
-    if (r.sensor.labels == SensorSpec::Labels::kNeighbours) {
-      bytes += sizeof(NeighbourTableD) + sizeof(RadioState);
+    if (radio && on_air < 1e7) {
+      bytes += sizeof(NeighbourTableD) + sizeof(RadioState) +
+               static_cast<std::uint64_t>(on_air) * kPerBroadcast;
     }
     bytes += r.controller == "agv"                  ? sizeof(AgvCtl)
              : r.role == RobotSpec::Role::kFollower ? sizeof(FollowCtl)
