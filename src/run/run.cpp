@@ -32,6 +32,8 @@
 ///   static, traffic_patience 8 s of waiting for it, then the 8 s trap window); it is stopped.
 ///   An AGV in its safety stop (Mode::kWaiting) is never stuck: it waits for the way to clear,
 ///   as a plant's vehicle does (its waiting time and `blocked` say what that cost).
+/// - circulation_failed: a goal seeker's escape episode hit its time limit T_circ (method.md
+///   §5.3 counts leaving circulation by timeout as a failure); it is stopped there.
 /// - timeout: none of the above by t_max. In `paper` termination the run ends when the first
 ///   goal-seeking robot is delivered: followers then succeed if within 0.5 m of their slot,
 ///   every other robot that is not done gets "timeout".
@@ -86,6 +88,7 @@
 #include "common/rng.hpp"
 #include "run/mission.hpp"
 #include "run/radio.hpp"
+#include "run/robot_model.hpp"
 #include "world/clearance.hpp"
 #include "world/sensor.hpp"
 #include "world/world.hpp"
@@ -140,6 +143,9 @@ struct Bot {
   Rng laser_rng{0, 0, Purpose::kLaser};
   Rng leader_rng{0, 0, Purpose::kLeader};
   Rng chain_rng{0, 0, Purpose::kChain};
+  Localiser loc;                   ///< the pose its controller gets (issue #19)
+  Drive drive;                     ///< how its wheels follow the commands
+  vpf::Command<double> applied{};  ///< the velocity it drives with in this tick
   vpf::Command<double> cmd{};
   vpf::Command<double> prev_cmd{};
   vpf::Mode mode = vpf::Mode::kStopped;
@@ -155,6 +161,9 @@ struct Bot {
   int blocked_ticks = 0;     ///< ticks the follower has been held still away from its slot
   int block_hold_ticks = 0;  ///< ticks left following the robot in front after a block
   Anchor stuck_anchor, park_anchor;
+  /// §5.3's stuck rule, reported beside the run's own: still in any mode while not done
+  Anchor still_anchor;
+  double longest_still = 0;  ///< [s] the longest such stillness
   bool in_contact = false;
   // metrics
   double path = 0;
@@ -324,6 +333,8 @@ struct Simulation::Impl {
       b.laser_rng = Rng(seed, key, Purpose::kLaser);
       b.leader_rng = Rng(seed, key, Purpose::kLeader);
       b.chain_rng = Rng(seed, key, Purpose::kChain);
+      b.loc = Localiser(b.spec->localisation, tc, Rng(seed, key, Purpose::kLocalisation));
+      b.drive = Drive(b.spec->actuators, tc);
       if (b.spec->controller == "agv") {
         routes[i] = agv_route(i, routes);
         b.agv_ctl = std::make_unique<AgvCtl>(b.params);
@@ -337,6 +348,7 @@ struct Simulation::Impl {
       }
       b.target = b.leader;
       b.stuck_anchor.reset(starts[i].position(), 0);
+      b.still_anchor.reset(starts[i].position(), 0);
       b.park_anchor.reset(starts[i].position(), 0);
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -503,6 +515,10 @@ struct Simulation::Impl {
     if (st == vpf::Status::kDelivered) {
       finish_robot(b, "success", t);
       goal_delivered_now = true;
+    } else if (b.goal_ctl && b.goal_ctl->info().circulation_failed) {
+      // an escape ended by T_circ is a failure of its own (method.md §5.3): the robot stops
+      finish_robot(b, "circulation_failed", t);
+      lose(b);
     }
   }
 
@@ -621,11 +637,12 @@ struct Simulation::Impl {
     for (std::size_t i = 0; i < n; ++i) {
       Bot& b = bots[i];
       const int ii = static_cast<int>(i);
-      const Pose2d pose = world->robot_pose(ii);
       b.cmd = {};
       if (b.done) {
         continue;
       }
+      // the controller knows its pose from localisation; the laser is cast from the true one
+      const Pose2d pose = b.loc.update(world->robot_pose(ii));
       scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, scan);
       label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, pose, t, scan);
       if (b.follow_ctl) {
@@ -717,6 +734,9 @@ struct Simulation::Impl {
 
   /// Integrates all robots for T_c in sub-steps, clearance after every sub-step.
   void integrate() {
+    for (auto& b : bots) {
+      b.applied = b.done ? vpf::Command<double>{} : b.drive.step(b.cmd);
+    }
     for (int s = 0; s < substeps; ++s) {
       for (std::size_t i = 0; i < n; ++i) {
         Bot& b = bots[i];
@@ -725,7 +745,7 @@ struct Simulation::Impl {
         }
         const int ii = static_cast<int>(i);
         const Pose2d p0 = world->robot_pose(ii);
-        const Pose2d p1 = vpf::integrate_unicycle(p0, b.cmd, h);
+        const Pose2d p1 = vpf::integrate_unicycle(p0, b.applied, h);
         if (world->set_robot_pose(ii, p1)) {
           b.path += (p1.position() - p0.position()).norm();
         }
@@ -733,7 +753,7 @@ struct Simulation::Impl {
       check_clearance(t + static_cast<double>(s + 1) * h);
     }
     for (auto& b : bots) {
-      b.prev_cmd = b.cmd;
+      b.prev_cmd = b.applied;  // what its odometry measured: the velocity others are told
     }
   }
 
@@ -747,6 +767,8 @@ struct Simulation::Impl {
         continue;
       }
       const Vec2d p = world->robot_pose(static_cast<int>(i)).position();
+      b.longest_still =
+          std::max(b.longest_still, b.still_anchor.still_for(p, t_end, term.stuck_distance));
       if (b.mode == vpf::Mode::kCirculate || (b.agv_ctl && b.mode == vpf::Mode::kWaiting)) {
         b.stuck_anchor.reset(p, t_end);
         continue;
@@ -825,6 +847,7 @@ struct Simulation::Impl {
       r.formation_max_psi_rad = b.max_psi;
     }
     r.circulation_episodes = b.circ_episodes;
+    r.longest_still_s = b.longest_still;
     r.waiting_time_s = static_cast<double>(b.wait_ticks) * tc;
     // a stop as long as the stuck rule's, or still stopped when the run ended without it
     r.blocked =
@@ -857,7 +880,7 @@ struct Simulation::Impl {
     if (!all_success) {
       // the run's outcome names the worst failure class among the robots
       out.outcome = "failure";
-      for (const char* o : {"timeout", "stuck", "collision"}) {
+      for (const char* o : {"timeout", "stuck", "circulation_failed", "collision"}) {
         for (const auto& r : out.robots) {
           if (r.outcome == o) {
             out.outcome = o;
