@@ -26,7 +26,9 @@ enum class Purpose : std::uint64_t {
   kLeader = 3,        ///< leader-measurement noise
   kClutter = 4,       ///< procedural clutter (world-level: robot = kWorldStream)
   kEvents = 5,        ///< scripted events (reserved)
+  kRadio = 6,         ///< noise of a robot's radio broadcasts (issue #19)
   kLocalisation = 7,  ///< localisation fix error and odometry drift (issue #19)
+  kChain = 8,         ///< a follower's measurements of chain candidates (issue #19)
 };
 
 /// Robot index used for streams that belong to the world rather than a robot.

@@ -50,6 +50,7 @@ void Builder::build() {
   read_events(top, shape_names);
   read_clutter(top);
   check_clutter_route();
+  read_comms(top);
   top.forbid("name", "the scenario's name is its file name; remove this key");
   top.finish();
 }
@@ -335,6 +336,39 @@ void Builder::read_clutter(Tab& top) {
   t.finish();
   clutter_item = it;
   route_inflation_item = t.get("route_inflation");
+}
+
+void Builder::read_comms(Tab& top) {
+  auto it = top.get("comms");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "comms");
+  CommsSpec& c = sc.comms;
+  // a key with its lower bound (> 0 or >= 0) and an upper one in its unit
+  const auto bounded = [&](const char* key, double (*lower)(const Item&), double max,
+                           const char* unit, double& out) {
+    auto m = t.get(key);
+    if (m) {
+      out = lower(*m);
+      m->require(out <= max, "must be <= " + fmt(max) + " " + unit + ", got " + fmt(out));
+    }
+    return m.has_value();
+  };
+  bounded("rate_hz", positive, 1000, "Hz", c.rate_hz);
+  bounded("latency_s", non_negative, 10, "s", c.latency_s);
+  bounded("position_sigma_m", non_negative, 10, "m", c.position_sigma);
+  bounded("range_m", positive, 1000, "m", c.range);
+  bounded("stale_s", positive, 60, "s", c.stale_s);
+  double heading_deg = 0;
+  if (bounded("heading_sigma_deg", non_negative, 180, "degrees", heading_deg)) {
+    c.heading_sigma = heading_deg * kDegToRad;
+  }
+  if (auto m = t.get("loss")) {
+    c.loss = non_negative(*m);
+    m->require(c.loss <= 1, "must be in [0, 1], got " + fmt(c.loss));
+  }
+  t.finish({{"heading_sigma", "angles are given in degrees: use heading_sigma_deg"}});
 }
 
 }  // namespace vpf::sim::loader
