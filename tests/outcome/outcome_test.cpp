@@ -504,6 +504,106 @@ TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
   EXPECT_TRUE(safe(b));
 }
 
+// README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with the labels a real
+// robot has. "neighbours" (its own classifier fed by the simulated radio) keeps every cell of
+// the table; "none" (a plain laser, no radio) costs narrow_passage 44 seeds and nothing else.
+struct LabelCell {
+  const char* scenario;
+  const char* labels;
+  int successes;  // of seeds 0:100, vpf
+};
+
+void PrintTo(const LabelCell& c, std::ostream* os) {
+  *os << c.scenario << " labels=" << c.labels << " " << c.successes << "/100";
+}
+
+const std::vector<LabelCell>& label_table() {
+  static const std::vector<LabelCell> cells = [] {
+    std::vector<LabelCell> v;
+    for (const char* sc : {"wall", "dish", "u_trap", "clutter", "narrow_passage", "transfer_1",
+                           "transfer_2", "transfer_3", "dynamic_obstacle"}) {
+      const bool clutter = std::string(sc) == "clutter";
+      const bool passage = std::string(sc) == "narrow_passage";
+      v.push_back({sc, "neighbours", clutter ? 99 : 100});
+      v.push_back({sc, "none", clutter ? 99 : passage ? 56 : 100});
+    }
+    return v;
+  }();
+  return cells;
+}
+
+Scenario with_labels(const LabelCell& c) {
+  return load_scenario(c.scenario, {{"sensor.labels", std::string("\"") + c.labels + "\""}}, "vpf");
+}
+
+std::string label_name(const ::testing::TestParamInfo<LabelCell>& i) {
+  return std::string(i.param.scenario) + "_" + i.param.labels;
+}
+
+class OutcomeLabels : public ::testing::TestWithParam<LabelCell> {};
+
+TEST_P(OutcomeLabels, FirstSeedsAgreeWithTheLabelsTable) {
+  const LabelCell& c = GetParam();
+  const Scenario s = with_labels(c);
+  std::vector<Seed> seeds;
+  for (int k = 0; k < kFastSeeds; ++k) {
+    seeds.push_back(summarize(run_seed(s, static_cast<std::uint64_t>(k), no_trajectory())));
+  }
+  const int n = successes(seeds);
+  EXPECT_GE(n, std::max(0, c.successes - (100 - kFastSeeds))) << outcomes(seeds);
+  EXPECT_LE(n, std::min(kFastSeeds, c.successes)) << outcomes(seeds);
+  EXPECT_TRUE(safe(seeds));
+}
+
+INSTANTIATE_TEST_SUITE_P(LabelsTable, OutcomeLabels, ::testing::ValuesIn(label_table()),
+                         label_name);
+
+class OutcomeBarsLabels : public ::testing::TestWithParam<LabelCell> {};
+
+TEST_P(OutcomeBarsLabels, HundredSeedsGiveTheLabelsTableCount) {
+  const LabelCell& c = GetParam();
+  const std::vector<Seed> seeds = run_seeds(with_labels(c), 0, 100, jobs());
+  ASSERT_EQ(seeds.size(), 100u);
+  if (c.successes == 100) {
+    EXPECT_EQ(successes(seeds), 100) << outcomes(seeds);
+  } else {
+    EXPECT_NEAR(successes(seeds), c.successes, kBarTolerance) << outcomes(seeds);
+  }
+  EXPECT_TRUE(safe(seeds));
+}
+
+INSTANTIATE_TEST_SUITE_P(LabelsTable, OutcomeBarsLabels, ::testing::ValuesIn(label_table()),
+                         label_name);
+
+// data/scenarios/README.md, "Localisation and drive": vpf with the realistic localisation and
+// drive (still off by default, issue #19) over seeds 0:100. narrow_passage falls to 87 with
+// collisions in 8 seeds, which is why the models stay off; the table's other cells are 98
+// (clutter) or 100.
+TEST(OutcomeBarsRobotModel, RealisticLocalisationAndDriveGiveTheDocumentedCounts) {
+  const std::vector<std::pair<std::string, std::string>> real = {{"localisation.mode", "\"model\""},
+                                                                 {"actuators.a_max", "1"},
+                                                                 {"actuators.alpha_max", "3"},
+                                                                 {"actuators.latency", "0.1"}};
+  for (const char* sc : {"wall", "dish", "u_trap", "clutter", "narrow_passage", "transfer_1",
+                         "transfer_2", "transfer_3", "dynamic_obstacle"}) {
+    const std::vector<Seed> seeds = run_seeds(load_scenario(sc, real, "vpf"), 0, 100, jobs());
+    ASSERT_EQ(seeds.size(), 100u) << sc;
+    const std::string name(sc);
+    if (name == "narrow_passage") {
+      EXPECT_NEAR(successes(seeds), 87, kBarTolerance) << outcomes(seeds);
+      const auto collided = std::count_if(seeds.begin(), seeds.end(), [](const Seed& s) {
+        return s.outcome == "collision";
+      });
+      EXPECT_NEAR(static_cast<double>(collided), 8, kBarTolerance);
+    } else {
+      EXPECT_NEAR(successes(seeds), name == "clutter" ? 98 : 100,
+                  name == "clutter" ? kBarTolerance : 0)
+          << sc << outcomes(seeds);
+      EXPECT_TRUE(safe(seeds)) << sc;
+    }
+  }
+}
+
 // README, "At scale": seed 0 of warehouse_1000 delivers 926 of 1,000 within 900 s with zero
 // collisions, 43 robots circulation_failed (data/scenarios/README.md); about 7 minutes on one
 // core. The issue's bar is 90 %; the tolerance, 1 % of the robots, is for another libm.
