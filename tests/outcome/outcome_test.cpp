@@ -292,21 +292,31 @@ double median_success_time(const std::vector<Seed>& seeds) {
 
 class Outcome : public ::testing::TestWithParam<Cell> {};
 
-TEST_P(Outcome, FirstSeedsAgreeWithTheReadmeTable) {
-  const Cell& c = GetParam();
-  const Scenario s = load_scenario(c.scenario, {}, c.controller);
+std::vector<Seed> first_seeds(const Scenario& s) {
   std::vector<Seed> seeds;
   for (int k = 0; k < kFastSeeds; ++k) {
     seeds.push_back(summarize(run_seed(s, static_cast<std::uint64_t>(k), no_trajectory())));
   }
-  // the first 3 of the table's 100 seeds fail at most 100 - S times and succeed at most S times
-  const int n = successes(seeds);
-  EXPECT_GE(n, std::max(0, c.successes - (100 - kFastSeeds))) << outcomes(seeds);
-  EXPECT_LE(n, std::min(kFastSeeds, c.successes)) << outcomes(seeds);
+  return seeds;
+}
+
+// The first 3 of a table's 100 seeds fail at most 100 - S times and succeed at most S times:
+// do `n` of them agree with S of 100?
+::testing::AssertionResult agrees(int n, int of_100, const std::vector<Seed>& seeds) {
+  if (n >= std::max(0, of_100 - (100 - kFastSeeds)) && n <= std::min(kFastSeeds, of_100)) {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << n << " of the first " << kFastSeeds << " seeds cannot be part of " << of_100
+         << "/100:" << outcomes(seeds);
+}
+
+TEST_P(Outcome, FirstSeedsAgreeWithTheReadmeTable) {
+  const Cell& c = GetParam();
+  const std::vector<Seed> seeds = first_seeds(load_scenario(c.scenario, {}, c.controller));
+  EXPECT_TRUE(agrees(successes(seeds), c.successes, seeds));
   if (c.method_stuck_successes >= 0) {
-    const int m = method_stuck_successes(seeds);
-    EXPECT_GE(m, std::max(0, c.method_stuck_successes - (100 - kFastSeeds))) << outcomes(seeds);
-    EXPECT_LE(m, std::min(kFastSeeds, c.method_stuck_successes)) << outcomes(seeds);
+    EXPECT_TRUE(agrees(method_stuck_successes(seeds), c.method_stuck_successes, seeds));
   }
   EXPECT_TRUE(safe(seeds));
 }
@@ -544,14 +554,8 @@ class OutcomeLabels : public ::testing::TestWithParam<LabelCell> {};
 
 TEST_P(OutcomeLabels, FirstSeedsAgreeWithTheLabelsTable) {
   const LabelCell& c = GetParam();
-  const Scenario s = with_labels(c);
-  std::vector<Seed> seeds;
-  for (int k = 0; k < kFastSeeds; ++k) {
-    seeds.push_back(summarize(run_seed(s, static_cast<std::uint64_t>(k), no_trajectory())));
-  }
-  const int n = successes(seeds);
-  EXPECT_GE(n, std::max(0, c.successes - (100 - kFastSeeds))) << outcomes(seeds);
-  EXPECT_LE(n, std::min(kFastSeeds, c.successes)) << outcomes(seeds);
+  const std::vector<Seed> seeds = first_seeds(with_labels(c));
+  EXPECT_TRUE(agrees(successes(seeds), c.successes, seeds));
   EXPECT_TRUE(safe(seeds));
 }
 
