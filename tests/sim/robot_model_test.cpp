@@ -7,6 +7,7 @@
 #include "run/robot_model.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -95,7 +96,8 @@ TEST(LocaliserTest, DeadReckonsBetweenFixes) {
     LocalisationSpec s = model(1, 0, 0.05);
     s.sigma_xy = 0;
     s.sigma_theta = 0;
-    Localiser noisy(s, kTc, Rng(100 + trial, 1, Purpose::kLocalisation));
+    Localiser noisy(s, kTc,
+                    Rng(static_cast<std::uint64_t>(100 + trial), 1, Purpose::kLocalisation));
     Pose2d t{0, 0, 0};
     (void)noisy.update(t);
     for (int k = 1; k < 10; ++k) {
