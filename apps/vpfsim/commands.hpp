@@ -53,7 +53,9 @@ struct MainOptions {
   bool overwrite = false;
   std::string shard;
   bool quiet = false;
-  bool out_given = false;  ///< --out was on the command line (an empty one is an error)
+  bool out_given = false;      ///< --out was on the command line (an empty one is an error)
+  bool table = true;           ///< the end-of-run table on stdout (compare prints its own)
+  std::string progress_label;  ///< put before the progress line ("pair 3/12 wall/vpf")
 };
 
 struct SlurmArgs {
@@ -75,6 +77,7 @@ struct CompareArgs {
   std::string controllers = "vpf,vpf-reactive,vpf-paper,vpf-kt0,apf,agv";
   std::string seeds = "0:100";
   std::vector<std::string> sets;
+  std::vector<std::string> sweeps;  ///< --sweep KEY=a,b,c (at most two: a grid)
   int jobs = 0;
   std::string out;
   bool quiet = false;

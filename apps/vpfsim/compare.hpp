@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/render.hpp>
+
 #include "csv.hpp"
 #include "report.hpp"
 
@@ -42,6 +44,9 @@ inline constexpr double kMethodStuckTime_s = 10.0;
 struct PairStats {
   std::string scenario;
   std::string controller;
+  /// The point of a `--sweep` grid, (key, value) per swept key in the order given; empty
+  /// without --sweep. Every pair of one compare has the same keys.
+  std::vector<std::pair<std::string, std::string>> sweep;
   int seeds = 0;
   int successes = 0;
   double success_rate = 0;
@@ -104,6 +109,15 @@ inline std::vector<std::vector<std::string>> read_table(std::string_view text,
 inline double num_or_nan(const std::string& s) {
   const auto v = parse_double(s);
   return v ? *v : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// `text` for a Markdown table cell: a '|' would end the cell.
+inline std::string md_cell(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    out += c == '|' ? std::string("\\|") : std::string(1, c);
+  }
+  return out;
 }
 
 }  // namespace detail
@@ -203,6 +217,12 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
   }
   h.str("still_runs").str("successes_method_stuck");
   h.str("method_stuck_low95").str("method_stuck_high95");
+  // with --sweep: one more column per swept key, named by the key (issue #26)
+  if (!pairs.empty()) {
+    for (const auto& kv : pairs.front().sweep) {
+      h.str(kv.first);
+    }
+  }
   std::string out = h.line() + "\n";
   for (const auto& p : pairs) {
     CsvRow r;
@@ -219,6 +239,9 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
     }
     r.integer(p.still_runs).integer(p.successes_method_stuck);
     r.num(p.method_stuck_low).num(p.method_stuck_high);
+    for (const auto& kv : p.sweep) {
+      r.str(kv.second);
+    }
     out += r.line() + "\n";
   }
   return out;
@@ -233,22 +256,34 @@ inline std::string compare_md(const std::vector<PairStats>& pairs, const std::st
   auto f = [](const char* spec, double x) {
     return std::isfinite(x) ? fmt(spec, x) : std::string("–");
   };
-  std::string t =
-      "| scenario | controller | success (95 % CI) | outcomes | time median / p95 [s] | "
-      "min clearance [m] | collisions | pallets | waiting / robot [s] | blocked runs | "
-      "success with §5.3 stuck (95 % CI) |\n";
-  t += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  // with --sweep, the swept keys follow the controller
+  std::string keys, rule;
+  if (!pairs.empty()) {
+    for (const auto& kv : pairs.front().sweep) {
+      keys += " " + kv.first + " |";
+      rule += "---|";
+    }
+  }
+  std::string t = "| scenario | controller |" + keys +
+                  " success (95 % CI) | outcomes | time median / p95 [s] | "
+                  "min clearance [m] | collisions | pallets | waiting / robot [s] | blocked runs | "
+                  "success with §5.3 stuck (95 % CI) |\n";
+  t += "|---|---|" + rule + "---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : pairs) {
+    std::string values;
+    for (const auto& kv : p.sweep) {
+      values += " " + detail::md_cell(kv.second) + " |";
+    }
     std::string outcomes;
     for (const auto& o : outcome_names()) {
       if (p.outcomes.at(o) > 0) {
         outcomes += (outcomes.empty() ? "" : ", ") + o + " " + std::to_string(p.outcomes.at(o));
       }
     }
-    t += "| " + p.scenario + " | " + p.controller + " | " + std::to_string(p.successes) + "/" +
-         std::to_string(p.seeds) + " (" + fmt("%.0f", 100 * p.wilson_low) + "–" +
-         fmt("%.0f", 100 * p.wilson_high) + " %) | " + outcomes + " | " +
-         f("%.1f", p.time_median_s) + " / " + f("%.1f", p.time_p95_s) + " | " +
+    t += "| " + p.scenario + " | " + p.controller + " |" + values + " " +
+         std::to_string(p.successes) + "/" + std::to_string(p.seeds) + " (" +
+         fmt("%.0f", 100 * p.wilson_low) + "–" + fmt("%.0f", 100 * p.wilson_high) + " %) | " +
+         outcomes + " | " + f("%.1f", p.time_median_s) + " / " + f("%.1f", p.time_p95_s) + " | " +
          f("%.3f", p.min_clearance_m) + " | " + std::to_string(p.collisions) + " | " +
          std::to_string(p.pallets_delivered) + "/" + std::to_string(p.pallets) + " | " +
          f("%.1f", p.waiting_mean_s) + " | " + std::to_string(p.blocked_runs) + " | " +
@@ -266,6 +301,62 @@ inline double text_width(std::string_view text, double font_px) {
   return 0.62 * font_px * static_cast<double>(text.size());
 }
 
+namespace detail {
+
+inline const char* chart_colour(std::size_t i) {
+  // Okabe-Ito, colour-blind safe
+  static const char* kColours[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
+                                   "#D55E00", "#56B4E9", "#F0E442", "#000000"};
+  return kColours[i % 8];
+}
+
+/// Where each legend entry goes: (x, row), entries of `swatch_px` + text flowing into rows
+/// that fit between `left` and `width` - 20 px. The number of rows is the last row + 1.
+inline std::vector<std::pair<double, double>> legend_flow(const std::vector<std::string>& names,
+                                                          double left, double width,
+                                                          double swatch_px) {
+  std::vector<std::pair<double, double>> at;
+  double x = left, row = 0;
+  for (const auto& name : names) {
+    const double w = swatch_px + text_width(name, 12) + 24;
+    if (x > left && x + w > width - 20) {
+      x = left;
+      ++row;
+    }
+    at.emplace_back(x, row);
+    x += w;
+  }
+  return at;
+}
+
+/// The opening of a chart: the XML declaration, the <svg> element, a white ground, the title.
+inline std::string chart_open(double width, double height, const std::string& title) {
+  std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt("%.0f", width) + "\" height=\"" +
+       fmt("%.0f", height) + "\" viewBox=\"0 0 " + fmt("%.0f", width) + " " + fmt("%.0f", height) +
+       "\" font-family=\"DejaVu Sans, sans-serif\">\n";
+  s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  s += "<text x=\"" + fmt("%.0f", width / 2) +
+       "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">" + vpf::sim::xml_escape(title) +
+       "</text>\n";
+  return s;
+}
+
+/// Grid lines and labels at 0, 25, ..., 100 % of a rate axis `height` px tall from `top`.
+inline std::string chart_percent_grid(double left, double plot_w, double top, double height) {
+  std::string s;
+  for (int pct = 0; pct <= 100; pct += 25) {
+    const double y = top + height * (1 - pct / 100.0);
+    s += "<line x1=\"" + fmt("%.1f", left) + "\" x2=\"" + fmt("%.1f", left + plot_w) + "\" y1=\"" +
+         fmt("%.1f", y) + "\" y2=\"" + fmt("%.1f", y) + "\" stroke=\"#ddd\"/>\n";
+    s += "<text x=\"" + fmt("%.1f", left - 6) + "\" y=\"" + fmt("%.1f", y + 4) +
+         "\" text-anchor=\"end\" font-size=\"11\">" + std::to_string(pct) + " %</text>\n";
+  }
+  return s;
+}
+
+}  // namespace detail
+
 /// A grouped bar chart of success rates with Wilson intervals, one group per scenario. It sizes
 /// itself to its content: at least 500 px wide, wide enough for the title, the bars and a
 /// legend that wraps into as many rows as it needs, tall enough for the slanted scenario names.
@@ -279,12 +370,9 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
       controllers.push_back(p.controller);
     }
   }
-  // Okabe-Ito, colour-blind safe
-  static const char* kColours[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
-                                   "#D55E00", "#56B4E9", "#F0E442", "#000000"};
   const std::string title = "Success rate per scenario and controller (95 % Wilson interval)";
   constexpr double kBar = 14, kGap = 18, kTop = 50, kHeight = 240, kMargin = 20;
-  constexpr double kLabelPx = 11, kLegendPx = 12, kSlant = 0.5735764363510462;  // sin 35°
+  constexpr double kLabelPx = 11, kSlant = 0.5735764363510462;  // sin 35°
   const double group = kBar * static_cast<double>(controllers.size()) + kGap;
   // the slanted scenario names reach left of their group and below the axis
   double label_len = 0;
@@ -299,34 +387,13 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
   // the plot in the middle when the title or the minimum width make the picture wider
   const double left = std::max(min_left, (width - plot_w) / 2);
   // the legend: entries flow into rows as wide as the picture
-  std::vector<std::pair<double, double>> legend_at;
-  double lx = min_left, row = 0;
-  for (const auto& c : controllers) {
-    const double w = 18 + text_width(c, kLegendPx) + 24;
-    if (lx > min_left && lx + w > width - kMargin) {
-      lx = min_left;
-      ++row;
-    }
-    legend_at.emplace_back(lx, row);
-    lx += w;
-  }
+  const auto legend_at = detail::legend_flow(controllers, min_left, width, 18);
+  const double row = legend_at.empty() ? 0 : legend_at.back().second;
   const double labels_h = 24 + label_len * kSlant;
   const double legend_top = kTop + kHeight + labels_h + 20;
   const double total_h = legend_top + 22.0 * (row + 1) + 10;
-  std::string s = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + fmt("%.0f", width) + "\" height=\"" +
-       fmt("%.0f", total_h) + "\" viewBox=\"0 0 " + fmt("%.0f", width) + " " +
-       fmt("%.0f", total_h) + "\" font-family=\"DejaVu Sans, sans-serif\">\n";
-  s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s += "<text x=\"" + fmt("%.0f", width / 2) +
-       "\" y=\"24\" text-anchor=\"middle\" font-size=\"16\">" + title + "</text>\n";
-  for (int pct = 0; pct <= 100; pct += 25) {
-    const double y = kTop + kHeight * (1 - pct / 100.0);
-    s += "<line x1=\"" + fmt("%.1f", left) + "\" x2=\"" + fmt("%.1f", left + plot_w) + "\" y1=\"" +
-         fmt("%.1f", y) + "\" y2=\"" + fmt("%.1f", y) + "\" stroke=\"#ddd\"/>\n";
-    s += "<text x=\"" + fmt("%.1f", left - 6) + "\" y=\"" + fmt("%.1f", y + 4) +
-         "\" text-anchor=\"end\" font-size=\"11\">" + std::to_string(pct) + " %</text>\n";
-  }
+  std::string s = detail::chart_open(width, total_h, title);
+  s += detail::chart_percent_grid(left, plot_w, kTop, kHeight);
   for (std::size_t g = 0; g < scenarios.size(); ++g) {
     const double x0 = left + kGap / 2 + group * static_cast<double>(g);
     for (std::size_t c = 0; c < controllers.size(); ++c) {
@@ -340,8 +407,9 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
       const double h = kHeight * it->success_rate;
       s += "<rect x=\"" + fmt("%.1f", x) + "\" y=\"" + fmt("%.1f", kTop + kHeight - h) +
            "\" width=\"" + fmt("%.1f", kBar - 2) + "\" height=\"" + fmt("%.1f", h) + "\" fill=\"" +
-           kColours[c % 8] + "\"><title>" + it->scenario + " / " + it->controller + ": " +
-           std::to_string(it->successes) + "/" + std::to_string(it->seeds) + "</title></rect>\n";
+           detail::chart_colour(c) + "\"><title>" + it->scenario + " / " +
+           vpf::sim::xml_escape(it->controller) + ": " + std::to_string(it->successes) + "/" +
+           std::to_string(it->seeds) + "</title></rect>\n";
       const double xm = x + (kBar - 2) / 2;
       s += "<line x1=\"" + fmt("%.1f", xm) + "\" x2=\"" + fmt("%.1f", xm) + "\" y1=\"" +
            fmt("%.1f", kTop + kHeight * (1 - it->wilson_low)) + "\" y2=\"" +
@@ -357,9 +425,117 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
     const double x = legend_at[c].first;
     const double y = legend_top + 22.0 * legend_at[c].second + 12;
     s += "<rect x=\"" + fmt("%.1f", x) + "\" y=\"" + fmt("%.1f", y - 10) +
-         "\" width=\"12\" height=\"12\" fill=\"" + kColours[c % 8] + "\"/>\n";
+         "\" width=\"12\" height=\"12\" fill=\"" + detail::chart_colour(c) + "\"/>\n";
     s += "<text x=\"" + fmt("%.1f", x + 18) + "\" y=\"" + fmt("%.1f", y) + "\" font-size=\"12\">" +
-         controllers[c] + "</text>\n";
+         vpf::sim::xml_escape(controllers[c]) + "</text>\n";
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+/// The success-vs-value plot of a `--sweep` (compare_sweep.svg): x is the first swept key (a
+/// numeric axis when every value is a number, else the values evenly spaced in the order
+/// given), one line per scenario / controller (and value of a second swept key), each point
+/// with its 95 % Wilson interval. Sizes itself like compare_svg(): at least 500 px wide.
+inline std::string compare_sweep_svg(const std::vector<PairStats>& pairs) {
+  if (pairs.empty() || pairs.front().sweep.empty()) {
+    return {};
+  }
+  const std::string& key = pairs.front().sweep.front().first;
+  std::vector<std::string> xs, series;
+  auto series_of = [](const PairStats& p) {
+    std::string name = p.scenario + " / " + p.controller;
+    for (std::size_t k = 1; k < p.sweep.size(); ++k) {
+      name += ", " + p.sweep[k].first + " = " + p.sweep[k].second;
+    }
+    return name;
+  };
+  for (const auto& p : pairs) {
+    if (std::find(xs.begin(), xs.end(), p.sweep.front().second) == xs.end()) {
+      xs.push_back(p.sweep.front().second);
+    }
+    const std::string name = series_of(p);
+    if (std::find(series.begin(), series.end(), name) == series.end()) {
+      series.push_back(name);
+    }
+  }
+  bool numeric = true;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& x : xs) {
+    const auto v = parse_double(x);
+    numeric = numeric && v && std::isfinite(*v);
+    if (numeric) {
+      lo = std::min(lo, *v);
+      hi = std::max(hi, *v);
+    }
+  }
+  const std::string title = "Success rate vs " + key + " (95 % Wilson interval)";
+  constexpr double kTop = 50, kHeight = 240, kMargin = 20, kLeft = 60;
+  const double plot_w = std::max(400.0, 60.0 * static_cast<double>(xs.size()));
+  const double width =
+      std::max({500.0, kLeft + plot_w + 2 * kMargin, text_width(title, 16) + 2 * kMargin});
+  const double left = std::max(kLeft, (width - plot_w) / 2);
+  // x position of a value: 8 % padding on both sides of the axis
+  auto x_of = [&](const std::string& x) {
+    double f = 0.5;
+    if (numeric && hi > lo) {
+      f = (*parse_double(x) - lo) / (hi - lo);
+    } else if (!numeric && xs.size() > 1) {
+      f = static_cast<double>(std::find(xs.begin(), xs.end(), x) - xs.begin()) /
+          static_cast<double>(xs.size() - 1);
+    }
+    return left + plot_w * (0.08 + 0.84 * f);
+  };
+  auto y_of = [&](double rate) {
+    return kTop + kHeight * (1 - rate);
+  };
+  const auto legend_at = detail::legend_flow(series, left, width, 30);
+  const double row = legend_at.empty() ? 0 : legend_at.back().second;
+  const double legend_top = kTop + kHeight + 56;
+  const double total_h = legend_top + 22.0 * (row + 1) + 10;
+  std::string s = detail::chart_open(width, total_h, title);
+  s += detail::chart_percent_grid(left, plot_w, kTop, kHeight);
+  for (const auto& x : xs) {
+    s += "<text x=\"" + fmt("%.1f", x_of(x)) + "\" y=\"" + fmt("%.1f", kTop + kHeight + 16) +
+         "\" text-anchor=\"middle\" font-size=\"11\">" + vpf::sim::xml_escape(x) + "</text>\n";
+  }
+  s += "<text x=\"" + fmt("%.1f", left + plot_w / 2) + "\" y=\"" +
+       fmt("%.1f", kTop + kHeight + 36) + "\" text-anchor=\"middle\" font-size=\"12\">" +
+       vpf::sim::xml_escape(key) + "</text>\n";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const char* colour = detail::chart_colour(k);
+    std::string points;
+    for (const auto& x : xs) {
+      const auto it = std::find_if(pairs.begin(), pairs.end(), [&](const PairStats& p) {
+        return series_of(p) == series[k] && p.sweep.front().second == x;
+      });
+      if (it == pairs.end()) {
+        continue;
+      }
+      // series side by side at one value, so their intervals do not hide each other
+      const double px =
+          x_of(x) + 4.0 * (static_cast<double>(k) - 0.5 * static_cast<double>(series.size() - 1));
+      points +=
+          (points.empty() ? "" : " ") + fmt("%.1f", px) + "," + fmt("%.1f", y_of(it->success_rate));
+      s += "<line x1=\"" + fmt("%.1f", px) + "\" x2=\"" + fmt("%.1f", px) + "\" y1=\"" +
+           fmt("%.1f", y_of(it->wilson_low)) + "\" y2=\"" + fmt("%.1f", y_of(it->wilson_high)) +
+           "\" stroke=\"" + colour + "\" stroke-width=\"1.2\"/>\n";
+      s += "<circle cx=\"" + fmt("%.1f", px) + "\" cy=\"" + fmt("%.1f", y_of(it->success_rate)) +
+           "\" r=\"3.5\" fill=\"" + colour + "\"><title>" + vpf::sim::xml_escape(series[k]) + ", " +
+           vpf::sim::xml_escape(key) + " = " + vpf::sim::xml_escape(x) + ": " +
+           std::to_string(it->successes) + "/" + std::to_string(it->seeds) + "</title></circle>\n";
+    }
+    s += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + colour +
+         "\" stroke-width=\"1.8\"/>\n";
+  }
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const double x = legend_at[k].first;
+    const double y = legend_top + 22.0 * legend_at[k].second + 12;
+    s += "<line x1=\"" + fmt("%.1f", x) + "\" x2=\"" + fmt("%.1f", x + 22) + "\" y1=\"" +
+         fmt("%.1f", y - 4) + "\" y2=\"" + fmt("%.1f", y - 4) + "\" stroke=\"" +
+         detail::chart_colour(k) + "\" stroke-width=\"2\"/>\n";
+    s += "<text x=\"" + fmt("%.1f", x + 30) + "\" y=\"" + fmt("%.1f", y) + "\" font-size=\"12\">" +
+         vpf::sim::xml_escape(series[k]) + "</text>\n";
   }
   s += "</svg>\n";
   return s;

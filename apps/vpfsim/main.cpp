@@ -215,6 +215,11 @@ int vpfsim_main(int argc, char** argv) {
       ->capture_default_str();
   compare->add_option("--set", cargs.sets, "Override a scenario key in every pair")
       ->type_name("KEY=VALUE");
+  compare
+      ->add_option("--sweep", cargs.sweeps,
+                   "Run every pair at each value of a scenario key (twice: the grid of two "
+                   "keys); adds the key's column to the tables and writes compare_sweep.svg")
+      ->type_name("KEY=a,b,c");
   compare->add_option("--jobs,-j", cargs.jobs, "Seeds in parallel (default: the cores)")
       ->type_name("J");
   compare->add_option("--out,-o", cargs.out, "Output directory")->required()->type_name("DIR");

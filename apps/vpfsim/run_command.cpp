@@ -56,6 +56,7 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   p.quiet = m.quiet;
   p.progress = !m.quiet && ::isatty(STDERR_FILENO) != 0;
   p.seed_lines = !m.quiet && !p.progress;
+  p.progress_label = m.progress_label;
   p.t_max_s = l.scenario.termination.t_max;
   p.resume = m.resume;
   p.overwrite = m.overwrite;
@@ -143,7 +144,7 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   if (p.trajectories && !p.shard && !m.no_pictures && !p.seeds.empty() && r.crashed == 0) {
     write_first_picture(l.scenario, p.out, p.seeds.front());
   }
-  if (!m.quiet) {
+  if (!m.quiet && m.table) {
     vpfsim::TableInput t;
     std::vector<std::string> seen;
     std::string controllers;

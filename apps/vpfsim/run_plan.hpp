@@ -40,9 +40,10 @@ struct RunPlan {
   bool trajectories = true;
   int jobs = 1;
   bool quiet = false;
-  bool progress = false;    ///< the redrawn progress line (stderr is a terminal)
-  bool seed_lines = false;  ///< one line per finished seed instead (stderr is not a terminal)
-  double t_max_s = 0;       ///< the scenario's t_max, for the ETA of seeds in flight
+  bool progress = false;       ///< the redrawn progress line (stderr is a terminal)
+  bool seed_lines = false;     ///< one line per finished seed instead (stderr is not a terminal)
+  std::string progress_label;  ///< before the progress line and each seed line ("" = none)
+  double t_max_s = 0;          ///< the scenario's t_max, for the ETA of seeds in flight
   fs::path out;
   bool resume = false;
   bool overwrite = false;

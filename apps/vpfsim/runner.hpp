@@ -99,8 +99,11 @@ class Progress {
  public:
   enum class Mode { kOff, kLines, kBar };
 
-  Progress(Mode mode, std::size_t total, std::size_t already, double t_max_s)
+  /// `label` goes before the line ("pair 3/12 wall/vpf: " in compare; "" for a run).
+  Progress(Mode mode, std::size_t total, std::size_t already, double t_max_s,
+           std::string label = {})
       : mode_(mode)
+      , label_(std::move(label))
       , total_(total)
       , done_(already)
       , already_(already)
@@ -126,8 +129,9 @@ class Progress {
     ++done_;
     crashed_ = crashed_so_far;
     if (mode_ == Mode::kLines) {
-      std::fprintf(stderr, "vpfsim: %zu/%zu seeds done (seed %llu: %s), %s\n", done_, total_,
-                   static_cast<unsigned long long>(seed), outcome.c_str(), times({}).c_str());
+      std::fprintf(stderr, "vpfsim: %s%zu/%zu seeds done (seed %llu: %s), %s\n", label_.c_str(),
+                   done_, total_, static_cast<unsigned long long>(seed), outcome.c_str(),
+                   times({}).c_str());
       std::fflush(stderr);
     }
     draw(in_flight_s);
@@ -170,8 +174,8 @@ class Progress {
         total_ == 0 ? 1.0 : static_cast<double>(done_) / static_cast<double>(total_);
     std::string bar(static_cast<std::size_t>(frac * width), '#');
     bar.resize(static_cast<std::size_t>(width), '.');
-    std::string line =
-        "\r\033[K[" + bar + "] " + std::to_string(done_) + "/" + std::to_string(total_) + " seeds";
+    std::string line = "\r\033[K" + label_ + "[" + bar + "] " + std::to_string(done_) + "/" +
+                       std::to_string(total_) + " seeds";
     std::string flight;
     for (const double t : in_flight_s) {
       if (t >= 0 && flight.size() < 60) {
@@ -192,6 +196,7 @@ class Progress {
   }
 
   Mode mode_;
+  std::string label_;
   std::size_t total_, done_, already_;
   double t_max_s_;
   int crashed_ = 0;
@@ -597,7 +602,7 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
                                 : plan.seed_lines ? Progress::Mode::kLines
                                                   : Progress::Mode::kOff;
     Progress progress(mode, plan.seeds.size(), static_cast<std::size_t>(report.resumed),
-                      plan.t_max_s);
+                      plan.t_max_s, plan.progress_label);
     detail::Workers workers(paths);
     const std::string io_failure =
         detail::run_pool(plan, fn, paths, pending, workers, progress, report);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include <vpf/sim/render.hpp>
+
 namespace vpf::sim::svg {
 
 std::string num(double x, int decimals) {
@@ -171,3 +173,11 @@ std::string palette(int k) {
 }
 
 }  // namespace vpf::sim::svg
+
+namespace vpf::sim {
+
+std::string xml_escape(std::string_view text) {
+  return svg::escape(text);
+}
+
+}  // namespace vpf::sim

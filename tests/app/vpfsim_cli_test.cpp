@@ -5,6 +5,7 @@
 // delivery fraction, the binary's identity in the table, no lock left behind), `vpfsim show`,
 // the usage and the suggestions of bad command lines and scenarios, and the pictures.
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -357,6 +358,135 @@ TEST_F(VpfsimE2E, ProgressIsRedrawnOnATerminalOneLinePerSeedOnAPipeAndNothingQui
   EXPECT_EQ(tty_quiet, "");
   // the progress never changes the outputs
   EXPECT_EQ(slurp(dir_ / "tty" / "summary.csv"), slurp(dir_ / "quiet" / "summary.csv"));
+}
+
+TEST_F(VpfsimE2E, CompareShowsWhichPairOfHowManyRuns) {
+  if (std::system("script --version >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no script(1) (util-linux) for a pseudo-terminal";
+  }
+  const std::string args =
+      " compare --scenarios wall --controllers vpf,apf --seeds 0:1 --jobs 1 --out cmp_tty";
+  const std::string tty =
+      on_a_terminal("VPFSIM_TEST_SEED_DELAY_MS=1200 " + std::string(VPFSIM_EXE) + args, dir_);
+  EXPECT_NE(tty.find("\r\033[Kpair 1/2 wall / vpf: [....................] 0/1 seeds"),
+            std::string::npos)
+      << tty;
+  EXPECT_NE(tty.find("\r\033[Kpair 2/2 wall / apf: ["), std::string::npos) << tty;
+  EXPECT_NE(tty.find(" s elapsed"), std::string::npos) << tty;
+  EXPECT_NE(tty.find("| scenario | controller |"), std::string::npos) << tty;  // compare's table
+  EXPECT_EQ(tty.find("success rate"), std::string::npos) << tty;               // and not a run's
+  // on a pipe: a line per pair and per finished seed, each naming the pair
+  const Result pipe = run({"compare", "--scenarios", "wall", "--controllers", "vpf,apf", "--seeds",
+                           "0:2", "--jobs", "1", "--out", "cmp_pipe"},
+                          dir_);
+  ASSERT_EQ(pipe.status, 0) << pipe.err;
+  EXPECT_EQ(pipe.err.find('\r'), std::string::npos) << pipe.err;
+  EXPECT_NE(pipe.err.find("vpfsim compare: pair 1/2: wall / vpf\n"), std::string::npos) << pipe.err;
+  EXPECT_NE(pipe.err.find("vpfsim: pair 2/2 wall / apf: 2/2 seeds done (seed 1: "),
+            std::string::npos)
+      << pipe.err;
+  EXPECT_EQ(count(pipe.err, " seeds done (seed "), 4U) << pipe.err;
+  const Result quiet = run({"compare", "--scenarios", "wall", "--controllers", "vpf", "--seeds",
+                            "0:1", "--quiet", "--out", "cmp_quiet"},
+                           dir_);
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  EXPECT_EQ(quiet.out, "");
+}
+
+/// The rows of a CSV text (strict, as vpfsim writes them: no quoted commas in these files).
+std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t nl = text.find('\n', start);
+    const std::string line = text.substr(start, nl - start);
+    std::vector<std::string> row;
+    std::size_t a = 0;
+    for (std::size_t c = line.find(',');; c = line.find(',', a)) {
+      row.push_back(line.substr(a, c == std::string::npos ? std::string::npos : c - a));
+      if (c == std::string::npos) {
+        break;
+      }
+      a = c + 1;
+    }
+    rows.push_back(row);
+    start = nl == std::string::npos ? text.size() : nl + 1;
+  }
+  return rows;
+}
+
+TEST_F(VpfsimE2E, SweepRunsTheGridAndAddsTheKeysToTheTablesAndAPlot) {
+  const Result r = run(
+      {"compare", "--scenarios", "wall", "--controllers", "vpf", "--seeds", "0:2", "--sweep",
+       "controller.k_t=0.1,0.4", "--sweep", "controller.v_max=0.3,0.5", "--quiet", "--out", "sw"},
+      dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = csv_rows(slurp(dir_ / "sw" / "compare.csv"));
+  ASSERT_EQ(rows.size(), 5U);  // header + a 2 x 2 grid
+  const std::size_t n = rows[0].size();
+  ASSERT_GE(n, 2U);
+  EXPECT_EQ(rows[0][n - 2], "controller.k_t");
+  EXPECT_EQ(rows[0][n - 1], "controller.v_max");
+  EXPECT_EQ(rows[0][0], "scenario");  // the columns before stay where they were
+  const std::vector<std::pair<std::string, std::string>> grid = {
+      {"0.1", "0.3"}, {"0.1", "0.5"}, {"0.4", "0.3"}, {"0.4", "0.5"}};
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    EXPECT_EQ(rows[i + 1][n - 2], grid[i].first);
+    EXPECT_EQ(rows[i + 1][n - 1], grid[i].second);
+  }
+  // each point is an ordinary run, the same as running it with --set
+  const Result direct =
+      run({"--scenario", "wall", "--seeds", "0:2", "--set", "controller.k_t=0.4", "--set",
+           "controller.v_max=0.3", "--no-trajectories", "--quiet", "--out", "direct"},
+          dir_);
+  ASSERT_EQ(direct.status, 0) << direct.err;
+  const fs::path point =
+      dir_ / "sw" / "runs" / "wall" / "vpf" / "controller.k_t=0.4,controller.v_max=0.3";
+  EXPECT_EQ(slurp(point / "summary.csv"), slurp(dir_ / "direct" / "summary.csv"));
+  // a slower robot takes longer: the sweep measured what it says
+  const auto col = std::find(rows[0].begin(), rows[0].end(), "time_median_s") - rows[0].begin();
+  ASSERT_LT(static_cast<std::size_t>(col), n);
+  const auto time = [&](std::size_t row) {
+    return std::stod(rows[row][static_cast<std::size_t>(col)]);
+  };
+  EXPECT_GT(time(1), time(2));
+  EXPECT_GT(time(3), time(4));
+  const std::string md = slurp(dir_ / "sw" / "compare.md");
+  EXPECT_NE(md.find("| scenario | controller | controller.k_t | controller.v_max | success"),
+            std::string::npos)
+      << md;
+  const std::string svg = slurp(dir_ / "sw" / "compare_sweep.svg");
+  EXPECT_NE(svg.find("Success rate vs controller.k_t"), std::string::npos);
+  EXPECT_NE(svg.find("wall / vpf, controller.v_max = 0.5"), std::string::npos);
+  EXPECT_EQ(count(svg, "<polyline "), 2U);  // one line per value of the second key
+  EXPECT_EQ(std::system(
+                ("xmllint --noout '" + (dir_ / "sw" / "compare_sweep.svg").string() + "'").c_str()),
+            0);
+}
+
+TEST_F(VpfsimE2E, ABadSweepIsRefusedBeforeAnythingRuns) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--sweep", "controller.k_tt=0.1,0.2"}, "did you mean"},
+      {{"--sweep", "controller.k_t=0.1,-1"}, "controller.k_t"},
+      {{"--sweep", "controller.k_t"}, "expected KEY=a,b,c"},
+      {{"--sweep", "controller.k_t=0.1,,0.2"}, "empty value"},
+      {{"--sweep", "controller.k_t=0.1,0.1"}, "listed twice"},
+      {{"--sweep", "controller.k_t=0.1", "--set", "controller.k_t=0.2"}, "also set by --set"},
+      {{"--sweep", "controller.k_t=0.1", "--sweep", "controller.k_t=0.2"}, "given twice"},
+      {{"--sweep", "controller.k_t=1", "--sweep", "controller.k_n=1", "--sweep",
+        "controller.v_max=1"},
+       "at most two"},
+  };
+  for (const auto& [extra, what] : cases) {
+    const Result r = run(cat({"compare", "--scenarios", "wall", "--controllers", "vpf", "--seeds",
+                              "0:1", "--out", "bad"},
+                             extra),
+                         dir_);
+    EXPECT_EQ(r.status, 2) << extra[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(what), std::string::npos) << extra[1] << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "bad")) << extra[1];
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <vpf/sim/run.hpp>
@@ -148,5 +149,10 @@ std::string render_flow_svg(const std::string& flow, const FlowOptions& options 
 /// error format as read_trajectory_csv() of vpf/sim/trajectory.hpp). Rows of a crashed seed
 /// (empty metrics) read as 0.
 std::vector<RobotResult> read_robots_csv(const std::string& path, std::uint64_t seed);
+
+/// `text` escaped for XML character data and attribute values (& < > " '), as every picture
+/// here escapes it (control bytes other than tab and newline dropped). For documents written
+/// outside the library (vpfsim's compare charts).
+std::string xml_escape(std::string_view text);
 
 }  // namespace vpf::sim
