@@ -21,6 +21,8 @@ set -euo pipefail
 #   clang-format                format check in CI
 #   librsvg2-bin libxml2-utils  rsvg-convert: `vpfsim render/field --out x.png`; picture tests
 #                               rasterize and parse the SVG we write
+#   ffmpeg                      `vpfsim render --animate --out x.mp4|x.gif` joins rasterised
+#                               frames; ffprobe counts them in the video test
 #   bsdutils (script, essential) the progress test runs vpfsim on a pseudo-terminal
 #   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib   the core links into a Cortex-M4F image
 #   slurm-wlm munge python3     the cluster test runs a real single-node Slurm; python3 (3.11,
@@ -28,7 +30,7 @@ set -euo pipefail
 #   time                        the soak test reads peak memory from GNU time
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
   libtomlplusplus-dev libcli11-dev libssl-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
-  librsvg2-bin libxml2-utils gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  librsvg2-bin libxml2-utils ffmpeg gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
   slurm-wlm munge python3 time)
 if [[ "${1:-}" == "--full" ]]; then
   # clang for sanitizers and fuzzing

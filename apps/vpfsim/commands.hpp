@@ -89,6 +89,9 @@ struct RenderArgs {
   std::string out;
   bool animate = false;
   bool rays = false;
+  double speed = 0;  ///< simulated seconds per second of playback (0 = 4)
+  double fps = 0;    ///< video frames per second (0 = 15; .mp4/.gif only)
+  int width = 0;     ///< video frame width [px] (0 = 960; .mp4/.gif only)
 };
 
 struct FieldArgs {

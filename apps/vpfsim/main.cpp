@@ -45,6 +45,7 @@ locale-independent and round-trip exactly. Same seed, same bytes: whatever --job
 Progress goes to stderr: on a terminal one line redrawn about every 0.5 s (seeds done, the
 simulated time of the seeds in flight, elapsed time, ETA); on a pipe or file one line per
 finished seed; nothing with --quiet. The table on stdout ends with the binary's identity.
+`compare` shows the same line for each pair, after "pair K/N SCENARIO / CONTROLLER:".
 
 Sharding: --shard K/N runs the seeds at positions K, K+N, K+2N, ... of the sorted seed list.
 Inside a Slurm array task it defaults to (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) /
@@ -238,10 +239,18 @@ int vpfsim_main(int argc, char** argv) {
   render
       ->add_option("--out,-o", rargs.out,
                    "Output file: .svg or .png (rasterised by rsvg-convert); with --animate .svg "
-                   "(SMIL) or .html")
+                   "(SMIL), .html, or a video .mp4/.gif (frames joined by ffmpeg)")
       ->required()
       ->type_name("FILE");
   render->add_flag("--animate", rargs.animate, "An animation instead of a still figure");
+  render
+      ->add_option("--speed", rargs.speed,
+                   "Animation: simulated seconds per second of playback (default 4)")
+      ->type_name("X");
+  render->add_option("--fps", rargs.fps, "Video (.mp4/.gif): frames per second (default 15)")
+      ->type_name("N");
+  render->add_option("--width", rargs.width, "Video (.mp4/.gif): frame width in px (default 960)")
+      ->type_name("PX");
   render->add_flag("--rays", rargs.rays, "Animate the range rays too (recomputed, noise-free)");
 
   FieldArgs fargs;

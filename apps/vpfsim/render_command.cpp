@@ -74,6 +74,22 @@ std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uin
 int render_command(const RenderArgs& a) {
   // the format from the name, before anything is read, drawn or written
   const vpfsim::PictureFormat format = vpfsim::picture_format(a.out, a.animate);
+  const bool video = vpfsim::is_video(format);
+  if (!video && (a.fps != 0 || a.width != 0)) {
+    throw vpfsim::UsageError("--fps and --width make a video: --animate --out NAME.mp4 or .gif");
+  }
+  if (!a.animate && a.speed != 0) {
+    throw vpfsim::UsageError("--speed is the playback speed of an animation: add --animate");
+  }
+  if (a.speed != 0 && !(a.speed > 0 && a.speed <= 1000)) {
+    throw vpfsim::UsageError("--speed must be in (0, 1000] simulated seconds per second");
+  }
+  if (a.fps != 0 && !(a.fps >= 1 && a.fps <= 60)) {
+    throw vpfsim::UsageError("--fps must be in [1, 60]");
+  }
+  if (a.width != 0 && (a.width < 64 || a.width > 3840 || a.width % 2 != 0)) {
+    throw vpfsim::UsageError("--width must be an even number of px in [64, 3840]");
+  }
   const path dir(a.run);
   const vpf::sim::Scenario sc = scenario_of_run(dir);
   std::uint64_t seed = 0;
@@ -107,6 +123,21 @@ int render_command(const RenderArgs& a) {
     vpf::sim::RenderOptions o;
     o.seed = seed;
     o.rays = a.rays;
+    if (a.speed > 0) {
+      o.playback_speed = a.speed;
+    }
+    if (video) {
+      // one frame per video frame: the playback speed spread over the frames per second
+      vpfsim::VideoOptions vo;
+      vo.fps = a.fps > 0 ? a.fps : vo.fps;
+      vo.width_px = a.width > 0 ? a.width : vo.width_px;
+      o.frame_interval_s = o.playback_speed / vo.fps;
+      const int frames = vpfsim::write_video(a.out, format, vo, [&](const auto& sink) {
+        return vpf::sim::render_video_frames(sc, traj, robots, o, sink);
+      });
+      std::cout << a.out << " (" << frames << " frames at " << vo.fps << " fps)\n";
+      return kExitOk;
+    }
     doc = format == vpfsim::PictureFormat::kHtml
               ? vpf::sim::render_animation_html(sc, traj, robots, o)
               : vpf::sim::render_animation_svg(sc, traj, robots, o);

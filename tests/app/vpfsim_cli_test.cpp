@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -287,7 +288,8 @@ TEST_F(VpfsimE2E, RenderAndFieldWritePngAndRefuseOtherExtensions) {
            {"render", "--run", "r", "--out", "x.jpg"},
            {"render", "--run", "r", "--out", "x"},
            {"render", "--run", "r", "--animate", "--out", "x.png"},
-           {"render", "--run", "r", "--animate", "--out", "x.gif"},
+           {"render", "--run", "r", "--animate", "--out", "x.avi"},
+           {"render", "--run", "r", "--out", "x.mp4"},
            {"field", "--flow", "vortex", "--out", "x.pdf"},
            {"field", "--flow", "vortex", "--out", "x.html"}}) {
     const Result b = run(args, dir_);
@@ -304,13 +306,10 @@ TEST_F(VpfsimE2E, RenderAndFieldWritePngAndRefuseOtherExtensions) {
   EXPECT_FALSE(fs::exists(dir_ / "v.png"));
 }
 
-/// Runs `command` under `script` (a pseudo-terminal: vpfsim's stderr is a terminal) in `cwd`;
-/// what the terminal showed.
-std::string on_a_terminal(const std::string& command, const fs::path& cwd) {
-  const std::string line =
-      "cd '" + cwd.string() + "' && script -qec \"" + command + "\" /dev/null 2>&1 </dev/null";
+/// What the shell command `cmd` printed on stdout.
+std::string shell_output(const std::string& cmd) {
   std::string out;
-  if (FILE* p = ::popen(line.c_str(), "r")) {
+  if (FILE* p = ::popen(cmd.c_str(), "r")) {
     char buf[4096];
     for (std::size_t n = 0; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) {
       out.append(buf, n);
@@ -318,6 +317,79 @@ std::string on_a_terminal(const std::string& command, const fs::path& cwd) {
     ::pclose(p);
   }
   return out;
+}
+
+/// What ffprobe counts in a video: "codec,width,height,frames".
+std::string probe(const fs::path& video) {
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" +
+      video.string() + "' 2>&1";
+  std::string out = shell_output(cmd);
+  while (!out.empty() && (out.back() == '\n' || out.back() == ',')) {
+    out.pop_back();
+  }
+  return out;
+}
+
+TEST_F(VpfsimE2E, AVideoOfNarrowPassageSeedZeroPlaysInMp4AndGif) {
+  ASSERT_EQ(
+      run({"--scenario", "narrow_passage", "--seeds", "0", "--quiet", "--out", "np"}, dir_).status,
+      0);
+  // 8 simulated seconds per second at 5 fps: a frame every 1.6 s of the run
+  const Result mp4 = run({"render", "--run", "np", "--animate", "--speed", "8", "--fps", "5",
+                          "--width", "320", "--out", "np.mp4"},
+                         dir_);
+  ASSERT_EQ(mp4.status, 0) << mp4.err;
+  const std::size_t at = mp4.out.find(" frames at 5 fps");
+  ASSERT_NE(at, std::string::npos) << mp4.out;
+  const std::string frames = mp4.out.substr(mp4.out.find('(') + 1, at - mp4.out.find('(') - 1);
+  // the seed runs about 27 s: some 17 frames of 1.6 s
+  EXPECT_GE(std::stoi(frames), 10) << mp4.out;
+  const std::string info = probe(dir_ / "np.mp4");
+  EXPECT_EQ(info.substr(0, info.find(',')), "h264") << info;
+  EXPECT_NE(info.find(",320,"), std::string::npos) << info;
+  EXPECT_EQ(info.substr(info.rfind(',') + 1), frames) << info;  // every frame is in the video
+  const Result gif = run({"render", "--run", "np", "--animate", "--speed", "8", "--fps", "5",
+                          "--width", "240", "--out", "np.gif"},
+                         dir_);
+  ASSERT_EQ(gif.status, 0) << gif.err;
+  const std::string ginfo = probe(dir_ / "np.gif");
+  EXPECT_EQ(ginfo.substr(0, ginfo.find(',')), "gif") << ginfo;
+  EXPECT_EQ(ginfo.substr(ginfo.rfind(',') + 1), frames) << ginfo;
+  // a faster playback has fewer frames of the same run
+  ASSERT_EQ(run({"render", "--run", "np", "--animate", "--speed", "16", "--fps", "5", "--width",
+                 "240", "--out", "fast.gif"},
+                dir_)
+                .status,
+            0);
+  const std::string finfo = probe(dir_ / "fast.gif");
+  EXPECT_LT(std::stoi(finfo.substr(finfo.rfind(',') + 1)), std::stoi(frames)) << finfo;
+  // bad options and a missing ffmpeg: a clear error and nothing written
+  for (const auto& [args, code, what] :
+       std::vector<std::tuple<std::vector<std::string>, int, std::string>>{
+           {{"--fps", "5", "--out", "x.svg"}, 2, "--fps and --width make a video"},
+           {{"--fps", "0.5", "--out", "x.mp4"}, 2, "--fps must be"},
+           {{"--width", "321", "--out", "x.mp4"}, 2, "--width must be an even"},
+           {{"--speed", "-1", "--out", "x.mp4"}, 2, "--speed must be"}}) {
+    const Result b = run(cat({"render", "--run", "np", "--animate"}, args), dir_);
+    EXPECT_EQ(b.status, code) << b.err;
+    EXPECT_NE(b.err.find(what), std::string::npos) << b.err;
+    EXPECT_FALSE(fs::exists(dir_ / args.back()));
+  }
+  const Result none = run({"render", "--run", "np", "--animate", "--out", "none.mp4"}, dir_,
+                          {{"PATH", "/nonexistent"}});
+  EXPECT_EQ(none.status, 1) << none.err;
+  EXPECT_NE(none.err.find("install Debian's ffmpeg"), std::string::npos) << none.err;
+  EXPECT_FALSE(fs::exists(dir_ / "none.mp4"));
+}
+
+/// Runs `command` under `script` (a pseudo-terminal: vpfsim's stderr is a terminal) in `cwd`;
+/// what the terminal showed.
+std::string on_a_terminal(const std::string& command, const fs::path& cwd) {
+  const std::string line =
+      "cd '" + cwd.string() + "' && script -qec \"" + command + "\" /dev/null 2>&1 </dev/null";
+  return shell_output(line);
 }
 
 std::size_t count(const std::string& s, const std::string& what) {

@@ -14,6 +14,7 @@
 /// text is never mirrored.
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -105,6 +106,15 @@ std::string render_animation_html(const Scenario& scenario,
                                   const std::vector<TrajectorySample>& samples,
                                   const std::vector<RobotResult>& robots,
                                   const RenderOptions& options = {});
+
+/// The frames of a video of one seed, one still SVG each: the scene of render_animation_svg()
+/// with every robot at its pose at k x options.frame_interval_s (and its rays if
+/// options.rays), a filled time bar and a clock. Calls `frame(k, svg)` for k = 0, 1, ... in
+/// order (at most 30,000 frames) and returns how many there were. Every frame has the same
+/// size; the same input gives the same bytes.
+int render_video_frames(const Scenario& scenario, const std::vector<TrajectorySample>& samples,
+                        const std::vector<RobotResult>& robots, const RenderOptions& options,
+                        const std::function<void(int, const std::string&)>& frame);
 
 /// Parameters of the elementary flows (paper Figs 1-3, eqs 1-9).
 struct FlowOptions {
