@@ -37,7 +37,37 @@ struct Builder {
 
   void check_in_world(const Item& it, const Shape& s) const;
 
+  /// Reads the document. Every table is read even when an earlier one failed, unless it
+  /// depends on one that failed (its errors would be echoes of the first): all the errors of
+  /// a file at once, up to kMaxErrors, each "file:line:col: key: message" on its own line.
   void build();
+
+  /// Most errors one load reports; the rest are counted, not shown.
+  static constexpr std::size_t kMaxErrors = 20;
+  std::vector<std::string> errors;
+  std::size_t errors_not_shown = 0;
+
+  /// Runs `read`; a ScenarioError it throws is recorded. False when it failed (or when the
+  /// error limit was reached before it ran: nothing more is read then).
+  /// Thrown by a reader whose errors attempt() already recorded one by one (the robots).
+  struct Recorded {};
+
+  template <class F>
+  bool attempt(F&& read) {
+    if (errors.size() >= kMaxErrors) {
+      ++errors_not_shown;
+      return false;
+    }
+    try {
+      read();
+      return true;
+    } catch (const ScenarioError& e) {
+      errors.emplace_back(e.what());
+      return false;
+    } catch (const Recorded&) {
+      return false;
+    }
+  }
 
   std::optional<Item> run_period_item;
   std::optional<Item> run_substeps_item;

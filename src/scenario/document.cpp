@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <set>
@@ -26,8 +27,7 @@ namespace vpf::sim::loader {
 
 void Builder::build() {
   Tab top(ctx, root, "");
-  // description
-  {
+  const bool description_ok = attempt([&] {
     const Item d = top.need("description");
     sc.description = d.string();
     d.require(!sc.description.empty() && sc.description.size() <= 200,
@@ -37,22 +37,90 @@ void Builder::build() {
                              return static_cast<unsigned char>(c) < 0x20;
                            }),
               "must be one line (no control characters)");
+  });
+  // a table that depends on a failed one is not read: its errors would echo the first
+  const bool run_ok = attempt([&] {
+    read_run(top);
+  });
+  const bool world_ok = attempt([&] {
+    read_world(top);
+  });
+  // before events (their times are checked against t_max)
+  const bool termination_ok = attempt([&] {
+    read_termination(top);
+  });
+  if (run_ok && termination_ok) {
+    attempt([&] {
+      check_tick_count();
+    });
   }
-  read_run(top);
-  read_world(top);
-  read_termination(top);  // before events (their times are checked against t_max)
-  check_tick_count();
-  read_randomization(top);
+  const bool randomization_ok = attempt([&] {
+    read_randomization(top);
+  });
   std::set<std::string> shape_names;
-  read_stations(top, shape_names);
-  read_obstacles(top, shape_names);
-  read_robots(top);
-  read_events(top, shape_names);
-  read_clutter(top);
-  check_clutter_route();
-  read_comms(top);
-  top.forbid("name", "the scenario's name is its file name; remove this key");
-  top.finish();
+  bool all_read = description_ok && run_ok && world_ok && termination_ok && randomization_ok;
+  if (world_ok) {
+    const bool stations_ok = attempt([&] {
+      read_stations(top, shape_names);
+    });
+    const bool obstacles_ok = attempt([&] {
+      read_obstacles(top, shape_names);
+    });
+    const bool statics_ok = stations_ok && obstacles_ok;
+    const bool robots_ok = run_ok && attempt([&] {
+                             read_robots(top);
+                           });
+    const bool events_ok = statics_ok && termination_ok && attempt([&] {
+                             read_events(top, shape_names);
+                           });
+    const bool clutter_ok = statics_ok && attempt([&] {
+                              read_clutter(top);
+                            });
+    if (clutter_ok && robots_ok) {
+      attempt([&] {
+        check_clutter_route();
+      });
+    }
+    all_read = all_read && statics_ok && robots_ok && events_ok && clutter_ok;
+  }
+  all_read = attempt([&] {
+               read_comms(top);
+             }) &&
+             all_read;
+  // unknown top-level keys: only when every table took its keys (a skipped one did not)
+  if (all_read) {
+    attempt([&] {
+      top.forbid("name", "the scenario's name is its file name; remove this key");
+      top.finish();
+    });
+  }
+  if (errors.size() == 1 && errors_not_shown == 0) {
+    throw ScenarioError(errors.front());
+  }
+  if (!errors.empty()) {
+    // in the order of the file (an editor's error list); a message without a line first
+    const auto position = [&](const std::string& e) {
+      std::pair<long, long> at{0, 0};
+      if (e.rfind(ctx.file + ":", 0) == 0) {
+        char* end = nullptr;
+        at.first = std::strtol(e.c_str() + ctx.file.size() + 1, &end, 10);
+        at.second = *end == ':' ? std::strtol(end + 1, nullptr, 10) : 0;
+      }
+      return at;
+    };
+    std::stable_sort(errors.begin(), errors.end(), [&](const std::string& a, const std::string& b) {
+      return position(a) < position(b);
+    });
+    std::string all;
+    for (const auto& e : errors) {
+      all += e + "\n";
+    }
+    all += ctx.file + ": " + std::to_string(errors.size()) + " errors" +
+           (errors_not_shown > 0
+                ? " shown; reading stopped at the limit of " + std::to_string(kMaxErrors)
+                : std::string());
+    throw ScenarioError(all);
+  }
 }
 
 void Builder::read_run(Tab& top) {

@@ -70,9 +70,20 @@ void Builder::read_robots(Tab& top) {
   robots_it->require(!arr.empty(), "at least one robot is required");
   robots_it->require(arr.size() <= static_cast<std::size_t>(kMaxRobots),
                      "at most " + std::to_string(kMaxRobots) + " robots");
+  // every robot, each with its own errors; their references only when all of them read
+  bool all_ok = true;
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const Item e = robots_it->at(i);
-    raw.push_back(read_robot(e, i, default_name));
+    all_ok = attempt([&] {
+               raw.push_back(read_robot(e, i, default_name));
+             }) &&
+             all_ok;
+    if (errors.size() >= kMaxErrors) {
+      break;
+    }
+  }
+  if (!all_ok) {
+    throw Recorded{};  // read_robots fails as a whole; its errors are recorded
   }
   resolve_robots(raw);
 }
