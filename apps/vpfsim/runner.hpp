@@ -55,20 +55,21 @@ namespace vpfsim {
 using SeedFn =
     std::function<vpf::sim::SeedResult(std::uint64_t seed, const vpf::sim::SampleSink& on_sample)>;
 
-/// Simulated time of each worker's seed, in memory shared with the forked workers (one slot
-/// per worker, -1 while it has none): what the progress line shows of the seeds in flight.
+/// Simulated time of each worker's seed and the robots it has delivered so far, in memory
+/// shared with the forked workers (one pair of slots per worker, -1 while it has no seed):
+/// what the progress line shows of the seeds in flight.
 class SimClocks {
  public:
   explicit SimClocks(std::size_t slots) {
     void* p = slots == 0 ? MAP_FAILED
-                         : ::mmap(nullptr, slots * sizeof(std::atomic<double>),
+                         : ::mmap(nullptr, 2 * slots * sizeof(std::atomic<double>),
                                   PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) {
       return;  // no clocks: the line shows no simulated time
     }
     slots_ = static_cast<std::atomic<double>*>(p);
     n_ = slots;
-    for (std::size_t i = 0; i < n_; ++i) {
+    for (std::size_t i = 0; i < 2 * n_; ++i) {
       new (&slots_[i]) std::atomic<double>(-1.0);
     }
   }
@@ -78,13 +79,18 @@ class SimClocks {
 
   ~SimClocks() {
     if (slots_ != nullptr) {
-      ::munmap(slots_, n_ * sizeof(std::atomic<double>));
+      ::munmap(slots_, 2 * n_ * sizeof(std::atomic<double>));
     }
   }
 
   /// The clock of worker slot `i`, or nullptr.
   [[nodiscard]] std::atomic<double>* slot(std::size_t i) const {
     return i < n_ ? &slots_[i] : nullptr;
+  }
+
+  /// The count of robots delivered by worker slot `i`'s seed, or nullptr.
+  [[nodiscard]] std::atomic<double>* delivered(std::size_t i) const {
+    return i < n_ ? &slots_[n_ + i] : nullptr;
   }
 
  private:
@@ -115,10 +121,19 @@ class Progress {
   /// Whether the line is redrawn while seeds run (the pool then polls instead of blocking).
   [[nodiscard]] bool redraws() const { return mode_ == Mode::kBar; }
 
-  /// Redraws the line when 0.5 s have passed since it was last drawn.
-  void tick(const std::vector<double>& in_flight_s) {
+  /// Scenarios of this many robots or more also show the robots delivered in each seed in
+  /// flight (a 1,000-robot seed runs for minutes).
+  static constexpr std::size_t kManyRobots = 20;
+
+  /// Shows "N/M delivered" for each seed in flight when `robots` >= kManyRobots.
+  void count_deliveries(std::size_t robots) { robots_ = robots >= kManyRobots ? robots : 0; }
+
+  /// Redraws the line when 0.5 s have passed since it was last drawn (`delivered`: robots
+  /// delivered in each seed in flight, parallel to in_flight_s, or empty).
+  void tick(const std::vector<double>& in_flight_s, const std::vector<double>& delivered = {}) {
     if (mode_ == Mode::kBar &&
         std::chrono::steady_clock::now() - drawn_ >= std::chrono::milliseconds(500)) {
+      delivered_ = delivered;
       draw(in_flight_s);
     }
   }
@@ -176,16 +191,25 @@ class Progress {
     bar.resize(static_cast<std::size_t>(width), '.');
     std::string line = "\r\033[K" + label_ + "[" + bar + "] " + std::to_string(done_) + "/" +
                        std::to_string(total_) + " seeds";
+    // "running at 12.3, 45.6 s simulated", and for many robots
+    // "running at 12.3 s simulated, 8/1000 delivered; 45.6 s simulated, 20/1000 delivered"
     std::string flight;
-    for (const double t : in_flight_s) {
-      if (t >= 0 && flight.size() < 60) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%s%.1f", flight.empty() ? "" : ", ", t);
+    const bool deliveries = robots_ > 0 && delivered_.size() == in_flight_s.size();
+    for (std::size_t i = 0; i < in_flight_s.size(); ++i) {
+      const double t = in_flight_s[i];
+      if (t >= 0 && flight.size() < 90) {
+        char buf[96];
+        if (deliveries) {
+          std::snprintf(buf, sizeof buf, "%s%.1f s simulated, %.0f/%zu delivered",
+                        flight.empty() ? "" : "; ", t, std::max(0.0, delivered_[i]), robots_);
+        } else {
+          std::snprintf(buf, sizeof buf, "%s%.1f", flight.empty() ? "" : ", ", t);
+        }
         flight += buf;
       }
     }
     if (!flight.empty()) {
-      line += "  running at " + flight + " s simulated";
+      line += "  running at " + flight + (deliveries ? "" : " s simulated");
     }
     line += "  " + times(in_flight_s);
     if (crashed_ > 0) {
@@ -200,6 +224,8 @@ class Progress {
   std::size_t total_, done_, already_;
   double t_max_s_;
   int crashed_ = 0;
+  std::size_t robots_ = 0;         ///< > 0: show the deliveries of the seeds in flight
+  std::vector<double> delivered_;  ///< of the seeds in flight, at the last tick
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point drawn_{};
 };
@@ -234,7 +260,8 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
 
 /// The body of a worker process. Never returns.
 [[noreturn]] inline void worker_main(const RunPlan& plan, const SeedFn& fn, std::uint64_t seed,
-                                     pid_t parent, std::atomic<double>* clock) {
+                                     pid_t parent, std::atomic<double>* clock,
+                                     std::atomic<double>* delivered) {
   // die with the parent, even if it already died between fork and prctl
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) {
@@ -260,24 +287,37 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
       trajectory->write(text);
       trajectory_hash.update(text);
     };
+    // only for the progress line on a terminal: the samples carry the simulated time and
+    // each robot's first "delivered"
+    std::vector<char> seen_delivered(clock != nullptr ? plan.robots.size() : 0, 0);
+    double delivered_count = 0;
+    const auto note_progress = [&](const vpf::sim::TrajectorySample& sample) {
+      clock->store(sample.time_s, std::memory_order_relaxed);
+      const auto r = static_cast<std::size_t>(sample.robot);
+      if (delivered != nullptr && r < seen_delivered.size() && seen_delivered[r] == 0 &&
+          sample.status == "delivered") {
+        seen_delivered[r] = 1;
+        delivered->store(++delivered_count, std::memory_order_relaxed);
+      }
+    };
+    if (delivered != nullptr) {
+      delivered->store(0, std::memory_order_relaxed);
+    }
     vpf::sim::SampleSink sink;
     if (plan.trajectories) {
       trajectory.emplace(paths.trajectory(seed));
       put(std::string(kTrajectoryHeader) + "\n");
-      sink = [&put, &plan, clock,
+      sink = [&put, &plan, clock, &note_progress,
               line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
         line = trajectory_row(sample, plan.control_period);
         line += '\n';
         put(line);
         if (clock != nullptr) {
-          clock->store(sample.time_s, std::memory_order_relaxed);
+          note_progress(sample);
         }
       };
     } else if (clock != nullptr) {
-      // only for the progress line on a terminal: the samples carry the simulated time
-      sink = [clock](const vpf::sim::TrajectorySample& sample) {
-        clock->store(sample.time_s, std::memory_order_relaxed);
-      };
+      sink = note_progress;
     }
     vpf::sim::SeedResult r = fn(seed, sink);
     r.seed = seed;
@@ -401,6 +441,16 @@ class Workers {
     std::vector<double> out;
     for (const auto& [pid, r] : running_) {
       const std::atomic<double>* c = clocks.slot(r.slot);
+      out.push_back(c != nullptr ? c->load(std::memory_order_relaxed) : -1.0);
+    }
+    return out;
+  }
+
+  /// The robots delivered so far by every running worker's seed, in sim_times()'s order.
+  [[nodiscard]] std::vector<double> deliveries(const SimClocks& clocks) const {
+    std::vector<double> out;
+    for (const auto& [pid, r] : running_) {
+      const std::atomic<double>* c = clocks.delivered(r.slot);
       out.push_back(c != nullptr ? c->load(std::memory_order_relaxed) : -1.0);
     }
     return out;
@@ -539,7 +589,7 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
         if (clock != nullptr) {
           clock->store(-1.0, std::memory_order_relaxed);
         }
-        worker_main(plan, fn, pending[next], self, clock);
+        worker_main(plan, fn, pending[next], self, clock, clocks.delivered(slot));
       }
       workers.add(pid, pending[next++], slot);
     }
@@ -547,7 +597,7 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
     // on a terminal poll, so that the line is redrawn while long seeds run
     const pid_t pid = ::waitpid(-1, &st, progress.redraws() ? WNOHANG : 0);
     if (pid == 0) {
-      progress.tick(workers.sim_times(clocks));
+      progress.tick(workers.sim_times(clocks), workers.deliveries(clocks));
       ::usleep(50000);  // a stop signal cuts it short
       continue;
     }
@@ -603,6 +653,7 @@ inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
                                                   : Progress::Mode::kOff;
     Progress progress(mode, plan.seeds.size(), static_cast<std::size_t>(report.resumed),
                       plan.t_max_s, plan.progress_label);
+    progress.count_deliveries(plan.robots.size());
     detail::Workers workers(paths);
     const std::string io_failure =
         detail::run_pool(plan, fn, paths, pending, workers, progress, report);

@@ -432,6 +432,40 @@ TEST_F(VpfsimE2E, ProgressIsRedrawnOnATerminalOneLinePerSeedOnAPipeAndNothingQui
   EXPECT_EQ(slurp(dir_ / "tty" / "summary.csv"), slurp(dir_ / "quiet" / "summary.csv"));
 }
 
+TEST_F(VpfsimE2E, ProgressOfManyRobotsCountsTheDeliveriesOfTheSeedsInFlight) {
+  if (std::system("script --version >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "no script(1) (util-linux) for a pseudo-terminal";
+  }
+  // twenty robots abreast, each to its own goal across an empty hall
+  std::string text =
+      "description = \"twenty robots\"\n[world]\nmin = [0, 0]\nmax = [30, 44]\n"
+      "[termination]\nt_max = 120\n";
+  for (int i = 0; i < 20; ++i) {
+    const std::string y = std::to_string(1.5 + 2 * i);
+    text += "[[robots]]\nname = \"R" + std::to_string(i) +
+            "\"\nrole = \"single\"\nstart = { x = 1.0, y = " + y + ", theta_deg = 0 }\ngoal = [" +
+            std::to_string(8 + i) + ".0, " + y + "]\n";
+  }
+  std::ofstream(dir_ / "twenty.toml") << text;
+  const std::string tty =
+      on_a_terminal("VPFSIM_TEST_SEED_DELAY_MS=1500 " + std::string(VPFSIM_EXE) +
+                        " --scenario twenty.toml --seeds 0:1 --no-pictures "
+                        "--out many",
+                    dir_);
+  EXPECT_NE(tty.find(" s simulated, 20/20 delivered"), std::string::npos) << tty;
+  // the robots of the seed's summary are those the line counted
+  EXPECT_NE(slurp(dir_ / "many" / "summary.csv").find(",success,"), std::string::npos);
+  // three robots: no count (the seed's own line says what happened)
+  const std::string few = on_a_terminal(
+      "VPFSIM_TEST_SEED_DELAY_MS=1500 " + std::string(VPFSIM_EXE) +
+          " --scenario narrow_passage --set termination.t_max=25 --seeds 0:1 --no-pictures "
+          "--out few",
+      dir_);
+  EXPECT_NE(few.find(" s simulated"), std::string::npos) << few;
+  EXPECT_EQ(few.find(" delivered;"), std::string::npos) << few;
+  EXPECT_EQ(few.find("/3 delivered"), std::string::npos) << few;
+}
+
 TEST_F(VpfsimE2E, CompareShowsWhichPairOfHowManyRuns) {
   if (std::system("script --version >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "no script(1) (util-linux) for a pseudo-terminal";
