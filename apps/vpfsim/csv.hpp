@@ -14,6 +14,7 @@ using vpf::sim::csv::csv_field;
 using vpf::sim::csv::CsvRow;
 using vpf::sim::csv::format_double;
 using vpf::sim::csv::format_int;
+using vpf::sim::csv::format_tick_multiple;
 using vpf::sim::csv::parse_double;
 using vpf::sim::csv::parse_int;
 using vpf::sim::csv::parse_u64;

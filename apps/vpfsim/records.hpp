@@ -125,8 +125,9 @@ struct RobotLabel {
   std::string role;  ///< single|leader|follower
 };
 
-/// The summary row of a finished seed.
-inline std::string summary_row(const vpf::sim::SeedResult& r) {
+/// The summary row of a finished seed. Times in whole ticks of `period` [s] print as the
+/// tick count's decimal text (format_tick_multiple; period 0: as they are).
+inline std::string summary_row(const vpf::sim::SeedResult& r, double period = 0) {
   int succeeded = 0, stuck = 0, collided = 0, timed_out = 0, circulations = 0;
   int circulation_failed = 0;
   for (const auto& rb : r.robots) {
@@ -140,7 +141,7 @@ inline std::string summary_row(const vpf::sim::SeedResult& r) {
   CsvRow row;
   row.integer(r.seed)
       .str(r.outcome)
-      .num(r.time_s)
+      .str(format_tick_multiple(r.time_s, period))
       .integer(r.collisions)
       .num(r.min_clearance_m)
       .num(r.path_length_m)
@@ -152,7 +153,7 @@ inline std::string summary_row(const vpf::sim::SeedResult& r) {
       .integer(timed_out)
       .integer(circulations)
       .empty()
-      .num(r.waiting_time_s)
+      .str(format_tick_multiple(r.waiting_time_s, period))
       .integer(r.robots_blocked)
       .integer(circulation_failed);
   if (r.robots.empty()) {
@@ -163,15 +164,16 @@ inline std::string summary_row(const vpf::sim::SeedResult& r) {
   return row.line();
 }
 
-/// The robots.csv row of one robot of a finished seed.
-inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb) {
+/// The robots.csv row of one robot of a finished seed (`period`: as for summary_row()).
+inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb,
+                             double period = 0) {
   CsvRow row;
   row.integer(seed)
       .integer(rb.robot)
       .str(rb.name)
       .str(rb.role)
       .str(rb.outcome)
-      .num(rb.time_s)
+      .str(format_tick_multiple(rb.time_s, period))
       .num(rb.path_length_m)
       .num(rb.min_clearance_static_m)
       .num(rb.min_clearance_robot_m)
@@ -186,20 +188,21 @@ inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb
   }
   row.integer(rb.circulation_episodes)
       .integer(rb.pallets_delivered)
-      .num(rb.waiting_time_s)
+      .str(format_tick_multiple(rb.waiting_time_s, period))
       .integer(rb.blocked ? 1 : 0)
-      .num(rb.longest_still_s);
+      .str(format_tick_multiple(rb.longest_still_s, period));
   return row.line();
 }
 
 /// The record of a finished seed.
-inline std::string make_record(const RecordKeys& keys, const vpf::sim::SeedResult& r) {
+inline std::string make_record(const RecordKeys& keys, const vpf::sim::SeedResult& r,
+                               double period = 0) {
   std::string out = record_head(keys);
   out.append("\n");
-  out.append(kSummaryHeader).append("\n").append(summary_row(r)).append("\n");
+  out.append(kSummaryHeader).append("\n").append(summary_row(r, period)).append("\n");
   out.append(kRobotsHeader).append("\n");
   for (const auto& rb : r.robots) {
-    out.append(robot_row(r.seed, rb)).append("\n");
+    out.append(robot_row(r.seed, rb, period)).append("\n");
   }
   out.append(kRecordEnd).append("\n");
   return out;

@@ -345,7 +345,8 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     meta["finished_utc"] = Json(utc_now());
     atomic_write(paths.meta(seed), json_pretty(meta));
     // the record last: its presence means the seed is done
-    atomic_write(paths.record(seed), make_record(record_keys(plan, trajectory_sha256), r));
+    atomic_write(paths.record(seed),
+                 make_record(record_keys(plan, trajectory_sha256), r, plan.control_period));
   } catch (const IoError& e) {
     // not the seed's fault (disk full, permissions): the parent stops the whole run
     std::fprintf(stderr, "vpfsim: seed %llu: error: %s\n", static_cast<unsigned long long>(seed),

@@ -83,13 +83,26 @@ TEST_F(VpfsimE2E, TrajectoriesNameTheSeedTheRobotAndTheTick) {
   }
   EXPECT_GT(leader_rows, 0);
   EXPECT_GT(follower_rows, 0);
-  // robots.csv: the leader's formation columns are empty too
+  // robots.csv: the leader's formation columns are empty too; its times (stopped, waited,
+  // still) are whole ticks and print as such: 22.9, never 22.900000000000002
+  const auto whole_ticks = [](const std::string& x) {
+    const std::size_t dot = x.find('.');
+    return !x.empty() && (dot == std::string::npos || x.size() - dot - 1 == 1);
+  };
+  int robot_rows = 0;
   for (const auto& l : lines_of(slurp(dir_ / "a" / "robots.csv"))) {
     const auto f = fields_of(l);
     if (f[3] == "leader") {
       EXPECT_EQ(f[10] + f[11] + f[12] + f[13], "") << l;
     }
+    if (f[0] != "seed") {
+      ++robot_rows;
+      EXPECT_TRUE(whole_ticks(f[5])) << l;   // time_s
+      EXPECT_TRUE(whole_ticks(f[16])) << l;  // waiting_time_s
+      EXPECT_TRUE(whole_ticks(f[18])) << l;  // longest_still_s
+    }
   }
+  EXPECT_EQ(robot_rows, 6);
   // the summary's delivery fraction is robots_succeeded / robots
   const auto summary = lines_of(slurp(dir_ / "a" / "summary.csv"));
   ASSERT_EQ(summary.size(), 3U);
@@ -98,6 +111,8 @@ TEST_F(VpfsimE2E, TrajectoriesNameTheSeedTheRobotAndTheTick) {
     const auto f = fields_of(summary[i] + ",");  // getline drops a last empty field
     const double want = std::stod(f[8]) / std::stod(f[7]);
     EXPECT_DOUBLE_EQ(std::stod(f[17]), want) << summary[i];
+    EXPECT_TRUE(whole_ticks(f[2])) << summary[i];   // time_s
+    EXPECT_TRUE(whole_ticks(f[14])) << summary[i];  // waiting_time_s
   }
   // the table ends with the identity of the binary that made the numbers (as the manifest)
   EXPECT_NE(a.out.find("\n  binary         vpf "), std::string::npos) << a.out;

@@ -405,6 +405,26 @@ sim::SeedResult fake_result(std::uint64_t seed) {
   return r;
 }
 
+TEST(RecordTest, TimesInWholeTicksPrintAsTheTickCount) {
+  sim::SeedResult r = fake_result(0);
+  r.time_s = 229 * 0.1;  // 22.900000000000002
+  r.waiting_time_s = 37 * 0.1;
+  r.robots[0].time_s = 229 * 0.1;
+  r.robots[0].waiting_time_s = 37 * 0.1;
+  r.robots[0].longest_still_s = 27.5 - 26.6;  // a difference of two tick times
+  const auto rec = vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, r, 0.1));
+  ASSERT_TRUE(rec.has_value());
+  EXPECT_EQ(rec->summary_line.rfind("0,success,22.9,", 0), 0U) << rec->summary_line;
+  EXPECT_NE(rec->summary_line.find(",3.7,"), std::string::npos) << rec->summary_line;
+  EXPECT_EQ(rec->robot_lines[0].rfind("0,0,L,leader,success,22.9,", 0), 0U) << rec->robot_lines[0];
+  EXPECT_NE(rec->robot_lines[0].find(",3.7,0,0.9"), std::string::npos) << rec->robot_lines[0];
+  EXPECT_EQ(rec->time_s, 22.9);
+  // without a period, as they are
+  const auto raw = vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, r));
+  ASSERT_TRUE(raw.has_value());
+  EXPECT_EQ(raw->summary_line.rfind("0,success,22.900000000000002,", 0), 0U) << raw->summary_line;
+}
+
 TEST(RecordTest, RoundTripsAndHasExactHeaders) {
   const std::string rec_text = vpfsim::make_record(
       {"fnv1a64:0123456789abcdef", "sha256:exe", "sha256:traj"}, fake_result(42));

@@ -43,6 +43,20 @@ TEST(CsvTest, SplitsQuotedFieldsAndRefusesBrokenQuoting) {
   EXPECT_FALSE(csv::parse_double("1.5x").has_value());
 }
 
+TEST(CsvTest, AWholeNumberOfTicksPrintsAsItsTickCount) {
+  EXPECT_EQ(csv::format_tick_multiple(229 * 0.1, 0.1), "22.9");  // the product: ...000002
+  EXPECT_EQ(csv::format_ticks(229, 0.1), "22.9");
+  EXPECT_NE(csv::format_double(229 * 0.1), "22.9");
+  EXPECT_EQ(csv::format_tick_multiple(27.5 - 26.6, 0.1), "0.9");  // a difference of two times
+  EXPECT_EQ(csv::format_tick_multiple(0, 0.1), "0");
+  EXPECT_EQ(csv::format_tick_multiple(3 * 0.05, 0.05), "0.15");
+  // not a whole number of ticks, or no period: the value itself
+  EXPECT_EQ(csv::format_tick_multiple(0.123, 0.1), csv::format_double(0.123));
+  EXPECT_EQ(csv::format_tick_multiple(229 * 0.1, 0), csv::format_double(229 * 0.1));
+  EXPECT_EQ(csv::format_tick_multiple(-0.1, 0.1), csv::format_double(-0.1));
+  EXPECT_EQ(csv::format_tick_multiple(1e300, 0.1), csv::format_double(1e300));
+}
+
 TEST(CsvTest, TicksTimesThePeriodPrintInDecimal) {
   // the product in double arithmetic is 23.400000000000002
   EXPECT_EQ(csv::format_double(234 * 0.1), "23.400000000000002");

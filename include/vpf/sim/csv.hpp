@@ -7,7 +7,9 @@
 /// `-inf` for non-finite values), fields quoted RFC 4180 style only when they contain a comma,
 /// a quote, CR or LF, and a strict line splitter. Header-only; no file I/O.
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -109,6 +111,21 @@ inline std::optional<std::uint64_t> parse_u64(std::string_view s) {
 /// Parses a whole field as a signed int; nullopt otherwise.
 inline std::optional<int> parse_int(std::string_view s) {
   return parse_number<int>(s);
+}
+
+/// `x` [s], a time or a duration the run counts in whole control ticks of `period` (when a
+/// robot stopped, how long it waited or stood still), written as its tick count's decimal
+/// text: 229 ticks of 0.1 s print as 22.9 where the product prints as 22.900000000000002. A
+/// value that is not within 1e-9 (relative) of a whole number of ticks prints as itself.
+inline std::string format_tick_multiple(double x, double period) {
+  if (!(period > 0) || !std::isfinite(x) || !std::isfinite(period)) {
+    return format_double(x);
+  }
+  const double n = std::round(x / period);
+  if (!(n >= 0 && n <= 9e15) || std::fabs(n * period - x) > 1e-9 * std::max(1.0, std::fabs(x))) {
+    return format_double(x);
+  }
+  return format_ticks(static_cast<long long>(n), period);
 }
 
 /// One CSV field, quoted when needed.
