@@ -434,9 +434,10 @@ inline std::string compare_svg(const std::vector<PairStats>& pairs) {
 }
 
 /// The success-vs-value plot of a `--sweep` (compare_sweep.svg): x is the first swept key (a
-/// numeric axis when every value is a number, else the values evenly spaced in the order
-/// given), one line per scenario / controller (and value of a second swept key), each point
-/// with its 95 % Wilson interval. Sizes itself like compare_svg(): at least 500 px wide.
+/// numeric axis when every value is a number and their labels do not overlap there, else the
+/// values evenly spaced in the order given), one line per scenario / controller (and value of a
+/// second swept key), each point with its 95 % Wilson interval. Sizes itself like compare_svg(): at
+/// least 500 px wide.
 inline std::string compare_sweep_svg(const std::vector<PairStats>& pairs) {
   if (pairs.empty() || pairs.front().sweep.empty()) {
     return {};
@@ -475,6 +476,19 @@ inline std::string compare_sweep_svg(const std::vector<PairStats>& pairs) {
   const double width =
       std::max({500.0, kLeft + plot_w + 2 * kMargin, text_width(title, 16) + 2 * kMargin});
   const double left = std::max(kLeft, (width - plot_w) / 2);
+  // a numeric axis whose labels would overlap (0, 0.05, 0.1, ..., 0.8) spaces them evenly
+  if (numeric && hi > lo) {
+    std::vector<double> v;
+    double label_w = 0;
+    for (const auto& x : xs) {
+      v.push_back(*parse_double(x));
+      label_w = std::max(label_w, text_width(x, 11));
+    }
+    std::sort(v.begin(), v.end());
+    for (std::size_t k = 1; k < v.size(); ++k) {
+      numeric = numeric && 0.84 * plot_w * (v[k] - v[k - 1]) / (hi - lo) >= label_w + 6;
+    }
+  }
   // x position of a value: 8 % padding on both sides of the axis
   auto x_of = [&](const std::string& x) {
     double f = 0.5;

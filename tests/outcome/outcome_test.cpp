@@ -579,6 +579,85 @@ TEST_P(OutcomeBarsLabels, HundredSeedsGiveTheLabelsTableCount) {
 INSTANTIATE_TEST_SUITE_P(LabelsTable, OutcomeBarsLabels, ::testing::ValuesIn(label_table()),
                          label_name);
 
+// README.md, the sweep under "vpfsim" (docs/sweep_k_t.md): successes of seeds 0:50 against
+// the vortex gain controller.k_t, for vpf and the reactive law without its trap escape.
+struct SweepCell {
+  const char* scenario;
+  const char* controller;
+  const char* k_t;
+  int successes;  // of seeds 0:50
+};
+
+constexpr int kSweepSeeds = 50;
+
+void PrintTo(const SweepCell& c, std::ostream* os) {
+  *os << c.scenario << "/" << c.controller << " k_t=" << c.k_t << " " << c.successes << "/"
+      << kSweepSeeds;
+}
+
+const std::vector<SweepCell>& sweep_table() {
+  static const std::vector<SweepCell> cells = [] {
+    const char* values[] = {"0", "0.05", "0.1", "0.2", "0.4", "0.8"};
+    const int wall_vpf[] = {50, 50, 50, 50, 50, 50};
+    const int wall_reactive[] = {0, 50, 50, 50, 50, 50};
+    const int clutter_vpf[] = {49, 49, 48, 50, 50, 50};
+    const int clutter_reactive[] = {31, 43, 40, 42, 47, 49};
+    std::vector<SweepCell> v;
+    for (int k = 0; k < 6; ++k) {
+      v.push_back({"wall", "vpf", values[k], wall_vpf[k]});
+      v.push_back({"wall", "vpf-reactive", values[k], wall_reactive[k]});
+      v.push_back({"clutter", "vpf", values[k], clutter_vpf[k]});
+      v.push_back({"clutter", "vpf-reactive", values[k], clutter_reactive[k]});
+    }
+    return v;
+  }();
+  return cells;
+}
+
+Scenario with_k_t(const SweepCell& c) {
+  return load_scenario(c.scenario, {{"controller.k_t", c.k_t}}, c.controller);
+}
+
+std::string sweep_name(const ::testing::TestParamInfo<SweepCell>& i) {
+  std::string s = std::string(i.param.scenario) + "_" + i.param.controller + "_kt_" + i.param.k_t;
+  std::replace_if(
+      s.begin(), s.end(),
+      [](char ch) {
+        return ch == '-' || ch == '.';
+      },
+      '_');
+  return s;
+}
+
+class OutcomeSweep : public ::testing::TestWithParam<SweepCell> {};
+
+TEST_P(OutcomeSweep, FirstSeedsAgreeWithTheSweepTable) {
+  const SweepCell& c = GetParam();
+  const std::vector<Seed> seeds = first_seeds(with_k_t(c));
+  const int n = successes(seeds);
+  // the first 3 of 50 seeds succeed at least S - 47 and at most S times
+  EXPECT_GE(n, c.successes - (kSweepSeeds - kFastSeeds)) << outcomes(seeds);
+  EXPECT_LE(n, std::min(kFastSeeds, c.successes)) << outcomes(seeds);
+}
+
+INSTANTIATE_TEST_SUITE_P(SweepTable, OutcomeSweep, ::testing::ValuesIn(sweep_table()), sweep_name);
+
+class OutcomeBarsSweep : public ::testing::TestWithParam<SweepCell> {};
+
+TEST_P(OutcomeBarsSweep, FiftySeedsGiveTheSweepTableCount) {
+  const SweepCell& c = GetParam();
+  const std::vector<Seed> seeds = run_seeds(with_k_t(c), 0, kSweepSeeds, jobs());
+  ASSERT_EQ(seeds.size(), static_cast<std::size_t>(kSweepSeeds));
+  if (c.successes == 0 || c.successes == kSweepSeeds) {
+    EXPECT_EQ(successes(seeds), c.successes) << outcomes(seeds);
+  } else {
+    EXPECT_NEAR(successes(seeds), c.successes, kBarTolerance) << outcomes(seeds);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(SweepTable, OutcomeBarsSweep, ::testing::ValuesIn(sweep_table()),
+                         sweep_name);
+
 // data/scenarios/README.md, "Localisation and drive": vpf with the realistic localisation and
 // drive (still off by default, issue #19) over seeds 0:100. narrow_passage falls to 87 with
 // collisions in 8 seeds, which is why the models stay off; the table's other cells are 98
