@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/results_csv.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/trajectory.hpp>
 
@@ -31,19 +32,13 @@
 
 namespace vpfsim {
 
-// The columns of issues #5/#6 are a public contract: new ones are only ever appended
-// (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult;
-// robots_circulation_failed / longest_still_s: issue #17; robots_delivered_fraction =
-// robots_succeeded / robots, empty without robots or for a crashed seed: issue #26).
-inline constexpr std::string_view kSummaryHeader =
-    "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,robots,"
-    "robots_succeeded,robots_stuck,robots_collided,robots_timed_out,circulation_episodes,"
-    "crash_reason,waiting_time_s,robots_blocked,robots_circulation_failed,"
-    "robots_delivered_fraction";
-inline constexpr std::size_t kSummaryColumns = 18;
+// The tables' columns and rows are the library's (<vpf/sim/results_csv.hpp>), which the
+// Python package writes through too.
+inline constexpr std::string_view kSummaryHeader = vpf::sim::csv::kSummaryCsvHeader;
+inline constexpr std::size_t kSummaryColumns = vpf::sim::csv::kSummaryCsvColumns;
 
 inline constexpr std::string_view kRobotsHeader = vpf::sim::kRobotsCsvHeader;
-inline constexpr std::size_t kRobotsColumns = 19;
+inline constexpr std::size_t kRobotsColumns = vpf::sim::csv::kRobotsCsvColumns;
 
 /// The trajectory file's header: the one schema of <vpf/sim/trajectory.hpp>, which the
 /// renderer reads back.
@@ -125,72 +120,8 @@ struct RobotLabel {
   std::string role;  ///< single|leader|follower
 };
 
-/// The summary row of a finished seed.
-inline std::string summary_row(const vpf::sim::SeedResult& r) {
-  int succeeded = 0, stuck = 0, collided = 0, timed_out = 0, circulations = 0;
-  int circulation_failed = 0;
-  for (const auto& rb : r.robots) {
-    succeeded += rb.outcome == "success" ? 1 : 0;
-    stuck += rb.outcome == "stuck" ? 1 : 0;
-    collided += rb.outcome == "collision" ? 1 : 0;
-    timed_out += rb.outcome == "timeout" ? 1 : 0;
-    circulation_failed += rb.outcome == "circulation_failed" ? 1 : 0;
-    circulations += rb.circulation_episodes;
-  }
-  CsvRow row;
-  row.integer(r.seed)
-      .str(r.outcome)
-      .num(r.time_s)
-      .integer(r.collisions)
-      .num(r.min_clearance_m)
-      .num(r.path_length_m)
-      .integer(r.pallets_delivered)
-      .integer(r.robots.size())
-      .integer(succeeded)
-      .integer(stuck)
-      .integer(collided)
-      .integer(timed_out)
-      .integer(circulations)
-      .empty()
-      .num(r.waiting_time_s)
-      .integer(r.robots_blocked)
-      .integer(circulation_failed);
-  if (r.robots.empty()) {
-    row.empty();
-  } else {
-    row.num(static_cast<double>(succeeded) / static_cast<double>(r.robots.size()));
-  }
-  return row.line();
-}
-
-/// The robots.csv row of one robot of a finished seed.
-inline std::string robot_row(std::uint64_t seed, const vpf::sim::RobotResult& rb) {
-  CsvRow row;
-  row.integer(seed)
-      .integer(rb.robot)
-      .str(rb.name)
-      .str(rb.role)
-      .str(rb.outcome)
-      .num(rb.time_s)
-      .num(rb.path_length_m)
-      .num(rb.min_clearance_static_m)
-      .num(rb.min_clearance_robot_m)
-      .integer(rb.collisions);
-  if (rb.role == "follower") {
-    row.num(rb.formation_rms_l_m)
-        .num(rb.formation_max_l_m)
-        .num(rb.formation_rms_psi_rad)
-        .num(rb.formation_max_psi_rad);
-  } else {
-    row.empty().empty().empty().empty();  // no slot, no formation error (not a zero one)
-  }
-  row.integer(rb.circulation_episodes)
-      .integer(rb.pallets_delivered)
-      .num(rb.waiting_time_s)
-      .integer(rb.blocked ? 1 : 0)
-      .num(rb.longest_still_s);
-  return row.line();
-}
+using vpf::sim::csv::robot_row;
+using vpf::sim::csv::summary_row;
 
 /// The record of a finished seed.
 inline std::string make_record(const RecordKeys& keys, const vpf::sim::SeedResult& r) {
