@@ -8,6 +8,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <vpf/params.hpp>
@@ -16,6 +18,7 @@
 
 #include "scenario/clutter.hpp"
 #include "world/clearance.hpp"
+#include "world/sensor.hpp"
 #include "world/world.hpp"
 
 namespace vpf::sim {
@@ -31,6 +34,18 @@ vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period)
 /// redrawn (up to 16 times, then the nominal start is used). Each robot has its own stream.
 std::vector<Pose2d> randomized_starts(const Scenario& scenario, std::uint64_t seed);
 
+/// What robot `robot`'s controller gets in one tick (Simulation::observe()): its pose as its
+/// localisation gives it, its scan labelled as its sensor.labels says, and for a follower what
+/// its leader sensor measured of the robot it follows this tick (`target`).
+struct Observation {
+  int robot = 0;
+  bool done = false;                        ///< done robots are not sensed (the rest is stale)
+  Pose2d pose;                              ///< localised pose [m, m, rad]
+  Scan scan;                                ///< robot frame, REP-117 ranges
+  vpf::LeaderObservation<double> leader{};  ///< followers only
+  int target = -1;                          ///< followers: the robot followed (else -1)
+};
+
 /// One seed of a scenario stepped tick by tick; run_seed() is `while (sim.step()) {}` and
 /// `sim.result()`. For benchmarks (stepping a large world) and tests. Single-threaded.
 class Simulation {
@@ -43,6 +58,26 @@ class Simulation {
 
   /// One control tick (sense, control, integrate). False once the run has ended.
   bool step();
+
+  /// Senses this tick for every robot, in scenario order, and returns what their controllers
+  /// get; repeated calls before step() return the same. Empty once the run has ended.
+  const std::vector<Observation>& observe();
+
+  /// The tick observe() sensed (sensing first if it was not called), each robot driven by its
+  /// command in `commands` (one per robot; nullopt: its own controller). An external command
+  /// is clamped to the robot's v_min..v_max and +/-omega_max. Same outcome rules as step();
+  /// step() is this with every command nullopt. Throws std::invalid_argument for a wrong count.
+  bool step(const std::vector<std::optional<vpf::Command<double>>>& commands);
+
+  /// Robots in the scenario.
+  std::size_t robot_count() const;
+
+  /// Each robot's outcome so far, in scenario order: its outcome once done, "running" before;
+  /// once the run has ended, as result() reports them.
+  std::vector<std::string> outcomes() const;
+
+  /// The controller parameters robot `robot` runs with (after its controller name).
+  vpf::Params<double> params(std::size_t robot) const;
 
   /// True once the run has ended (all robots done, paper stop, or t_max).
   bool finished() const;

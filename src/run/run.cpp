@@ -12,7 +12,9 @@
 /// One tick: scripted world events due now are applied; every robot senses the same world
 /// snapshot and computes its command (robots do not move between sensing and control, so
 /// sensing and control are interleaved per robot over one scan buffer without changing the
-/// semantics); then all robots are integrated for T_c in `substeps` exact-arc sub-steps with
+/// semantics; Simulation::observe() senses every robot first and step(commands) then controls
+/// them, each with its own controller or an external command: one code path, the same
+/// numbers); then all robots are integrated for T_c in `substeps` exact-arc sub-steps with
 /// the clearance / collision check after every sub-step.
 ///
 /// Outcome rules (per robot):
@@ -177,6 +179,7 @@ struct Bot {
   long wait_ticks = 0;            ///< ticks stopped while not done
   long stop_ticks = 0;            ///< length of the current stop [ticks]
   long longest_stop = 0;          ///< longest single stop [ticks]
+  Vec2d route_end{0, 0};          ///< AGV: the end of its route (external commands' goal)
 };
 
 /// The slot a follower holds now: the manager's assignment, or its scenario slot.
@@ -224,9 +227,11 @@ struct Simulation::Impl {
   RobotIndex robot_index;
   std::size_t next_event = 0;
   std::vector<const WorldEvent*> pending;
-  Scan scan;
-  std::unique_ptr<Radio> radio;          ///< only when a robot listens (labels "neighbours")
-  std::vector<RadioState> radio_states;  ///< what every robot broadcasts this tick
+  Observation current;                    ///< run_seed(): the robot being sensed and controlled
+  std::vector<Observation> observations;  ///< observe(): every robot's, this tick
+  bool observed = false;                  ///< observations are this tick's, not yet stepped
+  std::unique_ptr<Radio> radio;           ///< only when a robot listens (labels "neighbours")
+  std::vector<RadioState> radio_states;   ///< what every robot broadcasts this tick
   std::vector<TrajectorySample> trajectory;
   double t = 0;
   long tick = 0;
@@ -337,6 +342,7 @@ struct Simulation::Impl {
       b.drive = Drive(b.spec->actuators, tc);
       if (b.spec->controller == "agv") {
         routes[i] = agv_route(i, routes);
+        b.route_end = routes[i].empty() ? starts[i].position() : routes[i].back();
         b.agv_ctl = std::make_unique<AgvCtl>(b.params);
         // an invalid route makes every step a stop (kInvalidParams): reported as data
         (void)b.agv_ctl->set_route(routes[i].data(), static_cast<int>(routes[i].size()));
@@ -497,7 +503,7 @@ struct Simulation::Impl {
     world->sync();
   }
 
-  void control_goal_seeker(Bot& b, const Pose2d& pose) {
+  void control_goal_seeker(Bot& b, const Pose2d& pose, const Scan& scan) {
     vpf::Status st = vpf::Status::kOk;
     if (b.agv_ctl) {
       st = b.agv_ctl->step(pose, scan, tc, b.cmd);
@@ -600,7 +606,9 @@ struct Simulation::Impl {
     b.target = target;
   }
 
-  void control_follower(Bot& b, int i, const Pose2d& pose) {
+  /// What follower i measures of the robot it follows this tick (its own leader or the chain
+  /// target, chosen here), into o.leader and o.target.
+  void sense_follower(Bot& b, int i, Observation& o) {
     const auto& ls = b.spec->leader_sensor;
     const bool leader_seen =
         ls.estimator == LeaderSensorSpec::Estimator::kOracle || sees(i, b.leader, ls);
@@ -611,9 +619,7 @@ struct Simulation::Impl {
       b.visible_ticks = 0;
       ++b.occluded_ticks;
     }
-    choose_target(b, i, pose, leader_seen);
-    const vpf::FormationSlot<double> slot =
-        b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
+    choose_target(b, i, o.pose, leader_seen);
     const Bot& tb = bots[static_cast<std::size_t>(b.target)];
     vpf::LeaderObservation<double> z =
         observe_leader(*world, i, b.target, ls, &b.leader_rng, tb.prev_cmd.v, tb.prev_cmd.omega);
@@ -622,7 +628,14 @@ struct Simulation::Impl {
       z.visible = false;
     }
     z.robot_id = b.target;
-    b.status = b.follow_ctl->step(pose, z, slot, scan, tc, b.cmd);
+    o.leader = z;
+    o.target = b.target;
+  }
+
+  void control_follower(Bot& b, const Observation& o) {
+    const vpf::FormationSlot<double> slot =
+        b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
+    b.status = b.follow_ctl->step(o.pose, o.leader, slot, o.scan, tc, b.cmd);
     b.mode = b.follow_ctl->info().mode;
     // held still (safety layer, a jam at a passage) while away from its slot
     const bool still_away = std::abs(b.cmd.v) < kBlockSpeed &&
@@ -630,31 +643,77 @@ struct Simulation::Impl {
     b.blocked_ticks = still_away ? b.blocked_ticks + 1 : 0;
   }
 
-  /// Sense and control (the world does not change until integration).
-  void sense_and_control() {
+  /// Sensing of robot i (not done) this tick: its localised pose, its labelled scan and, for a
+  /// follower, the leader measurement. Only robot i's own state and streams change, and the
+  /// world does not, so robots can be sensed one by one between controls (run_seed) or all
+  /// before any control (observe()) with the same numbers.
+  void sense_robot(std::size_t i, Observation& o) {
+    Bot& b = bots[i];
+    const int ii = static_cast<int>(i);
+    // the controller knows its pose from localisation; the laser is cast from the true one
+    o.pose = b.loc.update(world->robot_pose(ii));
+    scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, o.scan);
+    label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, o.pose, t, o.scan);
+    if (b.follow_ctl) {
+      sense_follower(b, ii, o);
+    }
+  }
+
+  /// Control of robot i (not done) from what it sensed: its own controller, or `external` (a
+  /// command from outside, e.g. Python; see control_external).
+  void control_robot(std::size_t i, const Observation& o, const vpf::Command<double>* external) {
+    Bot& b = bots[i];
+    if (external != nullptr) {
+      control_external(b, o, *external);
+    } else if (b.follow_ctl) {
+      control_follower(b, o);
+    } else {
+      control_goal_seeker(b, o.pose, o.scan);
+    }
+    if (!vpf::is_usable(b.status) || !std::isfinite(b.cmd.v) || !std::isfinite(b.cmd.omega)) {
+      b.cmd = {};
+    }
+    count_wait(b);
+  }
+
+  /// An external command: clamped to the robot's limits (the sub-steps are chosen for them);
+  /// a goal seeker (or AGV) is delivered by its controller's own rule, |goal - pose| < eps_goal
+  /// with its localised pose (an AGV's goal is the end of its route). Its mode is `free`.
+  void control_external(Bot& b, const Observation& o, const vpf::Command<double>& c) {
+    if (b.goal_ctl || b.agv_ctl) {
+      const Vec2d goal = b.agv_ctl ? b.route_end : b.spec->goal;
+      if ((goal - o.pose.position()).norm() < b.params.eps_goal) {
+        b.status = vpf::Status::kDelivered;
+        b.mode = vpf::Mode::kDelivered;
+        finish_robot(b, "success", t);
+        goal_delivered_now = true;
+        return;
+      }
+    }
+    b.status = vpf::Status::kOk;
+    b.mode = vpf::Mode::kFree;
+    b.cmd.v = std::clamp(c.v, b.params.v_min, b.params.v_max);
+    b.cmd.omega = std::clamp(c.omega, -b.params.omega_max, b.params.omega_max);
+  }
+
+  /// Events and radio of the tick that starts now; false (and finished) at t_max.
+  bool start_tick() {
+    if (finished) {
+      return false;
+    }
+    if (tick >= max_ticks) {
+      t = static_cast<double>(max_ticks) * tc;
+      finished = true;
+      return false;
+    }
+    t = static_cast<double>(tick) * tc;
+    apply_events();
     goal_delivered_now = false;
     tick_radio();
-    for (std::size_t i = 0; i < n; ++i) {
-      Bot& b = bots[i];
-      const int ii = static_cast<int>(i);
+    for (auto& b : bots) {
       b.cmd = {};
-      if (b.done) {
-        continue;
-      }
-      // the controller knows its pose from localisation; the laser is cast from the true one
-      const Pose2d pose = b.loc.update(world->robot_pose(ii));
-      scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, scan);
-      label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, pose, t, scan);
-      if (b.follow_ctl) {
-        control_follower(b, ii, pose);
-      } else {
-        control_goal_seeker(b, pose);
-      }
-      if (!vpf::is_usable(b.status) || !std::isfinite(b.cmd.v) || !std::isfinite(b.cmd.omega)) {
-        b.cmd = {};
-      }
-      count_wait(b);
     }
+    return true;
   }
 
   /// Waiting time and the longest stop of a robot that is not done after its control step.
@@ -783,18 +842,63 @@ struct Simulation::Impl {
     }
   }
 
+  /// One tick of run_seed(): each robot senses and is controlled in turn over one scan.
   bool step() {
-    if (finished) {
+    if (!start_tick()) {
       return false;
     }
-    if (tick >= max_ticks) {
-      t = static_cast<double>(max_ticks) * tc;
-      finished = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!bots[i].done) {
+        sense_robot(i, current);
+        control_robot(i, current, nullptr);
+      }
+    }
+    return end_tick();
+  }
+
+  /// Senses every robot for this tick, once (Simulation::observe()); false once finished.
+  bool observe() {
+    if (observed) {
+      return true;
+    }
+    if (!start_tick()) {
       return false;
     }
-    t = static_cast<double>(tick) * tc;
-    apply_events();
-    sense_and_control();
+    observations.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      Observation& o = observations[i];
+      o.robot = static_cast<int>(i);
+      o.done = bots[i].done;
+      o.target = bots[i].target;
+      o.leader = {};
+      if (!o.done) {
+        sense_robot(i, o);
+      }
+    }
+    observed = true;
+    return true;
+  }
+
+  /// The tick observe() sensed, with external commands where given (Simulation::step).
+  bool step_with(const std::vector<std::optional<vpf::Command<double>>>& external) {
+    if (external.size() != n) {
+      throw std::invalid_argument("Simulation::step: " + std::to_string(external.size()) +
+                                  " commands for " + std::to_string(n) + " robots");
+    }
+    if (!observe()) {
+      return false;
+    }
+    observed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!bots[i].done) {
+        control_robot(i, observations[i], external[i] ? &*external[i] : nullptr);
+      }
+    }
+    return end_tick();
+  }
+
+  /// Bookkeeping, recording, integration and the stuck rule after every robot's control.
+  bool end_tick() {
     follower_bookkeeping();
     record();
     // paper termination: stop everything when the first goal-seeking robot is delivered
@@ -908,6 +1012,37 @@ Simulation::~Simulation() = default;
 
 bool Simulation::step() {
   return impl_->step();
+}
+
+const std::vector<Observation>& Simulation::observe() {
+  if (!impl_->observe()) {
+    impl_->observations.clear();
+  }
+  return impl_->observations;
+}
+
+bool Simulation::step(const std::vector<std::optional<vpf::Command<double>>>& commands) {
+  return impl_->step_with(commands);
+}
+
+std::vector<std::string> Simulation::outcomes() const {
+  std::vector<std::string> out;
+  out.reserve(impl_->n);
+  for (std::size_t i = 0; i < impl_->n; ++i) {
+    const Bot& b = impl_->bots[i];
+    out.push_back(impl_->finished ? impl_->robot_result(i).outcome
+                  : b.done        ? b.outcome
+                                  : std::string("running"));
+  }
+  return out;
+}
+
+std::size_t Simulation::robot_count() const {
+  return impl_->n;
+}
+
+vpf::Params<double> Simulation::params(std::size_t robot) const {
+  return impl_->bots.at(robot).params;
 }
 
 bool Simulation::finished() const {
