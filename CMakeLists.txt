@@ -15,6 +15,9 @@ option(VPF_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(VPF_WERROR "Treat warnings as errors (CI)" OFF)
 set(VPF_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread")
 option(VPF_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+option(VPF_BUILD_PYTHON
+  "Build the Python package vpf (pybind11; skipped with a message when pybind11 is not found)"
+  ${PROJECT_IS_TOP_LEVEL})
 
 if(VPF_SANITIZE)
   add_compile_options(-fsanitize=${VPF_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -92,6 +95,29 @@ if(VPF_BUILD_SIM)
     COMMENT "vpfsim: git commit of the sources" VERBATIM)
   add_dependencies(vpfsim vpf_git_commit)
   target_include_directories(vpfsim PRIVATE ${PROJECT_BINARY_DIR}/generated)
+endif()
+
+# ---- the Python package vpf (issue #25) ---------------------------------------------------------
+set(VPF_PYTHON_BUILT OFF)
+if(VPF_BUILD_PYTHON AND (VPF_SANITIZE OR VPF_FUZZ))
+  # an instrumented module does not load into an uninstrumented interpreter
+  message(STATUS "vpf: Python package skipped in a sanitizer/fuzzer build")
+elseif(VPF_BUILD_SIM AND VPF_BUILD_PYTHON)
+  # Debian's interpreter: python3-numpy, -pandas, -pybind11, -pytest install for it (a pyenv or
+  # venv python3 earlier on PATH would not see them); -DPython3_EXECUTABLE=... chooses another
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the vpf package is built for")
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    add_subdirectory(python)
+    set(VPF_PYTHON_BUILT ON)
+  else()
+    message(STATUS "vpf: Python package skipped (needs python3-dev and pybind11-dev)")
+  endif()
 endif()
 
 # ---- tests and benchmarks -----------------------------------------------------------------------

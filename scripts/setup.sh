@@ -26,10 +26,17 @@ set -euo pipefail
 #   slurm-wlm munge python3     the cluster test runs a real single-node Slurm; python3 (3.11,
 #                               tomllib) also writes the hostile-scenario family of the app tests
 #   time                        the soak test reads peak memory from GNU time
+#   python3-dev pybind11-dev    the Python package vpf (issue #25): headers of /usr/bin/python3
+#                               and pybind11's CMake package for the compiled module vpf._vpf
+#   python3-numpy python3-pandas  vpf's scans are numpy arrays, its tables pandas DataFrames
+#   python3-pytest              the Python API tests (ctest label python)
+#   python3-mypy                stubgen writes the type stubs vpf/_vpf.pyi at build time
+#   python3-matplotlib          docs/python_example.py plots success against a swept parameter
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
   libtomlplusplus-dev libcli11-dev libssl-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   librsvg2-bin libxml2-utils gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
-  slurm-wlm munge python3 time)
+  slurm-wlm munge python3 time
+  python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-mypy python3-matplotlib)
 if [[ "${1:-}" == "--full" ]]; then
   # clang for sanitizers and fuzzing
   packages+=(clang libclang-rt-14-dev)

@@ -78,6 +78,21 @@ if(VPF_BUILD_SIM)
   endif()
 endif()
 
+# the Python API (issue #25): pytest under the interpreter the package was built for (Debian's),
+# one ctest per file so that they run in parallel; label `python`, in the default suite
+if(VPF_PYTHON_BUILT)
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(t IN LISTS python_tests)
+    get_filename_component(name ${t} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${name})
+    add_test(NAME python.${name}
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${t}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 900
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VPFSIM=$<TARGET_FILE:vpfsim>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # every public core header compiles alone, without exceptions or RTTI, for float and double
 file(GLOB freestanding CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/freestanding/*.cpp)
 if(freestanding)
