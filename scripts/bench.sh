@@ -36,6 +36,12 @@ for exe in "$build"/tests/bench/*_bench; do
     --benchmark_out="$out/$unit.json.tmp" --benchmark_out_format=json >&2
   mv "$out/$unit.json.tmp" "$out/$unit.json"
 done
+if [[ -d "$build/python/vpf" ]]; then
+  # the Python step API against vpfsim (issue #25), when the package was built
+  echo "== python_overhead" >&2
+  PYTHONPATH="$build/python" /usr/bin/python3 "$root/tests/bench/python_overhead.py" \
+    --vpfsim "$build/vpfsim" --repeat 5 --out "$out/python_overhead.json" >&2 || true
+fi
 mv "$out/machine.txt.tmp" "$out/machine.txt"
 python3 "$root/scripts/bench_ratios.py" "$out" > "$out/ratios.md.tmp"
 mv "$out/ratios.md.tmp" "$out/ratios.md"

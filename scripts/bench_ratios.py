@@ -15,7 +15,8 @@ def load(directory):
     """name -> (items_per_second, real_time_ns, cpu_time_ns); the median when aggregated."""
     out = {}
     for path in sorted(Path(directory).glob("*.json")):
-        for b in json.loads(path.read_text())["benchmarks"]:
+        # python_overhead.json is not Google Benchmark's (see python_overhead below)
+        for b in json.loads(path.read_text()).get("benchmarks", []):
             if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
                 continue
             scale = {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
@@ -44,6 +45,13 @@ def main():
         ("seeds/s of BM_BatchSeeds/2 / BM_BatchSeeds/1", ips("BM_BatchSeeds/2") /
          ips("BM_BatchSeeds/1"), ">= 1.5", lambda x: x >= 1.5),
     ]
+    py = Path(sys.argv[1]) / "python_overhead.json"
+    if py.is_file():
+        # tests/bench/python_overhead.py (issue #25): a Python sim.step loop against vpfsim
+        p = json.loads(py.read_text())
+        rows.append((f"wall time of the Python step loop / vpfsim ({p['scenario']}, "
+                     f"{p['seeds']} seeds)", p["ratio"], f"<= {p['limit']:g}",
+                     lambda x, lim=p["limit"]: x <= lim))
     print("| ratio | measured | goal | met |")
     print("|---|---|---|---|")
     for label, value, goal, ok in rows:

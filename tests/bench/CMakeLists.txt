@@ -28,3 +28,13 @@ foreach(src IN LISTS benches)
     --benchmark_out=${PROJECT_BINARY_DIR}/bench/${unit}.json --benchmark_out_format=json)
   set_tests_properties(bench.${unit} PROPERTIES LABELS bench RUN_SERIAL TRUE)
 endforeach()
+
+# the overhead of the Python step API (issue #25): a Python loop of sim.step with vpf's own
+# commands against vpfsim on the same seeds of narrow_passage, reported as a ratio (goal <= 2)
+if(VPF_PYTHON_BUILT)
+  add_test(NAME bench.python_overhead
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_overhead.py
+      --vpfsim $<TARGET_FILE:vpfsim> --out ${PROJECT_BINARY_DIR}/bench/python_overhead.json)
+  set_tests_properties(bench.python_overhead PROPERTIES LABELS bench RUN_SERIAL TRUE TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+endif()
