@@ -43,8 +43,16 @@ else()
   message(STATUS "vpf: stubgen (python3-mypy) not found: no vpf/_vpf.pyi")
 endif()
 
-set(VPF_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
-  "Where `cmake --install` puts the Python package vpf (default: the interpreter's site-packages)")
+# Debian's python3 reads /usr/local/lib/python3.X/dist-packages (its own /usr/lib/python3/
+# dist-packages belongs to dpkg): relative to the install prefix, so that the default prefix lands
+# there and --prefix /opt/vpf puts it under /opt/vpf/lib/...; another interpreter (a venv): its
+# own site-packages
+set(vpf_site "${Python3_SITEARCH}")
+if(vpf_site MATCHES "^/usr/(local/)?lib/python3")
+  set(vpf_site "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages")
+endif()
+set(VPF_PYTHON_INSTALL_DIR "${vpf_site}" CACHE PATH
+  "Where `cmake --install` puts the Python package vpf (relative: to the install prefix)")
 if(VPF_INSTALL)
   install(TARGETS vpf_python LIBRARY DESTINATION ${VPF_PYTHON_INSTALL_DIR}/vpf)
   install(DIRECTORY ${PROJECT_BINARY_DIR}/python/vpf/ DESTINATION ${VPF_PYTHON_INSTALL_DIR}/vpf
