@@ -5,7 +5,8 @@
 # module vpf._vpf (pybind11), assembled in <build>/python/vpf so that PYTHONPATH=<build>/python
 # imports it; `cmake --install` puts the same package in VPF_PYTHON_INSTALL_DIR.
 
-pybind11_add_module(vpf_python MODULE src/module.cpp)
+# NO_EXTRAS: no link-time optimisation (a slow serial LTO link, and lto-wrapper warnings)
+pybind11_add_module(vpf_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(vpf_python PROPERTIES OUTPUT_NAME _vpf
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/vpf)
 # the stepped Simulation is the sim library's private class (src/run/mission.hpp)
