@@ -263,8 +263,9 @@ def _result_of(rows, scenario: Scenario, directory: Optional[str] = None) -> Run
 
 def read_run(directory: Union[str, os.PathLike]) -> RunResult:
     """Reads a vpfsim run directory (summary.csv, robots.csv, trajectories/) into a RunResult,
-    the same object vpf.run returns. Raises FileNotFoundError without summary.csv or robots.csv
-    and ValueError when a table's header is not vpf's."""
+    the same object vpf.run returns. A run written before later columns were appended reads with
+    the columns it has. Raises FileNotFoundError without summary.csv or robots.csv and ValueError
+    when a table's header is not vpf's."""
     d = pathlib.Path(directory)
     texts = {}
     for name, header in (("summary.csv", _vpf.SUMMARY_CSV_HEADER),
@@ -273,9 +274,10 @@ def read_run(directory: Union[str, os.PathLike]) -> RunResult:
         if not p.is_file():
             raise FileNotFoundError(f"{p}: not a vpfsim run directory (no {name})")
         text = p.read_text()
-        first = text.split("\n", 1)[0]
-        if first != header:
-            raise ValueError(f"{p}:1: not the header vpf writes: {first[:80]!r}")
+        first = text.split("\n", 1)[0].rstrip("\r").split(",")
+        # columns are only ever appended: an older run's header is a prefix of today's
+        if first != header.split(",")[:len(first)] or len(first) < 5:
+            raise ValueError(f"{p}:1: not the header vpf writes: {','.join(first)[:80]!r}")
         texts[name] = text
     traj: Dict[int, Any] = {}
     tdir = d / "trajectories"

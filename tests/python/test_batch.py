@@ -97,6 +97,16 @@ def test_read_run_refuses_what_is_not_a_run(tmp_path):
         vpf.read_run(tmp_path)
 
 
+def test_read_run_of_an_older_run_has_its_columns(vpfsim, tmp_path):
+    # before robots_delivered_fraction (issue #26) summary.csv ended at robots_circulation_failed
+    out = cli_run(vpfsim, tmp_path / "old", "u_trap", "0:2")
+    lines = (out / "summary.csv").read_text().splitlines()
+    (out / "summary.csv").write_text("".join(",".join(l.split(",")[:-1]) + "\n" for l in lines))
+    read = vpf.read_run(out)
+    assert list(read.summary.columns) == vpf.SUMMARY_COLUMNS[:-1]
+    assert list(read.summary["seed"]) == [0, 1]
+
+
 def test_jobs_do_not_change_the_numbers():
     a = vpf.run("narrow_passage", seeds=[5, 1, 3], jobs=1, trajectories=False)
     b = vpf.run("narrow_passage", seeds=[1, 3, 5, 3], jobs=3, trajectories=False)
