@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <exception>
@@ -99,7 +100,8 @@ SeedRows rows_of(const vpf::sim::SeedResult& r, double control_period, bool traj
   return out;
 }
 
-/// Runs `seeds` on `jobs` threads without the GIL; results in the order of `seeds`.
+/// Runs `seeds` on `jobs` threads without the GIL; results in the order of `seeds`. Ctrl-C (a
+/// signal Python handles) stops it after the seeds in flight and raises KeyboardInterrupt.
 std::vector<SeedRows> run_seeds(const PyScenario& s, const std::vector<std::uint64_t>& seeds,
                                 int jobs, bool trajectories) {
   if (jobs < 1) {
@@ -109,38 +111,55 @@ std::vector<SeedRows> run_seeds(const PyScenario& s, const std::vector<std::uint
   std::atomic<std::size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
+  bool interrupted = false;
   const auto scenario = s.scenario;
+  const auto worker = [&]() {
+    while (true) {
+      const std::size_t k = next.fetch_add(1);
+      if (k >= seeds.size()) {
+        return;
+      }
+      try {
+        vpf::sim::RunOptions options;
+        options.record_trajectory = trajectories;
+        const vpf::sim::SeedResult r = vpf::sim::run_seed(*scenario, seeds[k], options);
+        out[k] = rows_of(r, scenario->control_period, trajectories);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) {
+          error = std::current_exception();
+        }
+        next = seeds.size();
+      }
+    }
+  };
   {
     py::gil_scoped_release release;
-    const auto worker = [&]() {
-      while (true) {
-        const std::size_t k = next.fetch_add(1);
-        if (k >= seeds.size()) {
-          return;
-        }
-        try {
-          vpf::sim::RunOptions options;
-          options.record_trajectory = trajectories;
-          const vpf::sim::SeedResult r = vpf::sim::run_seed(*scenario, seeds[k], options);
-          out[k] = rows_of(r, scenario->control_period, trajectories);
-        } catch (...) {
-          const std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) {
-            error = std::current_exception();
-          }
-          next = seeds.size();
-        }
-      }
-    };
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(jobs), seeds.size());
+    std::atomic<std::size_t> running{n};
     std::vector<std::thread> threads;
-    for (std::size_t j = 1; j < n; ++j) {
-      threads.emplace_back(worker);
+    for (std::size_t j = 0; j < n; ++j) {
+      threads.emplace_back([&]() {
+        worker();
+        --running;
+      });
     }
-    worker();
+    // this thread watches for signals (Python runs its handlers only on its main thread)
+    while (running.load() > 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        next = seeds.size();
+        break;
+      }
+    }
     for (auto& t : threads) {
       t.join();
     }
+  }
+  if (interrupted) {
+    throw py::error_already_set();
   }
   if (error) {
     std::rethrow_exception(error);

@@ -132,3 +132,17 @@ def test_success_vs_parameter_sweep_is_a_dataframe_operation():
         rows.append({"k_t": k_t, "success": res.success_rate()})
     df = pd.DataFrame(rows)
     assert df["success"].between(0, 1).all()
+
+
+def test_ctrl_c_stops_a_run_after_the_seeds_in_flight():
+    import os
+    import signal
+    import threading
+    import time
+
+    threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
+    start = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt):
+        vpf.run("narrow_passage", seeds=range(1000), jobs=2, trajectories=False)
+    # 1,000 seeds take minutes; it stopped within a few seeds of the signal
+    assert time.perf_counter() - start < 20
