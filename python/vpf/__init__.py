@@ -315,8 +315,10 @@ class Simulation:
         return self._sim.observe()
 
     def step(self, commands: Optional[Sequence[Optional[Sequence[float]]]] = None) -> bool:
-        """Advances one control tick; False once the run has ended. Raises ValueError for a wrong
-        number of commands, a command that is not two finite numbers, TypeError for other types."""
+        """Advances one control tick; False once the run has ended. One entry per robot in
+        scenario order: (v, omega) [m/s, rad/s], or None for vpf's own controller; the commands
+        of robots already done are ignored. Raises ValueError for a wrong number of commands or a
+        command that is not two finite numbers, TypeError for other types."""
         return self._sim.step(commands)
 
     @property
