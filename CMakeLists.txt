@@ -60,6 +60,8 @@ if(VPF_BUILD_SIM)
   find_package(Threads REQUIRED)
   find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
   find_package(nlohmann_json 3.11 REQUIRED CONFIG)
+  find_package(PNG REQUIRED)      # floor-plan images (issue #22)
+  find_package(LibXml2 REQUIRED)  # SVG floor plans (issue #22)
 
   # src/<role>/*.cpp: world/, scenario/, run/, render/, io/, common/ (README.md, Layout)
   file(GLOB_RECURSE VPF_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -75,6 +77,7 @@ if(VPF_BUILD_SIM)
     VPF_VERSION_STRING="${PROJECT_VERSION}")
   target_link_libraries(vpf_sim PUBLIC vpf::core
     PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus Threads::Threads
+    PNG::PNG LibXml2::LibXml2 OpenSSL::Crypto
     $<BUILD_INTERFACE:vpf_warnings>)
 
   file(GLOB VPFSIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/vpfsim/*.cpp)

@@ -15,6 +15,8 @@ set -euo pipefail
 #   libtomlplusplus-dev         scenario files (best diagnostics, strict about duplicate keys)
 #   libcli11-dev                vpfsim command line
 #   libssl-dev                  SHA-256 of outputs and of the executable (manifest.json, resume)
+#                               and of map files (issue #22)
+#   libpng-dev libxml2-dev      floor plans: PNG occupancy maps and SVG plans ([map], issue #22)
 #   nlohmann-json3-dev          manifest.json and the per-seed metadata (ordered_json: stable bytes)
 #   libgtest-dev libgmock-dev   unit tests
 #   libbenchmark-dev            benchmarks registered in ctest
@@ -27,7 +29,7 @@ set -euo pipefail
 #                               tomllib) also writes the hostile-scenario family of the app tests
 #   time                        the soak test reads peak memory from GNU time
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
-  libtomlplusplus-dev libcli11-dev libssl-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
+  libtomlplusplus-dev libcli11-dev libssl-dev libpng-dev libxml2-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
   librsvg2-bin libxml2-utils gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
   slurm-wlm munge python3 time)
 if [[ "${1:-}" == "--full" ]]; then

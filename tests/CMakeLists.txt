@@ -25,7 +25,7 @@ if(VPF_BUILD_SIM)
   # the private sim headers are part of what the sim tests check
   if(TARGET sim_tests)
     target_include_directories(sim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
-    target_link_libraries(sim_tests PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus)
+    target_link_libraries(sim_tests PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus PNG::PNG)
   endif()
   vpf_test_area(app vpf::sim)
   # the README's outcome table (issue #17): its first seeds in the default suite (label

@@ -15,7 +15,120 @@
 #include "run/mission.hpp"
 #include "world/world.hpp"
 
+#include <png.h>
+
 namespace vpf::sim::draw {
+
+namespace {
+
+std::string base64(const std::vector<std::uint8_t>& in) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((in.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < in.size(); i += 3) {
+    const std::uint32_t b0 = in[i];
+    const std::uint32_t b1 = i + 1 < in.size() ? in[i + 1] : 0;
+    const std::uint32_t b2 = i + 2 < in.size() ? in[i + 2] : 0;
+    const std::uint32_t n = (b0 << 16) | (b1 << 8) | b2;
+    out += kAlphabet[(n >> 18) & 63];
+    out += kAlphabet[(n >> 12) & 63];
+    out += i + 1 < in.size() ? kAlphabet[(n >> 6) & 63] : '=';
+    out += i + 2 < in.size() ? kAlphabet[n & 63] : '=';
+  }
+  return out;
+}
+
+// the map image (top row first, at most kMaxSide px a side: a block takes its darkest pixel,
+// so thin walls stay visible) as a PNG data URI
+std::string map_image_uri(const MapData& m, int& w_out, int& h_out) {
+  constexpr int kMaxSide = 1200;
+  const int step = std::max(1, (std::max(m.width, m.height) + kMaxSide - 1) / kMaxSide);
+  const int w = (m.width + step - 1) / step, h = (m.height + step - 1) / step;
+  std::vector<std::uint8_t> px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 255);
+  const auto mw = static_cast<std::size_t>(m.width);
+  for (int j = 0; j < m.height; ++j) {
+    const auto row = static_cast<std::size_t>((m.height - 1 - j) / step);  // top row first
+    for (int i = 0; i < m.width; ++i) {
+      std::uint8_t& d = px[row * static_cast<std::size_t>(w) + static_cast<std::size_t>(i / step)];
+      d = std::min(d, m.gray[static_cast<std::size_t>(j) * mw + static_cast<std::size_t>(i)]);
+    }
+  }
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  img.width = static_cast<png_uint_32>(w);
+  img.height = static_cast<png_uint_32>(h);
+  img.format = PNG_FORMAT_GRAY;
+  png_alloc_size_t size = 0;
+  if (png_image_write_to_memory(&img, nullptr, &size, 0, px.data(), 0, nullptr) == 0) {
+    return "";
+  }
+  std::vector<std::uint8_t> buf(size);
+  if (png_image_write_to_memory(&img, buf.data(), &size, 0, px.data(), 0, nullptr) == 0) {
+    return "";
+  }
+  buf.resize(size);
+  w_out = w;
+  h_out = h;
+  return "data:image/png;base64," + base64(buf);
+}
+
+}  // namespace
+
+void draw_map(Writer& w, const View& v, const Scenario& sc) {
+  if (!sc.map.data) {
+    return;
+  }
+  const MapData& m = *sc.map.data;
+  // the image under the traced geometry (grid maps with draw_image)
+  if (sc.map.draw_image && !m.gray.empty()) {
+    int iw = 0, ih = 0;
+    const std::string uri = map_image_uri(m, iw, ih);
+    if (!uri.empty()) {
+      const double x = v.px(m.origin.x), y = v.py(m.origin.y + m.height * m.resolution);
+      const double deg = -m.origin.theta * 180.0 / 3.141592653589793;
+      w.leaf("image", {{"x", num(x)},
+                       {"y", num(y)},
+                       {"width", num(m.width * m.resolution * v.s)},
+                       {"height", num(m.height * m.resolution * v.s)},
+                       {"preserveAspectRatio", "none"},
+                       {"opacity", "0.45"},
+                       {"style", "image-rendering:pixelated"},
+                       {"transform", "rotate(" + num(deg, 4) + " " + num(v.px(m.origin.x)) + " " +
+                                         num(v.py(m.origin.y)) + ")"},
+                       {"href", uri}});
+    }
+  }
+  Path loops(2);
+  for (const auto& l : m.loops) {
+    loops.move(v.px(l[0].x()), v.py(l[0].y()));
+    for (std::size_t k = 1; k < l.size(); ++k) {
+      loops.line(v.px(l[k].x()), v.py(l[k].y()));
+    }
+    loops.close();
+  }
+  if (!loops.empty()) {
+    w.leaf("path", {{"d", loops.str()},
+                    {"fill", kObstacleStyle.fill},
+                    {"fill-rule", "evenodd"},
+                    {"stroke", kObstacleStyle.stroke},
+                    {"stroke-width", "1"},
+                    {"stroke-linejoin", "round"}});
+  }
+  Path lines(2);
+  for (const auto& l : m.polylines) {
+    lines.move(v.px(l[0].x()), v.py(l[0].y()));
+    for (std::size_t k = 1; k < l.size(); ++k) {
+      lines.line(v.px(l[k].x()), v.py(l[k].y()));
+    }
+  }
+  if (!lines.empty()) {
+    w.leaf("path", {{"d", lines.str()},
+                    {"fill", "none"},
+                    {"stroke", kObstacleStyle.stroke},
+                    {"stroke-width", "2"},
+                    {"stroke-linecap", "round"}});
+  }
+}
 
 void draw_frame(Writer& w, const View& v, const Scenario& sc) {
   w.leaf("rect", {{"x", num(v.left)},
@@ -26,6 +139,7 @@ void draw_frame(Writer& w, const View& v, const Scenario& sc) {
                   {"stroke", sc.boundary_walls ? "#333333" : "#999999"},
                   {"stroke-width", sc.boundary_walls ? "4" : "1"},
                   {"stroke-dasharray", sc.boundary_walls ? "none" : "4 3"}});
+  draw_map(w, v, sc);
 }
 
 void draw_axes(Writer& w, const View& v) {

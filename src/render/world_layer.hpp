@@ -22,7 +22,12 @@ inline constexpr Style kClutterStyle{"#cfcfcf", "#6e6e6e", 1.0, "none", 1};
 inline constexpr Style kEventStyle{"#bdbdbd", "#4d4d4d", 1.4, "6 4", 0.35};
 inline constexpr const char* kStationText = "#5a4510";
 
+/// The white world box with its boundary walls, and the floor plan on it (draw_map).
 void draw_frame(Writer& w, const View& v, const Scenario& sc);
+
+/// The floor plan of sc.map (issue #22): its image (grid maps, draw_image) under the traced
+/// geometry, loops filled even-odd like obstacles, open polylines as walls.
+void draw_map(Writer& w, const View& v, const Scenario& sc);
 
 /// Metre grid, tick labels and axis names around the map.
 void draw_axes(Writer& w, const View& v);

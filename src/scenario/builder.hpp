@@ -5,6 +5,7 @@
 /// The document reader of the scenario loader (private to src/scenario/).
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,6 +15,10 @@
 
 #include "scenario/tables.hpp"
 #include "scenario/toml_access.hpp"
+
+namespace vpf::sim::map {
+class MapQuery;
+}  // namespace vpf::sim::map
 
 namespace vpf::sim::loader {
 
@@ -45,6 +50,11 @@ struct Builder {
   void read_run(Tab& top);
 
   void read_world(Tab& top);
+
+  /// The floor plan of [map] (issue #22; map_table.cpp): read, traced, hashed.
+  void read_map(Tab& top);
+
+  std::shared_ptr<const map::MapQuery> map_query;  ///< free-space queries on sc.map
 
   void read_termination(Tab& top);
 

@@ -151,6 +151,40 @@ std::string render(const Scenario& sc) {
   e.vec("min", sc.world_min);
   e.vec("max", sc.world_max);
   e.boolean("boundary_walls", sc.boundary_walls);
+  if (sc.map.kind != MapSpec::Kind::kNone) {
+    // the files by their path as written and their bytes' hashes: the run directory names
+    // exactly which plan it ran on, wherever the checkout lies
+    const MapSpec& m = sc.map;
+    e.section("[map]");
+    e.str("kind", m.kind == MapSpec::Kind::kYaml    ? "yaml"
+                  : m.kind == MapSpec::Kind::kImage ? "image"
+                                                    : "svg");
+    e.str("path", m.path);
+    e.str("sha256", m.sha256);
+    if (m.kind == MapSpec::Kind::kYaml) {
+      e.str("image", m.image);
+      e.str("image_sha256", m.image_sha256);
+    }
+    if (m.kind == MapSpec::Kind::kSvg) {
+      e.num("scale", m.scale);
+      e.vec("offset", m.svg_offset);
+      e.num("flatten", m.flatten);
+    } else {
+      e.num("resolution", m.resolution);
+      e.vec("origin", m.origin.position());
+      e.num("yaw", m.origin.theta);
+      e.boolean("negate", m.negate);
+      e.num("occupied_thresh", m.occupied_thresh);
+      e.num("free_thresh", m.free_thresh);
+      e.str("mode", m.mode == MapSpec::Mode::kScale ? "scale"
+                    : m.mode == MapSpec::Mode::kRaw ? "raw"
+                                                    : "trinary");
+      e.str("unknown", m.unknown_occupied ? "occupied" : "free");
+      e.num("tolerance", m.tolerance);
+    }
+    e.boolean("draw_image", m.draw_image);
+    e.uinteger("segments", m.data ? m.data->segment_count() : 0);
+  }
   for (const Station& s : sc.stations) {
     e.section("[[stations]]");
     e.str("name", s.name);

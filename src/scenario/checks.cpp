@@ -16,6 +16,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "map/map_query.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/clutter.hpp"
 #include "scenario/params.hpp"
@@ -44,6 +45,14 @@ void Builder::check_disc(const Item& it, Vec2d p, double radius, double margin,
                          " is not inside the world [" + fmt(sc.world_min.x()) + ", " +
                          fmt(sc.world_max.x()) + "] x [" + fmt(sc.world_min.y()) + ", " +
                          fmt(sc.world_max.y()) + "]" + m);
+  if (map_query) {
+    const bool in = map_query->inside(p);
+    const double d = in ? 0.0 : map_query->distance(p);
+    it.require(!in && (need > 0 ? d >= need : d > 0),
+               what + " (" + fmt(p.x()) + ", " + fmt(p.y()) + ") " +
+                   (in ? "is inside an obstacle of the map" : "overlaps the map's walls") +
+                   " (clearance " + fmt(d - radius) + " m)" + m);
+  }
   for (const NamedShape& s : shapes) {
     const double d = shape_distance(*s.shape, p);
     it.require(need > 0 ? d >= need : d > 0, what + " (" + fmt(p.x()) + ", " + fmt(p.y()) + ") " +

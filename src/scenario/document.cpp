@@ -40,6 +40,7 @@ void Builder::build() {
   }
   read_run(top);
   read_world(top);
+  read_map(top);
   read_termination(top);  // before events (their times are checked against t_max)
   check_tick_count();
   read_randomization(top);
@@ -49,6 +50,9 @@ void Builder::build() {
   read_robots(top);
   read_events(top, shape_names);
   read_clutter(top);
+  if (sc.clutter.enabled && clutter_item && sc.map.kind != MapSpec::Kind::kNone) {
+    clutter_item->fail("procedural clutter does not know the walls of [map] yet; remove one");
+  }
   check_clutter_route();
   read_comms(top);
   top.forbid("name", "the scenario's name is its file name; remove this key");

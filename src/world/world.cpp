@@ -9,6 +9,7 @@
 
 #include <box2d/box2d.h>
 
+#include "map/map_query.hpp"
 #include "world/shape_rules.hpp"
 
 namespace vpf::sim {
@@ -98,6 +99,51 @@ World::World(const Scenario& scenario, const std::vector<Obstacle>& extra)
       named_.push_back(
           {"__wall" + std::to_string(k), static_cast<int>(geoms_.size()) - 1, nullptr, s});
     }
+  }
+  // the traced floor plan (issue #22): chains for Box2D (two-sided for rays, dependencies.md
+  // §2.2), segments for clearance and the fast scanner; unnamed (never moved by an event)
+  if (scenario.map.data) {
+    const MapData& m = *scenario.map.data;
+    b2BodyDef bd;
+    bd.type = b2_staticBody;
+    b2Body* body = world_->CreateBody(&bd);
+    std::vector<b2Vec2> v;
+    const auto add_chain = [&](const std::vector<Vec2d>& pts, bool loop) {
+      v.clear();
+      for (const Vec2d& p : pts) {
+        v.push_back(to_b2(p));
+      }
+      for (std::size_t k = 0; k + 1 < v.size() + (loop ? 1 : 0); ++k) {
+        if (b2DistanceSquared(v[k], v[(k + 1) % v.size()]) <= b2_linearSlop * b2_linearSlop) {
+          throw std::invalid_argument("world: map vertices closer than Box2D's linear slop");
+        }
+      }
+      b2ChainShape chain;
+      if (loop) {
+        chain.CreateLoop(v.data(), static_cast<int32>(v.size()));
+      } else {
+        chain.CreateChain(v.data(), static_cast<int32>(v.size()), v.front(), v.back());
+      }
+      b2FixtureDef fd;
+      fd.shape = &chain;
+      fd.userData.pointer = kStaticTag;
+      body->CreateFixture(&fd);
+    };
+    for (const auto& l : m.loops) {
+      if (l.size() < 3) {
+        throw std::invalid_argument("world: a map loop needs >= 3 vertices");
+      }
+      add_chain(l, true);
+    }
+    for (const auto& l : m.polylines) {
+      if (l.size() < 2) {
+        throw std::invalid_argument("world: a map polyline needs >= 2 vertices");
+      }
+      add_chain(l, false);
+    }
+    std::vector<StaticGeom> segs = map::map_segments(m);
+    geoms_.insert(geoms_.end(), std::make_move_iterator(segs.begin()),
+                  std::make_move_iterator(segs.end()));
   }
   auto add_all = [&](const std::string& name, const Shape& shape) {
     if (!add_obstacle(name, shape)) {
@@ -217,8 +263,9 @@ bool World::add_obstacle(const std::string& name, const Shape& shape) {
   b2Body* body = create_static(shape);
   geoms_.push_back(make_geom(shape));
   named_.push_back({name, static_cast<int>(geoms_.size()) - 1, body, shape});
-  index_.build(geoms_);
+  // while the constructor adds shapes it indexes them once at the end (a map has many)
   if (fast_ready_) {
+    index_.build(geoms_);
     fast_.update_static(geoms_, static_cast<int>(geoms_.size()) - 1);
   }
   return true;

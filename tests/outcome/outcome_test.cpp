@@ -456,6 +456,21 @@ TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksWithoutCollisions) {
   }
 }
 
+// data/scenarios/README.md, "Shipped scenarios" (issue #22): the floor-plan scenarios with the
+// default parameters. plant_map (a traced map_server map, a column and two robots) and
+// svg_plan (an SVG plan) deliver 100/100 over seeds 0:100 with zero collisions
+// (OutcomeBarsMap below); the default suite checks the first seeds.
+const char* const kMapScenarios[] = {"plant_map", "svg_plan"};
+
+TEST(OutcomeMap, FloorPlanScenariosDeliverTheFirstSeedsSafely) {
+  for (const char* name : kMapScenarios) {
+    const std::vector<Seed> seeds = run_seeds(load_scenario(name), 0, kFastSeeds, jobs());
+    ASSERT_EQ(seeds.size(), static_cast<std::size_t>(kFastSeeds)) << name;
+    EXPECT_EQ(successes(seeds), kFastSeeds) << name << ": " << outcomes(seeds);
+    EXPECT_TRUE(safe(seeds)) << name;
+  }
+}
+
 // ---- `full`: the 100-seed bars ----
 
 class OutcomeBars : public ::testing::TestWithParam<Cell> {};
@@ -497,6 +512,15 @@ INSTANTIATE_TEST_SUITE_P(ReadmeTable, OutcomeBars, ::testing::ValuesIn(readme_ta
                          [](const ::testing::TestParamInfo<Cell>& i) {
                            return name_of(i.param);
                          });
+
+TEST(OutcomeBarsMap, FloorPlanScenariosDeliverAHundredSeeds) {
+  for (const char* name : kMapScenarios) {
+    const std::vector<Seed> seeds = run_seeds(load_scenario(name), 0, 100, jobs());
+    ASSERT_EQ(seeds.size(), 100u) << name;
+    EXPECT_EQ(successes(seeds), 100) << name << ": " << outcomes(seeds);
+    EXPECT_TRUE(safe(seeds)) << name;
+  }
+}
 
 // README, "Does it work?": the escape was tuned on clutter seeds 0:100; on seeds it was not
 // tuned on it still fails about 2-4 % of the time (100:300: 196/200, 300:600: 289/300) with

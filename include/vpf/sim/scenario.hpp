@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -222,6 +223,76 @@ struct Termination {
   double park_time = 10;         ///< follower parked after this long still [s] (§4.5)
 };
 
+/// A floor plan traced into static geometry (issue #22): the closed contours of the occupied
+/// cells of an occupancy grid (or the shapes of an SVG plan), in the world frame, plus the
+/// grid itself for free-space queries. Immutable once loaded, shared between copies.
+struct MapData {
+  /// Closed contours [m], each >= 3 vertices, consecutive vertices >= 6 mm apart; occupied on
+  /// the left (grid maps: counter-clockwise around an occupied region, clockwise around a hole).
+  std::vector<std::vector<Vec2d>> loops;
+  /// Open polylines [m] (SVG lines and polylines), each >= 2 vertices.
+  std::vector<std::vector<Vec2d>> polylines;
+  // the classified grid (empty for an SVG plan): cell (i, j), j = 0 the bottom row, at
+  // origin + R(yaw) * resolution * (i, j); occupied[j * width + i] is 1 when it is an obstacle
+  int width = 0, height = 0;
+  double resolution = 0;   ///< [m] per cell
+  Pose2d origin{0, 0, 0};  ///< lower-left corner of cell (0, 0) and the grid's rotation
+  std::vector<std::uint8_t> occupied;
+  std::vector<std::uint8_t> gray;  ///< the image, bottom row first (0 black .. 255 white)
+
+  std::size_t segment_count() const noexcept {
+    std::size_t n = 0;
+    for (const auto& l : loops) {
+      n += l.size();
+    }
+    for (const auto& l : polylines) {
+      n += l.size() - 1;
+    }
+    return n;
+  }
+
+  /// True when p lies in an occupied cell (false outside the grid or without one).
+  bool occupied_at(const Vec2d& p) const noexcept {
+    if (width == 0) {
+      return false;
+    }
+    const double c = std::cos(origin.theta), s = std::sin(origin.theta);
+    const double dx = p.x() - origin.x, dy = p.y() - origin.y;
+    const double u = (c * dx + s * dy) / resolution, v = (-s * dx + c * dy) / resolution;
+    if (!(u >= 0 && v >= 0 && u < width && v < height)) {
+      return false;
+    }
+    const auto i = static_cast<std::size_t>(u), j = static_cast<std::size_t>(v);
+    return occupied[j * static_cast<std::size_t>(width) + i] != 0;
+  }
+};
+
+/// The `[map]` table of a scenario (issue #22; data/scenarios/README.md): where the plan came
+/// from (paths as written, relative to the scenario file; SHA-256 of the bytes read) and how it
+/// was read. kind kNone: no map.
+struct MapSpec {
+  enum class Kind : std::uint8_t { kNone, kYaml, kImage, kSvg };
+  Kind kind = Kind::kNone;
+  std::string path;          ///< the yaml / image / svg key as written
+  std::string sha256;        ///< of that file's bytes (hex)
+  std::string image;         ///< yaml: its `image` as written (relative to the yaml)
+  std::string image_sha256;  ///< yaml: of the image's bytes (hex)
+  double resolution = 0;     ///< [m] per cell, > 0 (grid maps)
+  Pose2d origin{0, 0, 0};    ///< [m, m, rad] (grid maps)
+  bool negate = false;
+  double occupied_thresh = 0.65;
+  double free_thresh = 0.196;
+  enum class Mode : std::uint8_t { kTrinary, kScale, kRaw };
+  Mode mode = Mode::kTrinary;
+  bool unknown_occupied = true;         ///< cells neither free nor occupied count as occupied
+  double tolerance = 0;                 ///< contour simplification [m], <= resolution
+  double scale = 1;                     ///< svg: metres per user unit, > 0
+  Vec2d svg_offset{0, 0};               ///< svg: world position of user point (0, 0) [m]
+  double flatten = 0.01;                ///< svg: curve flattening tolerance [m], > 0
+  bool draw_image = true;               ///< pictures show the image under the traced geometry
+  std::shared_ptr<const MapData> data;  ///< the traced geometry (non-null when kind != kNone)
+};
+
 /// A complete, validated scenario.
 struct Scenario {
   std::string name;                                 ///< --scenario key (file stem)
@@ -233,6 +304,7 @@ struct Scenario {
                      ///< v_max*T_c/substeps <= radius/4 for every robot)
   Vec2d world_min{0, 0}, world_max{10, 10};  ///< bounding walls (a closed chain) [m]
   bool boundary_walls = true;
+  MapSpec map;  ///< a floor plan (issue #22), traced into static geometry
   std::vector<Obstacle> obstacles;
   std::vector<Station> stations;
   std::vector<RobotSpec> robots;   ///< leaders before their followers
