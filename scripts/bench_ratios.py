@@ -43,6 +43,11 @@ def main():
          ips("BM_WorldStep/10") / ips("BM_WorldStep/1000"), "<= 2", lambda x: x <= 2),
         ("seeds/s of BM_BatchSeeds/2 / BM_BatchSeeds/1", ips("BM_BatchSeeds/2") /
          ips("BM_BatchSeeds/1"), ">= 1.5", lambda x: x >= 1.5),
+        # issue #22: a traced floor plan keeps the fast scanner fast and loads in seconds
+        ("rays/s of BM_ScanFast/360 / BM_ScanFastMap/360", ips("BM_ScanFast/360") /
+         ips("BM_ScanFastMap/360"), "<= 3", lambda x: x <= 3),
+        ("seconds of BM_MapLoad/4000 (wall)", r["BM_MapLoad/4000"][1] / 1e9
+         if "BM_MapLoad/4000" in r else ips("BM_MapLoad/4000"), "<= 5", lambda x: x <= 5),
     ]
     print("| ratio | measured | goal | met |")
     print("|---|---|---|---|")

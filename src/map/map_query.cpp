@@ -23,9 +23,12 @@ StaticGeom segment(const Vec2d& a, const Vec2d& b) {
 std::vector<StaticGeom> map_segments(const MapData& m) {
   std::vector<StaticGeom> out;
   out.reserve(m.segment_count());
+  // grid contours have the occupied side on their left (trace.hpp); SVG shapes any sense
+  const bool oriented = m.width > 0;
   for (const auto& l : m.loops) {
     for (std::size_t k = 0; k < l.size(); ++k) {
       out.push_back(segment(l[k], l[(k + 1) % l.size()]));
+      out.back().one_sided = oriented;
     }
   }
   for (const auto& l : m.polylines) {

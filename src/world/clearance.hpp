@@ -46,6 +46,10 @@ struct StaticGeom {
   std::vector<Vec2d> points;  ///< polygon vertices or segment ends
   Vec2d aabb_min{0, 0}, aabb_max{0, 0};
   bool active = true;  ///< false: removed by an event (kept for stable indices)
+  /// A segment of a traced map contour (points[0] -> points[1], the occupied side on its
+  /// left): the fast scanner tests it only for rays from its right (free) side, as a polygon
+  /// edge. Distances are unaffected.
+  bool one_sided = false;
 };
 
 /// Prepares a validated shape.

@@ -92,7 +92,8 @@ double fast_atan2(double y, double x) noexcept {
 void FastScanner::prepare(const StaticGeom& g, Prepared& p) {
   p.active = g.active;
   p.circle = g.kind == Shape::Kind::kCircle;
-  p.two_sided = g.kind == Shape::Kind::kSegment;
+  const bool segment = g.kind == Shape::Kind::kSegment;
+  p.two_sided = segment && !g.one_sided;
   // the polygon outline (counter-clockwise) or the segment
   Vec2d v[8];
   for (auto& w : v) {
@@ -128,7 +129,7 @@ void FastScanner::prepare(const StaticGeom& g, Prepared& p) {
       }
       break;
   }
-  const int ne = p.two_sided ? (nv >= 2 ? 1 : 0) : (nv >= 3 ? nv : 0);
+  const int ne = segment ? (nv >= 2 ? 1 : 0) : (nv >= 3 ? nv : 0);
   if (ne == 0) {
     p.active = false;  // degenerate input (World never holds one): never hit
   }
@@ -155,6 +156,33 @@ void FastScanner::prepare(const StaticGeom& g, Prepared& p) {
     edges_[static_cast<std::size_t>(p.e0) + static_cast<std::size_t>(k)] =
         Edge{a.x(), a.y(), b.x() - a.x(), b.y() - a.y()};
   }
+}
+
+void FastScanner::prepare_chain(const std::vector<StaticGeom>& geoms, std::size_t i,
+                                std::size_t j) {
+  Prepared& p = shapes_[i];
+  p = Prepared{};
+  p.active = true;
+  p.chain = true;
+  p.ne = p.cap = static_cast<int>(j - i);
+  p.e0 = static_cast<int>(edges_.size());
+  Vec2d lo = geoms[i].points[0];
+  Vec2d hi = lo;
+  for (std::size_t k = i; k < j; ++k) {
+    const Vec2d& a = geoms[k].points[0];
+    const Vec2d& b = geoms[k].points[1];
+    edges_.push_back(Edge{a.x(), a.y(), b.x() - a.x(), b.y() - a.y()});
+    lo = lo.cwiseMin(b);
+    hi = hi.cwiseMax(b);
+    if (k > i) {
+      shapes_[k] = Prepared{};
+      shapes_[k].chained_to = static_cast<int>(i);
+    }
+  }
+  const Vec2d c = 0.5 * (lo + hi);
+  p.cx = c.x();
+  p.cy = c.y();
+  p.br = 0.5 * (hi - lo).norm();
 }
 
 void FastScanner::cell_range(double x0, double y0, double x1, double y1, int& gx0, int& gy0,
@@ -200,8 +228,25 @@ void FastScanner::erase_cells(int index) {
 void FastScanner::set_static(const std::vector<StaticGeom>& geoms, double cell) {
   shapes_.assign(geoms.size(), Prepared{});
   edges_.clear();
-  for (std::size_t i = 0; i < geoms.size(); ++i) {
-    prepare(geoms[i], shapes_[i]);
+  for (std::size_t i = 0; i < geoms.size();) {
+    // a traced map's contours: runs of consecutive chained segments become one shape each,
+    // so that the broad phase handles a few edges at once, as for a box
+    std::size_t j = i;
+    const auto chainable = [&](std::size_t k) {
+      const StaticGeom& g = geoms[k];
+      return g.one_sided && g.active && g.kind == Shape::Kind::kSegment && g.points.size() == 2;
+    };
+    while (j < geoms.size() && j - i < static_cast<std::size_t>(kChainEdges) && chainable(j) &&
+           (j == i || geoms[j].points[0] == geoms[j - 1].points[1])) {
+      ++j;
+    }
+    if (j - i >= 2) {
+      prepare_chain(geoms, i, j);
+      i = j;
+    } else {
+      prepare(geoms[i], shapes_[i]);
+      ++i;
+    }
   }
   // grid over the bounding circles of the active shapes
   double x0 = kInf, y0 = kInf, x1 = -kInf, y1 = -kInf;
@@ -238,6 +283,10 @@ bool FastScanner::update_static(const std::vector<StaticGeom>& geoms, int index)
     return false;
   }
   const auto ui = static_cast<std::size_t>(index);
+  if (ui < shapes_.size() && (shapes_[ui].chain || shapes_[ui].chained_to >= 0)) {
+    set_static(geoms, cell_);  // a map contour (never moved by World): rebuild all
+    return true;
+  }
   if (ui == shapes_.size()) {
     shapes_.emplace_back();
     stamp_.push_back(0);
@@ -370,6 +419,7 @@ void FastScanner::set_rays(const double* angle_R, int n) {
   }
   // evenly spaced rays (a laser): the index of an angle is a division, not a search
   ray_step_ = 0;
+  inv_ray_step_ = 0;
   if (n >= 2) {
     const double step = (sa_[un - 1] - sa_[0]) / static_cast<double>(n - 1);
     bool even = step > 0;
@@ -377,40 +427,30 @@ void FastScanner::set_rays(const double* angle_R, int n) {
       even = std::abs(sa_[k] - (sa_[0] + static_cast<double>(k) * step)) <= 1e-6 * step;
     }
     ray_step_ = even ? step : 0;
+    inv_ray_step_ = even ? 1.0 / step : 0;
   }
 }
 
 int FastScanner::first_at_least(double x, int a, int b) const noexcept {
-  // the first k in [a, b) with sa_[k] >= x (b if none)
+  // the first k in [a, b) with sa_[k] >= x (b if none), or for evenly spaced rays at most one
+  // less: a ray too many is harmless (every ray is tested exactly), a missed one is not, and
+  // the exact index costs a search with mispredicted branches in the innermost loop
   const double* sa = sa_.data();
   if (ray_step_ > 0) {
-    // a guess within one or two of the answer (no libm call), then settled on the angles
-    const double g = (x - sa[0]) / ray_step_;
-    int k = g <= a ? a : (g >= b ? b : static_cast<int>(g));
-    while (k > a && sa[k - 1] >= x) {
-      --k;
-    }
-    while (k < b && sa[k] < x) {
-      ++k;
-    }
-    return k;
+    // sa[k] = sa[0] + k step within 1e-6 step, so floor(g) <= the exact index
+    const double g = (x - sa[0]) * inv_ray_step_;
+    return g <= a ? a : (g >= b ? b : static_cast<int>(g));
   }
   return static_cast<int>(std::lower_bound(sa + a, sa + b, x) - sa);
 }
 
 int FastScanner::first_above(double x, int a, int b) const noexcept {
-  // the first k in [a, b) with sa_[k] > x (b if none)
+  // the first k in [a, b) with sa_[k] > x (b if none), or for evenly spaced rays at most one
+  // more (see first_at_least)
   const double* sa = sa_.data();
   if (ray_step_ > 0) {
-    const double g = (x - sa[0]) / ray_step_ + 1;
-    int k = g <= a ? a : (g >= b ? b : static_cast<int>(g));
-    while (k > a && sa[k - 1] > x) {
-      --k;
-    }
-    while (k < b && sa[k] <= x) {
-      ++k;
-    }
-    return k;
+    const double g = (x - sa[0]) * inv_ray_step_ + 2;
+    return g <= a ? a : (g >= b ? b : static_cast<int>(g));
   }
   return static_cast<int>(std::upper_bound(sa + a, sa + b, x) - sa);
 }
@@ -430,7 +470,7 @@ void FastScanner::interval(double lo, double hi, int& k0, int& k1, int& k2,
     return;
   }
   // move lo into [first, first + 2 pi)
-  const double shift = kTwoPi * std::floor((lo - first) / kTwoPi);
+  const double shift = kTwoPi * std::floor((lo - first) * (1 / kTwoPi));
   lo -= shift;
   hi -= shift;
   k0 = first_at_least(lo, 0, n);
@@ -534,7 +574,7 @@ void FastScanner::cast_shape(int index, double ox, double oy, double max_range) 
     const double cx = px + u * e.ex;
     const double cy = py + u * e.ey;
     if (cx * cx + cy * cy <= r2) {
-      cast_edge(px, py, e.ex, e.ey, index);
+      cast_edge(px, py, e.ex, e.ey, p.chain ? index + k : index);
     }
   }
 }
@@ -549,8 +589,18 @@ void FastScanner::cast_static(double ox, double oy, double max_range) {
   }
   int gx0 = 0, gy0 = 0, gx1 = 0, gy1 = 0;
   cell_range(ox - max_range, oy - max_range, ox + max_range, oy + max_range, gx0, gy0, gx1, gy1);
+  const double r2 = max_range * max_range;
   for (int y = gy0; y <= gy1; ++y) {
+    // cells wholly beyond max_range hold only shapes listed also in nearer cells, or none
+    // within range (border cells, which also hold shapes outside the grid, are never skipped)
+    const double cy0 = gy_ + y * cell_;
+    const double ddy = y == 0 || y == ny_ - 1 ? 0.0 : std::max({cy0 - oy, oy - cy0 - cell_, 0.0});
     for (int x = gx0; x <= gx1; ++x) {
+      const double cx0 = gx_ + x * cell_;
+      const double ddx = x == 0 || x == nx_ - 1 ? 0.0 : std::max({cx0 - ox, ox - cx0 - cell_, 0.0});
+      if (ddx * ddx + ddy * ddy > r2) {
+        continue;
+      }
       const std::size_t cell =
           static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
       for (const int i : cells_[cell]) {

@@ -6,7 +6,11 @@
 /// static geometry of a World and the robot discs, in double precision, with the semantics of
 /// World::cast (dependencies.md §2.2): segments are two-sided; boxes, polygons, circles and
 /// robot discs are solid only from outside (a ray starting inside or on one of them does not
-/// hit it); the scanning robot's own disc is ignored; no hit within max_range is +inf.
+/// hit it); the scanning robot's own disc is ignored; no hit within max_range is +inf. The
+/// segments of a traced grid map (StaticGeom::one_sided) are hit only from their free side:
+/// from free space the first crossing of a contour always enters the occupied side, so this
+/// changes nothing there and halves the edges tested (Box2D's chains would also report the
+/// exit for a ray that starts inside an occupied region).
 ///
 /// Per scan there is one broad-phase query (a uniform grid over the static shapes and one over
 /// the robots, cells within max_range of the origin), and each candidate is tested only
@@ -83,7 +87,14 @@ class FastScanner {
     double radius = 0;                         ///< circle radius [m]
     int e0 = 0, ne = 0, cap = 0;               ///< edges_[e0, e0 + ne), slots reserved
     int gx0 = 0, gy0 = 0, gx1 = -1, gy1 = -1;  ///< grid cells it is listed in
+    /// a run of chained one-sided map segments (geoms index .. index + ne - 1, edge k is
+    /// segment index + k) held by its first segment; the others have chained_to = that index
+    bool chain = false;
+    int chained_to = -1;
   };
+
+  /// Most segments of a traced map contour tested as one shape.
+  static constexpr int kChainEdges = 8;
 
   /// Edge a -> a + e (polygon edges are counter-clockwise: inside on the left).
   struct Edge {
@@ -91,6 +102,8 @@ class FastScanner {
   };
 
   void prepare(const StaticGeom& g, Prepared& p);
+  /// One shape for geoms[i, j): chained one-sided segments (j - i <= kChainEdges).
+  void prepare_chain(const std::vector<StaticGeom>& geoms, std::size_t i, std::size_t j);
   void insert_cells(int index);
   void erase_cells(int index);
   void cell_range(double x0, double y0, double x1, double y1, int& gx0, int& gy0, int& gx1,
@@ -131,6 +144,7 @@ class FastScanner {
   std::vector<int> order_;                ///< sorted position -> input index (empty: identity)
   std::vector<double> sa_, ucos_, usin_;  ///< sorted angles and their unit vectors (robot frame)
   double ray_step_ = 0;                   ///< > 0: sa_ is evenly spaced by this (index guess)
+  double inv_ray_step_ = 0;               ///< 1 / ray_step_ (0 with it)
   std::vector<double> dx_, dy_, best_;
   std::vector<std::int32_t> owner_;
   double heading_ = 0;

@@ -160,7 +160,7 @@ World::World(const Scenario& scenario, const std::vector<Obstacle>& extra)
     add_all(o.name, o.shape);
   }
   index_.build(geoms_);
-  fast_.set_static(geoms_);
+  fast_.set_static(geoms_, scan_cell_);
   fast_ready_ = true;
 
   // robots: kinematic discs

@@ -74,6 +74,10 @@ class World {
   void scan_fast(const Vec2d& origin, double heading, const double* angle_R, int n,
                  double max_range, int ignore_robot, const FastScanOut& out) const;
 
+  /// The grid cell of the fast scanner's broad phase [m] (2 m; a traced map's segments are
+  /// grouped into chains of a few edges, so its cells hold as many shapes as a warehouse's).
+  double scan_cell() const noexcept { return scan_cell_; }
+
   /// Static shapes (walls as segments, obstacles, stations, extras), stable indices.
   const std::vector<StaticGeom>& geoms() const noexcept { return geoms_; }
 
@@ -120,6 +124,7 @@ class World {
   // the scanner caches ray directions and the robot grid: state, not part of the world
   mutable FastScanner fast_;
   bool fast_ready_ = false;  ///< set_static done (the constructor adds shapes before)
+  double scan_cell_ = 2.0;
   mutable bool robots_dirty_ = true;
   mutable std::vector<Vec2d> centres_;
 };

@@ -7,6 +7,9 @@
 // disc ignored). Items = rays, so items/s of the two can be compared directly.
 // BM_ScanFastJitter/<rays>: BM_ScanFast with new (noisy) ray angles every scan;
 // BM_ScanUpdateStatic / BM_ScanSetStatic: refreshing one moved shape / all shapes.
+// BM_ScanFastMap/<rays>: BM_ScanFast in a traced floor plan (issue #22): a 100 m x 100 m
+// synthetic plant (tests/bench/synthetic_map.hpp, 2,000 x 2,000 cells) of walls with doors and
+// 900 round pillars, tens of thousands of segments, 50 robots; the same range and rays.
 #include <cmath>
 #include <random>
 #include <string>
@@ -16,6 +19,8 @@
 
 #include <vpf/sim/scenario.hpp>
 
+#include "map/trace.hpp"
+#include "synthetic_map.hpp"
 #include "world/fast_scan.hpp"
 #include "world/world.hpp"
 
@@ -65,6 +70,33 @@ vpf::sim::Scenario warehouse() {
   return s;
 }
 
+vpf::sim::Scenario plant_map_world() {
+  constexpr int kCells = 2000;
+  vpf::sim::Scenario s;
+  s.name = "bench_plant_map";
+  s.world_min = Vec2d(0, 0);
+  s.world_max = Vec2d(kCells * vpf::bench::kMapRes, kCells * vpf::bench::kMapRes);
+  vpf::sim::map::GrayImage img;
+  img.width = img.height = kCells;
+  img.pixels = vpf::bench::synthetic_plant(kCells);
+  s.map.kind = vpf::sim::MapSpec::Kind::kImage;
+  s.map.resolution = vpf::bench::kMapRes;
+  s.map.tolerance = 0.5 * vpf::bench::kMapRes;
+  s.map.draw_image = false;
+  s.map.data = vpf::sim::map::build_grid_map(img, s.map, s.world_min, s.world_max);
+  // one robot per bay, between four pillars
+  std::mt19937_64 gen(9);
+  std::uniform_real_distribution<double> heading(-kPiD, kPiD);
+  for (int r = 0; r < kRobots; ++r) {
+    vpf::sim::RobotSpec spec;
+    spec.name = "r" + std::to_string(r);
+    spec.start = vpf::sim::Pose2d{(r % 10) * 10.0 + 3.0, (r / 10) * 10.0 + 3.0, heading(gen)};
+    spec.params.radius = 0.25;
+    s.robots.push_back(spec);
+  }
+  return s;
+}
+
 std::vector<double> laser_angles(int n) {
   std::vector<double> a(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
@@ -94,11 +126,10 @@ void BM_ScanBox2D(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * rays);
 }
 
-void BM_ScanFast(benchmark::State& state) {
+void scan_fast(benchmark::State& state, const vpf::sim::World& world) {
   const int rays = static_cast<int>(state.range(0));
-  const vpf::sim::World world(warehouse());
   vpf::sim::FastScanner scanner;
-  scanner.set_static(world.geoms());
+  scanner.set_static(world.geoms(), world.scan_cell());
   std::vector<Vec2d> centres(kRobots);
   std::vector<double> radii(kRobots);
   const std::vector<double> angles = laser_angles(rays);
@@ -123,6 +154,16 @@ void BM_ScanFast(benchmark::State& state) {
     robot = (robot + 1) % kRobots;
   }
   state.SetItemsProcessed(state.iterations() * rays);
+}
+
+void BM_ScanFast(benchmark::State& state) {
+  scan_fast(state, vpf::sim::World(warehouse()));
+}
+
+void BM_ScanFastMap(benchmark::State& state) {
+  const vpf::sim::World world(plant_map_world());
+  state.counters["segments"] = static_cast<double>(world.geoms().size());
+  scan_fast(state, world);
 }
 
 void BM_ScanFastJitter(benchmark::State& state) {
@@ -201,6 +242,7 @@ void BM_ScanSetStatic(benchmark::State& state) {
 
 BENCHMARK(BM_ScanBox2D)->Arg(64)->Arg(360)->Arg(1024);
 BENCHMARK(BM_ScanFast)->Arg(64)->Arg(360)->Arg(1024);
+BENCHMARK(BM_ScanFastMap)->Arg(360);
 BENCHMARK(BM_ScanFastJitter)->Arg(360);
 BENCHMARK(BM_ScanUpdateStatic);
 BENCHMARK(BM_ScanSetStatic);
