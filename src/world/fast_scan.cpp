@@ -153,8 +153,7 @@ void FastScanner::prepare(const StaticGeom& g, Prepared& p) {
   for (int k = 0; k < ne; ++k) {
     const Vec2d& a = v[k];
     const Vec2d& b = v[(k + 1) % nv];
-    edges_[static_cast<std::size_t>(p.e0) + static_cast<std::size_t>(k)] =
-        Edge{a.x(), a.y(), b.x() - a.x(), b.y() - a.y()};
+    edges_[static_cast<std::size_t>(p.e0) + static_cast<std::size_t>(k)] = make_edge(a, b);
   }
 }
 
@@ -171,7 +170,7 @@ void FastScanner::prepare_chain(const std::vector<StaticGeom>& geoms, std::size_
   for (std::size_t k = i; k < j; ++k) {
     const Vec2d& a = geoms[k].points[0];
     const Vec2d& b = geoms[k].points[1];
-    edges_.push_back(Edge{a.x(), a.y(), b.x() - a.x(), b.y() - a.y()});
+    edges_.push_back(make_edge(a, b));
     lo = lo.cwiseMin(b);
     hi = hi.cwiseMax(b);
     if (k > i) {
@@ -497,6 +496,11 @@ void FastScanner::cast_edge(double px, double py, double ex, double ey, std::int
     interval(start - heading_ - kAngleMargin, start - heading_ + span + kAngleMargin, k0, k1, k2,
              k3);
   }
+  cast_rays(px, py, ex, ey, cpe, k0, k1, k2, k3, owner);
+}
+
+void FastScanner::cast_rays(double px, double py, double ex, double ey, double cpe, int k0, int k1,
+                            int k2, int k3, std::int32_t owner) {
   double* best = best_.data();
   std::int32_t* own = owner_.data();
   const double* dx = dx_.data();
@@ -560,6 +564,10 @@ void FastScanner::cast_shape(int index, double ox, double oy, double max_range) 
     return;
   }
   const double r2 = max_range * max_range;
+  if (p.chain) {
+    cast_chain(p, index, ox, oy, r2);
+    return;
+  }
   for (int k = 0; k < p.ne; ++k) {
     const Edge& e = edges_[static_cast<std::size_t>(p.e0) + static_cast<std::size_t>(k)];
     const double px = e.ax - ox;
@@ -569,13 +577,44 @@ void FastScanner::cast_shape(int index, double ox, double oy, double max_range) 
       continue;
     }
     // edges farther than max_range
-    const double l2 = e.ex * e.ex + e.ey * e.ey;
-    const double u = std::clamp(-(px * e.ex + py * e.ey) / l2, 0.0, 1.0);
+    const double u = std::clamp(-(px * e.ex + py * e.ey) * e.inv_l2, 0.0, 1.0);
     const double cx = px + u * e.ex;
     const double cy = py + u * e.ey;
     if (cx * cx + cy * cy <= r2) {
-      cast_edge(px, py, e.ex, e.ey, p.chain ? index + k : index);
+      cast_edge(px, py, e.ex, e.ey, index);
     }
+  }
+}
+
+void FastScanner::cast_chain(const Prepared& p, int index, double ox, double oy, double r2) {
+  // one-sided chained edges: edge k ends where edge k + 1 starts, so the direction of a
+  // shared vertex is computed once for two front-facing neighbours
+  double next_a = 0;  // direction of the start of edge k, when edge k - 1 computed it
+  bool have = false;
+  for (int k = 0; k < p.ne; ++k) {
+    const Edge& e = edges_[static_cast<std::size_t>(p.e0) + static_cast<std::size_t>(k)];
+    const double px = e.ax - ox;
+    const double py = e.ay - oy;
+    const double cpe = px * e.ey - py * e.ex;
+    // the entry only from the free (right) side, and not farther than max_range
+    const double u = std::clamp(-(px * e.ex + py * e.ey) * e.inv_l2, 0.0, 1.0);
+    const double cx = px + u * e.ex;
+    const double cy = py + u * e.ey;
+    if (cpe >= 0 || cx * cx + cy * cy > r2) {
+      have = false;
+      continue;
+    }
+    // the rays between the directions of b and a (counter-clockwise, less than pi)
+    const double ang_b = fast_atan2(py + e.ey, px + e.ex);
+    const double ang_a = have ? next_a : fast_atan2(py, px);
+    double span = ang_a - ang_b;
+    span += span < 0 ? kTwoPi : 0.0;
+    int k0 = 0, k1 = 0, k2 = 0, k3 = 0;
+    interval(ang_b - heading_ - kAngleMargin, ang_b - heading_ + span + kAngleMargin, k0, k1, k2,
+             k3);
+    cast_rays(px, py, e.ex, e.ey, cpe, k0, k1, k2, k3, index + k);
+    next_a = ang_b;
+    have = true;
   }
 }
 

@@ -99,7 +99,13 @@ class FastScanner {
   /// Edge a -> a + e (polygon edges are counter-clockwise: inside on the left).
   struct Edge {
     double ax = 0, ay = 0, ex = 0, ey = 0;
+    double inv_l2 = 0;  ///< 1 / |e|^2 (the range test needs no division)
   };
+
+  static Edge make_edge(const Vec2d& a, const Vec2d& b) {
+    const Vec2d e = b - a;
+    return Edge{a.x(), a.y(), e.x(), e.y(), 1.0 / e.squaredNorm()};
+  }
 
   void prepare(const StaticGeom& g, Prepared& p);
   /// One shape for geoms[i, j): chained one-sided segments (j - i <= kChainEdges).
@@ -116,6 +122,9 @@ class FastScanner {
   void cast_robots(double ox, double oy, double max_range, int ignore_robot);
   void write_out(const FastScanOut& out) const;
   void cast_edge(double px, double py, double ex, double ey, std::int32_t owner);
+  void cast_rays(double px, double py, double ex, double ey, double cpe, int k0, int k1, int k2,
+                 int k3, std::int32_t owner);
+  void cast_chain(const Prepared& p, int index, double ox, double oy, double r2);
   void cast_circle(double sx, double sy, double r, std::int32_t owner);
   void interval(double lo, double hi, int& k0, int& k1, int& k2, int& k3) const noexcept;
   [[nodiscard]] int first_at_least(double x, int a, int b) const noexcept;
