@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "map/map_query.hpp"
 #include "render/legend.hpp"
 #include "render/world_layer.hpp"
 #include "run/mission.hpp"
@@ -156,11 +158,17 @@ std::vector<FieldSample> command_field(const Scenario& sc, int robot, double tim
 
   std::vector<FieldSample> out;
   out.reserve(static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny));
+  // a traced map's segments have no inside: its occupied cells (closed shapes) are not free
+  std::optional<map::MapQuery> plan;
+  if (sc.map.data) {
+    plan.emplace(*sc.map.data);
+  }
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
       FieldSample fs;
       fs.p = Vec2d(ox + i * cell, oy + j * cell);
-      fs.free = fw.world->nearest_static(fs.p, params.radius).clearance > 0;
+      fs.free = fw.world->nearest_static(fs.p, params.radius).clearance > 0 &&
+                !(plan && plan->inside(fs.p));
       if (fs.free) {
         probe.at(fs);
       }

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
@@ -391,6 +392,30 @@ TEST(MapWorldTest, FastScanMatchesBox2DOnATracedMap) {
     }
   }
   EXPECT_GT(checked, 20000);
+}
+
+TEST(MapRenderTest, PicturesDrawTheImageUnderTheTracedGeometryOrTheGeometryAlone) {
+  const Scenario sc = load_scenario("plant_map");
+  FieldOptions o;
+  o.cell_m = 0.5;
+  const std::string with = render_field_svg(sc, 0, 0.0, o);
+  EXPECT_NE(with.find("<image"), std::string::npos);
+  EXPECT_NE(with.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(with.find("fill-rule=\"evenodd\""), std::string::npos);
+  const Scenario bare = load_scenario("plant_map", {{"map.draw_image", "false"}});
+  const std::string without = render_field_svg(bare, 0, 0.0, o);
+  EXPECT_EQ(without.find("<image"), std::string::npos);
+  EXPECT_NE(without.find("fill-rule=\"evenodd\""), std::string::npos);
+  // the field skips the inside of the map's obstacles (the machine block, 19.5..22.5 x
+  // 8.5..11.5), which its segments alone, having no inside, would not
+  int inside = 0;
+  for (const FieldSample& f : command_field(sc, 0, 0.0, o)) {
+    if (f.p.x() > 20 && f.p.x() < 22 && f.p.y() > 9 && f.p.y() < 11) {
+      EXPECT_FALSE(f.free) << f.p.x() << " " << f.p.y();
+      ++inside;
+    }
+  }
+  EXPECT_GT(inside, 0);
 }
 
 }  // namespace
