@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -258,6 +259,16 @@ class YamlLine {
 }  // namespace
 
 std::string read_bytes(const std::string& file, std::uint64_t max_bytes) {
+  // a regular file of bounded size only (never /dev/zero or a pipe)
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) {
+    fail(file, "cannot read the file (missing or not a regular file)");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec || size > max_bytes) {
+    fail(file, "file too large (" + std::to_string(size) + " bytes; at most " +
+                   std::to_string(max_bytes) + ")");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     fail(file, "cannot read the file (missing or not readable)");

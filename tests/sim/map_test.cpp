@@ -360,6 +360,21 @@ TEST(MapLoadTest, StartsInsideTheMapsWallsAreRejected) {
   }
 }
 
+TEST(MapLoadTest, OnlyRegularFilesAreRead) {
+  // /dev/zero would never end; the error names the scenario key and the file
+  try {
+    (void)load_scenario_text(
+        scenario_text("image = \"/dev/zero\"\nresolution = 0.05\norigin = [0, 0]"),
+        "/tmp/vpf_map_test_zero.toml");
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("map.image: /dev/zero: cannot read the file (missing or not a regular file)"),
+              std::string::npos)
+        << m;
+  }
+}
+
 TEST(MapWorldTest, FastScanMatchesBox2DOnATracedMap) {
   const Scenario sc = load_scenario("plant_map");
   ASSERT_TRUE(sc.map.data);
