@@ -29,6 +29,7 @@ enum class Purpose : std::uint64_t {
   kRadio = 6,         ///< noise of a robot's radio broadcasts (issue #19)
   kLocalisation = 7,  ///< localisation fix error and odometry drift (issue #19)
   kChain = 8,         ///< a follower's measurements of chain candidates (issue #19)
+  kPlacement = 9,     ///< load-time placement of free starts and goals on a map (issue #22)
 };
 
 /// Robot index used for streams that belong to the world rather than a robot.

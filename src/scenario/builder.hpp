@@ -5,10 +5,12 @@
 /// The document reader of the scenario loader (private to src/scenario/).
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vpf/sim/scenario.hpp>
@@ -41,6 +43,13 @@ struct Builder {
                   const std::vector<NamedShape>& shapes) const;
 
   void check_in_world(const Item& it, const Shape& s) const;
+
+  /// A point drawn uniformly in the world where a disc of radius + clearance touches no
+  /// static shape, no wall of the map and none of `taken` (centre, radius); deterministic:
+  /// the stream of robot `name` and `which` (0 start, 1 goal). Fails at `it` after 100,000
+  /// draws.
+  Vec2d free_point(const Item& it, const std::string& name, std::uint64_t which, double radius,
+                   double clearance, const std::vector<std::pair<Vec2d, double>>& taken) const;
 
   void build();
 

@@ -16,6 +16,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "common/rng.hpp"
 #include "map/map_query.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/clutter.hpp"
@@ -59,6 +60,35 @@ void Builder::check_disc(const Item& it, Vec2d p, double radius, double margin,
                                                  (d <= 0 ? "is inside " : "overlaps ") + s.what +
                                                  " (clearance " + fmt(d - radius) + " m)" + m);
   }
+}
+
+Vec2d Builder::free_point(const Item& it, const std::string& name, std::uint64_t which,
+                          double radius, double clearance,
+                          const std::vector<std::pair<Vec2d, double>>& taken) const {
+  Rng rng(which, robot_key(name.c_str()), Purpose::kPlacement);
+  const double need = radius + clearance;
+  const std::vector<NamedShape> shapes = statics();
+  const Vec2d lo = sc.world_min + Vec2d(need, need);
+  const Vec2d hi = sc.world_max - Vec2d(need, need);
+  if (lo.x() < hi.x() && lo.y() < hi.y()) {
+    for (int attempt = 0; attempt < 100000; ++attempt) {
+      const Vec2d p(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
+      if (map_query && map_query->clearance(p, need) < 0) {
+        continue;
+      }
+      const bool clear_of_shapes = std::all_of(shapes.begin(), shapes.end(), [&](const auto& s) {
+        return shape_distance(*s.shape, p) >= need;
+      });
+      const bool clear_of_robots = std::all_of(taken.begin(), taken.end(), [&](const auto& t) {
+        return (t.first - p).norm() >= need + t.second;
+      });
+      if (clear_of_shapes && clear_of_robots) {
+        return p;
+      }
+    }
+  }
+  it.fail("found no free point for a disc of radius " + fmt(radius) + " m with clearance " +
+          fmt(clearance) + " m in 100,000 draws");
 }
 
 void Builder::check_in_world(const Item& it, const Shape& s) const {

@@ -165,8 +165,16 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
   r.start_item = t.get("start");
   if (r.start_item) {
     Tab st(ctx, r.start_item->table(), r.start_item->path);
-    s.start.x = st.need("x").number();
-    s.start.y = st.need("y").number();
+    if (auto f = st.get("free")) {
+      // placed in resolve_robots, once every explicit start is known
+      r.free_start = non_negative(*f);
+      f->require(r.free_start <= 100, "must be <= 100 m");
+      st.forbid("x", "a free start is drawn; give either free or x and y");
+      st.forbid("y", "a free start is drawn; give either free or x and y");
+    } else {
+      s.start.x = st.need("x").number();
+      s.start.y = st.need("y").number();
+    }
     s.start.theta = vpf::wrap(st.number("theta_deg", 0) * kDegToRad);
     st.finish({{"theta", "angles are given in degrees: use theta_deg"}});
   } else if (!follower) {
@@ -317,6 +325,26 @@ void Builder::resolve_robots(std::vector<RawRobot>& raw) {
                "leader '" + r.spec.leader + "' must be listed before its followers (robots[" +
                    std::to_string(it->second) + "] comes after robots[" + std::to_string(i) + "])");
   }
+  // free starts (issue #22): drawn in free space, clear of every other start
+  {
+    std::vector<std::pair<Vec2d, double>> taken;
+    for (const RawRobot& r : raw) {
+      if (r.start_item && r.free_start < 0) {
+        taken.emplace_back(r.spec.start.position(), r.spec.params.radius);
+      }
+    }
+    const Randomization& rz = sc.randomization;
+    const double jitter = std::hypot(rz.start_xy, rz.start_xy);
+    for (RawRobot& r : raw) {
+      if (r.free_start >= 0) {
+        const Vec2d p = free_point(*r.start_item, r.spec.name, 0, r.spec.params.radius,
+                                   r.free_start + jitter, taken);
+        r.spec.start.x = p.x();
+        r.spec.start.y = p.y();
+        taken.emplace_back(p, r.spec.params.radius);
+      }
+    }
+  }
   // followers without a start sit on their slot: p_F = p_L + l_d e(th_L + psi_d) - d e(th_L)
   for (RawRobot& r : raw) {
     if (r.spec.role == RobotSpec::Role::kFollower && !r.start_item) {
@@ -346,6 +374,7 @@ void Builder::resolve_robots(std::vector<RawRobot>& raw) {
       }
     }
   }
+  std::vector<std::pair<Vec2d, double>> goals_taken;
   for (RawRobot& r : raw) {
     if (r.spec.role == RobotSpec::Role::kFollower) {
       continue;
@@ -373,8 +402,20 @@ void Builder::resolve_robots(std::vector<RawRobot>& raw) {
         r.delivery_item->fail("only a station goal has delivery points");
       }
       r.spec.goal = g.vec2();
+    } else if (g.node->is_table()) {
+      // goal = { free = c } (issue #22): a random free point, clear of the other free goals
+      Tab gt(ctx, g.table(), g.path);
+      const Item f = gt.need("free");
+      const double c = non_negative(f);
+      f.require(c <= 100, "must be <= 100 m");
+      gt.finish();
+      if (r.delivery_item) {
+        r.delivery_item->fail("only a station goal has delivery points");
+      }
+      r.spec.goal = free_point(f, r.spec.name, 1, r.spec.params.radius, c, goals_taken);
+      goals_taken.emplace_back(r.spec.goal, r.spec.params.radius);
     } else {
-      g.wrong_type("a station name or [x, y]");
+      g.wrong_type("a station name, [x, y] or { free = clearance }");
     }
     check_disc(g, r.spec.goal, r.spec.params.radius, 0, "goal", shapes);
   }

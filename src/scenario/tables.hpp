@@ -36,6 +36,7 @@ struct RawRobot {
   std::optional<Item> start_item, goal_item, leader_item, delivery_item;
   std::optional<std::string> controller_name;  // per-robot name
   Origins origins;
+  double free_start = -1;  ///< start = { free = c }: a random free start, clearance c [m]
 };
 
 void read_sensor(const Ctx& ctx, const toml::table& t, const std::string& path, SensorSpec& s,

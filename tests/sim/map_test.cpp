@@ -375,6 +375,50 @@ TEST(MapLoadTest, OnlyRegularFilesAreRead) {
   }
 }
 
+TEST(MapLoadTest, FreeStartsAndGoalsKeepTheirClearanceAndAreReproducible) {
+  TempDir dir("free");
+  dir.write("room.pgm", pgm(room(11)));
+  const std::string table = "image = \"room.pgm\"\nresolution = 0.05\norigin = [0, 0]";
+  std::string robots;
+  for (int i = 0; i < 4; ++i) {
+    robots += "\n[[robots]]\nname = \"F" + std::to_string(i) +
+              "\"\nstart = { free = 0.1, theta_deg = 90 }\ngoal = { free = 0.05 }\n";
+  }
+  const std::string text =
+      "description = \"map test\"\n[world]\nmin = [0, 0]\nmax = [4, 2]\n"
+      "[map]\n" +
+      table + "\n" + robots;
+  const std::string file = (dir.path / "s.toml").string();
+  const Scenario a = load_scenario_text(text, file);
+  const Scenario b = load_scenario_text(text, file);
+  EXPECT_EQ(a.canonical, b.canonical);
+  const map::MapQuery q(*a.map.data);
+  const double jitter = std::hypot(0.1, 0.1);  // the default start_xy on both axes
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    const RobotSpec& r = a.robots[i];
+    EXPECT_GE(q.clearance(r.start.position(), r.params.radius), 0.1 + jitter - 1e-12) << r.name;
+    EXPECT_GE(q.clearance(r.goal, r.params.radius), 0.05 - 1e-12) << r.name;
+    EXPECT_NEAR(r.start.theta, kPiD / 2, 1e-12);
+    for (std::size_t j = 0; j < i; ++j) {
+      const RobotSpec& o = a.robots[j];
+      EXPECT_GE((r.start.position() - o.start.position()).norm(),
+                r.params.radius + o.params.radius + 0.1 + jitter - 1e-12);
+      EXPECT_GE((r.goal - o.goal).norm(), r.params.radius + o.params.radius + 0.05 - 1e-12);
+    }
+  }
+  // a clearance no point of the room has
+  std::string bad = text;
+  bad.replace(bad.find("free = 0.05"), 11, "free = 1.50");
+  try {
+    (void)load_scenario_text(bad, file);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("robots[0].goal.free: found no free point"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(MapWorldTest, FastScanMatchesBox2DOnATracedMap) {
   const Scenario sc = load_scenario("plant_map");
   ASSERT_TRUE(sc.map.data);
