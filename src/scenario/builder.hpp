@@ -5,15 +5,22 @@
 /// The document reader of the scenario loader (private to src/scenario/).
 
 #include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vpf/sim/scenario.hpp>
 
 #include "scenario/tables.hpp"
 #include "scenario/toml_access.hpp"
+
+namespace vpf::sim::map {
+class MapQuery;
+}  // namespace vpf::sim::map
 
 namespace vpf::sim::loader {
 
@@ -37,6 +44,13 @@ struct Builder {
 
   void check_in_world(const Item& it, const Shape& s) const;
 
+  /// A point drawn uniformly in the world where a disc of radius + clearance touches no
+  /// static shape, no wall of the map and none of `taken` (centre, radius); deterministic:
+  /// the stream of robot `name` and `which` (0 start, 1 goal). Fails at `it` after 100,000
+  /// draws.
+  Vec2d free_point(const Item& it, const std::string& name, std::uint64_t which, double radius,
+                   double clearance, const std::vector<std::pair<Vec2d, double>>& taken) const;
+
   /// Reads the document. Every table is read even when an earlier one failed, unless it
   /// depends on one that failed (its errors would be echoes of the first): all the errors of
   /// a file at once, up to kMaxErrors, each "file:line:col: key: message" on its own line.
@@ -47,11 +61,11 @@ struct Builder {
   std::vector<std::string> errors;
   std::size_t errors_not_shown = 0;
 
-  /// Runs `read`; a ScenarioError it throws is recorded. False when it failed (or when the
-  /// error limit was reached before it ran: nothing more is read then).
   /// Thrown by a reader whose errors attempt() already recorded one by one (the robots).
   struct Recorded {};
 
+  /// Runs `read`; a ScenarioError it throws is recorded. False when it failed (or when the
+  /// error limit was reached before it ran: nothing more is read then).
   template <class F>
   bool attempt(F&& read) {
     if (errors.size() >= kMaxErrors) {
@@ -75,6 +89,11 @@ struct Builder {
   void read_run(Tab& top);
 
   void read_world(Tab& top);
+
+  /// The floor plan of [map] (issue #22; map_table.cpp): read, traced, hashed.
+  void read_map(Tab& top);
+
+  std::shared_ptr<const map::MapQuery> map_query;  ///< free-space queries on sc.map
 
   void read_termination(Tab& top);
 

@@ -16,6 +16,8 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "common/rng.hpp"
+#include "map/map_query.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/clutter.hpp"
 #include "scenario/params.hpp"
@@ -44,12 +46,49 @@ void Builder::check_disc(const Item& it, Vec2d p, double radius, double margin,
                          " is not inside the world [" + fmt(sc.world_min.x()) + ", " +
                          fmt(sc.world_max.x()) + "] x [" + fmt(sc.world_min.y()) + ", " +
                          fmt(sc.world_max.y()) + "]" + m);
+  if (map_query) {
+    const bool in = map_query->inside(p);
+    const double d = in ? 0.0 : map_query->distance(p);
+    it.require(!in && (need > 0 ? d >= need : d > 0),
+               what + " (" + fmt(p.x()) + ", " + fmt(p.y()) + ") " +
+                   (in ? "is inside an obstacle of the map" : "overlaps the map's walls") +
+                   " (clearance " + fmt(d - radius) + " m)" + m);
+  }
   for (const NamedShape& s : shapes) {
     const double d = shape_distance(*s.shape, p);
     it.require(need > 0 ? d >= need : d > 0, what + " (" + fmt(p.x()) + ", " + fmt(p.y()) + ") " +
                                                  (d <= 0 ? "is inside " : "overlaps ") + s.what +
                                                  " (clearance " + fmt(d - radius) + " m)" + m);
   }
+}
+
+Vec2d Builder::free_point(const Item& it, const std::string& name, std::uint64_t which,
+                          double radius, double clearance,
+                          const std::vector<std::pair<Vec2d, double>>& taken) const {
+  Rng rng(which, robot_key(name.c_str()), Purpose::kPlacement);
+  const double need = radius + clearance;
+  const std::vector<NamedShape> shapes = statics();
+  const Vec2d lo = sc.world_min + Vec2d(need, need);
+  const Vec2d hi = sc.world_max - Vec2d(need, need);
+  if (lo.x() < hi.x() && lo.y() < hi.y()) {
+    for (int attempt = 0; attempt < 100000; ++attempt) {
+      const Vec2d p(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()));
+      if (map_query && map_query->clearance(p, need) < 0) {
+        continue;
+      }
+      const bool clear_of_shapes = std::all_of(shapes.begin(), shapes.end(), [&](const auto& s) {
+        return shape_distance(*s.shape, p) >= need;
+      });
+      const bool clear_of_robots = std::all_of(taken.begin(), taken.end(), [&](const auto& t) {
+        return (t.first - p).norm() >= need + t.second;
+      });
+      if (clear_of_shapes && clear_of_robots) {
+        return p;
+      }
+    }
+  }
+  it.fail("found no free point for a disc of radius " + fmt(radius) + " m with clearance " +
+          fmt(clearance) + " m in 100,000 draws");
 }
 
 void Builder::check_in_world(const Item& it, const Shape& s) const {

@@ -59,7 +59,12 @@ void Builder::build() {
   });
   std::set<std::string> shape_names;
   bool all_read = description_ok && run_ok && world_ok && termination_ok && randomization_ok;
-  if (world_ok) {
+  // the map lies in the world; everything placed in the world may touch its walls
+  const bool map_ok = world_ok && attempt([&] {
+                        read_map(top);
+                      });
+  all_read = all_read && map_ok;
+  if (world_ok && map_ok) {
     const bool stations_ok = attempt([&] {
       read_stations(top, shape_names);
     });
@@ -73,9 +78,15 @@ void Builder::build() {
     const bool events_ok = statics_ok && termination_ok && attempt([&] {
                              read_events(top, shape_names);
                            });
-    const bool clutter_ok = statics_ok && attempt([&] {
-                              read_clutter(top);
-                            });
+    const bool clutter_ok =
+        statics_ok && attempt([&] {
+          read_clutter(top);
+          if (sc.clutter.enabled && clutter_item && sc.map.kind != MapSpec::Kind::kNone) {
+            clutter_item->fail(
+                "procedural clutter does not know the walls of [map] yet; "
+                "remove one");
+          }
+        });
     if (clutter_ok && robots_ok) {
       attempt([&] {
         check_clutter_route();
