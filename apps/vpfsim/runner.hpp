@@ -439,22 +439,12 @@ class Workers {
 
   /// The simulated time of every running worker's seed (-1 where it has none yet).
   [[nodiscard]] std::vector<double> sim_times(const SimClocks& clocks) const {
-    std::vector<double> out;
-    for (const auto& [pid, r] : running_) {
-      const std::atomic<double>* c = clocks.slot(r.slot);
-      out.push_back(c != nullptr ? c->load(std::memory_order_relaxed) : -1.0);
-    }
-    return out;
+    return read(clocks, &SimClocks::slot);
   }
 
   /// The robots delivered so far by every running worker's seed, in sim_times()'s order.
   [[nodiscard]] std::vector<double> deliveries(const SimClocks& clocks) const {
-    std::vector<double> out;
-    for (const auto& [pid, r] : running_) {
-      const std::atomic<double>* c = clocks.delivered(r.slot);
-      out.push_back(c != nullptr ? c->load(std::memory_order_relaxed) : -1.0);
-    }
-    return out;
+    return read(clocks, &SimClocks::delivered);
   }
 
   [[nodiscard]] std::size_t size() const { return running_.size(); }
@@ -490,6 +480,18 @@ class Workers {
   }
 
  private:
+  /// One of the shared values (`which` of SimClocks) of every running worker; -1 without one.
+  [[nodiscard]] std::vector<double> read(const SimClocks& clocks,
+                                         std::atomic<double>* (SimClocks::*which)(std::size_t)
+                                             const) const {
+    std::vector<double> out;
+    for (const auto& [pid, r] : running_) {
+      const std::atomic<double>* c = (clocks.*which)(r.slot);
+      out.push_back(c != nullptr ? c->load(std::memory_order_relaxed) : -1.0);
+    }
+    return out;
+  }
+
   const RunPaths& paths_;
   std::map<pid_t, Running> running_;
 };
