@@ -78,6 +78,7 @@ struct CompareArgs {
   std::string seeds = "0:100";
   std::vector<std::string> sets;
   std::vector<std::string> sweeps;  ///< --sweep KEY=a,b,c (at most two: a grid)
+  std::string labels;               ///< --labels none,neighbours,oracle: the sweep of sensor.labels
   int jobs = 0;
   std::string out;
   bool quiet = false;

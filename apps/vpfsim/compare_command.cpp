@@ -153,12 +153,22 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
                                vpf::sim::did_you_mean(ctl, known));
     }
   }
-  if (c.sweeps.size() > 2) {
-    throw vpfsim::UsageError("--sweep: at most two keys (a grid of two parameters)");
+  std::vector<std::string> sweep_specs = c.sweeps;
+  if (!c.labels.empty()) {
+    // the scan labels compared as a sweep of the key (each value a TOML string)
+    std::string spec = "sensor.labels=";
+    for (const auto& label : split_list(c.labels, "--labels")) {
+      spec += (spec.back() == '=' ? "\"" : ",\"") + label + "\"";
+    }
+    sweep_specs.push_back(spec);
+  }
+  if (sweep_specs.size() > 2) {
+    throw vpfsim::UsageError(
+        "--sweep: at most two keys (a grid of two parameters; --labels is one)");
   }
   const auto overrides = parse_sets(c.sets);
   std::vector<Sweep> sweeps;
-  for (const auto& spec : c.sweeps) {
+  for (const auto& spec : sweep_specs) {
     Sweep sw = parse_sweep(spec);
     for (const auto& other : sweeps) {
       if (other.key == sw.key) {

@@ -221,6 +221,11 @@ int vpfsim_main(int argc, char** argv) {
                    "Run every pair at each value of a scenario key (twice: the grid of two "
                    "keys); adds the key's column to the tables and writes compare_sweep.svg")
       ->type_name("KEY=a,b,c");
+  compare
+      ->add_option("--labels", cargs.labels,
+                   "Run every pair with each of these scan labels (none, neighbours, oracle): "
+                   "the same as --sweep 'sensor.labels=\"none\",...'")
+      ->type_name("L,L,...");
   compare->add_option("--jobs,-j", cargs.jobs, "Seeds in parallel (default: the cores)")
       ->type_name("J");
   compare->add_option("--out,-o", cargs.out, "Output directory")->required()->type_name("DIR");

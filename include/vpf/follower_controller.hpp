@@ -181,7 +181,9 @@ class FollowerController {
     if (!(p.slot_seek_time > T(0))) {
       return false;
     }
-    leader_still_time_ = e.speed < p.est_v_threshold ? leader_still_time_ + dt : T(0);
+    // a leader held after dead reckoning is taken to stand, as the l-psi law below takes it
+    const bool held = e.occluded_time > p.dead_reckon_time;
+    leader_still_time_ = held || e.speed < p.est_v_threshold ? leader_still_time_ + dt : T(0);
     // the robot centre's place when the controlled point sits on the slot, heading as the leader
     const Vec2<T> target =
         e.position + slot.range * unit(e.heading + slot.bearing) - p.offset_d * unit(e.heading);

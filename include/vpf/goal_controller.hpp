@@ -68,6 +68,8 @@ class GoalController {
     standing_wait_ = T(0);
     info_ = StepInfo<T>{};
     delivered_ = false;
+    final_line_ = false;
+    last_omega_ = T(0);
     escape_.reset();
   }
 
@@ -87,6 +89,8 @@ class GoalController {
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                             const RayScan<T, MaxRays>& scan_in, T dt, Command<T>& out) noexcept {
     out = Command<T>{};
+    const T omega_in_flight = last_omega_;
+    last_omega_ = T(0);  // whatever this step returns is what will be in flight next
     const int episodes = info_.circulation_episodes;
     const bool failed = info_.circulation_failed;
     info_ = StepInfo<T>{};
@@ -102,7 +106,10 @@ class GoalController {
     const RayScan<T, MaxRays>& scan = stationary_.classify(pose_W, scan_in, p, dt);
     const Vec2<T> d = goal_W - pose_W.position();
     const T rho_g = d.norm();
-    if (delivered_ || rho_g < p.eps_goal) {
+    const bool was_on_line = final_line_;
+    final_line_ = on_final_line(pose_W, d, rho_g);
+    if (delivered_ || rho_g < p.eps_goal ||
+        (was_on_line && passed_on_final_line(pose_W, d, rho_g))) {
       delivered_ = true;
       return finish(Status::kDelivered, Mode::kDelivered);
     }
@@ -114,14 +121,38 @@ class GoalController {
     if (p.method == Method::kApf) {
       cmd = detail::apf_command(pose_W, goal_W, scan, robot, p, mode);
     } else {
-      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, mode, overflow);
+      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow);
+    }
+    if (final_line_) {
+      cmd.omega = T(0);
     }
     cmd.v = detail::safety_limit(scan, p, cmd.v);
     out = detail::bounded(cmd, p);
+    last_omega_ = out.omega;
     return finish(overflow ? Status::kClusterOverflow : Status::kOk, mode);
   }
 
  private:
+  /// The final approach (issue #19): a goal within rho_gr that lies ahead and within eps_goal
+  /// of the heading line is reached by driving straight on (no turn), and the line is kept
+  /// while the goal stays within 2 eps_goal of it. Steering at the last centimetres turns a
+  /// localised robot around: a fix that moves its estimate 2 cm sideways at 10 cm from the
+  /// goal swings the goal's bearing by 0.2 rad, and it arrived turned by up to 70 degrees
+  /// (narrow_passage, localisation sigma 3 cm), which turns its formation's slots with it.
+  bool on_final_line(const Pose2<T>& pose_W, const Vec2<T>& to_goal, T rho_g) const noexcept {
+    const Vec2<T> h = unit(pose_W.theta);
+    const T keep = final_line_ ? T(2) : T(1);
+    return rho_g < params_.rho_gr && to_goal.dot(h) > T(0) &&
+           std::abs(to_goal.dot(perp(h))) < keep * params_.eps_goal;
+  }
+
+  /// On the final line the goal has come abeam: the robot passed it within 2 eps_goal, as
+  /// close as its line lets it, and is there (turning back would not get it closer).
+  bool passed_on_final_line(const Pose2<T>& pose_W, const Vec2<T>& to_goal,
+                            T rho_g) const noexcept {
+    return to_goal.dot(unit(pose_W.theta)) <= T(0) && rho_g < T(2) * params_.eps_goal;
+  }
+
   Status check_inputs(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                       const RayScan<T, MaxRays>& scan, T dt) const noexcept {
     if (params_status_ != Status::kOk) {
@@ -146,7 +177,7 @@ class GoalController {
   // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
   Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
                         const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot, T dt,
-                        Mode& mode, bool& overflow) noexcept {
+                        T omega_in_flight, Mode& mode, bool& overflow) noexcept {
     const Params<T>& p = params_;
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
@@ -170,9 +201,13 @@ class GoalController {
       mode = Mode::kAvoid;
     }
     const Vec2<T> v_r = a + o + robot.velocity;
-    Command<T> cmd = detail::map_resultant(v_r, pose.theta, p);
+    // the heading this command will meet: the turn still in flight (the last command, for
+    // command_latency) is on its way; steering from the heading of the scan overshoots and
+    // the boundary following of an escape oscillates (issue #19)
+    const T theta = wrap(pose.theta + omega_in_flight * p.command_latency);
+    Command<T> cmd = detail::map_resultant(v_r, theta, p);
     if (p.omega_mode == OmegaMode::kPaperSum && mode != Mode::kCirculate) {
-      cmd.omega = detail::paper_sum_omega(g, f_g, o, w_o, robot, pose.theta, p);
+      cmd.omega = detail::paper_sum_omega(g, f_g, o, w_o, robot, theta, p);
     }
     if (p.speed_mode == SpeedMode::kMagnitude && w_o <= T(0) && robot.weight <= T(0)) {
       cmd.v = std::min(p.v_max, v_r.norm());
@@ -206,6 +241,8 @@ class GoalController {
   detail::StationaryRobots<T, MaxRays> stationary_{};
   T standing_wait_ = T(0);  // how long a standing robot has been the traffic ahead [s]
   bool delivered_ = false;
+  bool final_line_ = false;  ///< driving straight at the goal (on_final_line)
+  T last_omega_ = T(0);      ///< the turn rate commanded last (still in flight: vp_command)
   // trap detection and circulation (§2.7)
   detail::TrapEscape<T, MaxRays, MaxClusters, kMaxHistory> escape_{};
 };

@@ -82,6 +82,10 @@ struct Params {
   T c_stop = T(0.05);                       ///< front clearance below which v = 0 [m], >= 0
   T c_slow = T(0.3);                        ///< slow-down band above c_stop [m], >= 0 (0 = off)
   T safety_sector = T(1.0471975511965976);  ///< half-angle of the front sector [rad], (0, pi]
+  // the drive (issue #19): the robot's own figures, not gains; set them from the drive's
+  // datasheet (the simulator takes them from [actuators]). The defaults are an ideal drive.
+  T a_brake = T(0);          ///< deceleration the drive is sure to give [m/s^2], >= 0 (0 = at once)
+  T command_latency = T(0);  ///< from the scan to the wheels taking a command [s], >= 0
   // inter-robot term (§3)
   T rho_rr = T(0.5);         ///< inter-robot window on clearance [m], > 0
   T k_nr = T(0.20);          ///< inter-robot normal gain [m^2/s], >= 0
@@ -174,10 +178,11 @@ template <class T>
       p.release_factor >= T(1) && std::isfinite(p.release_factor) && non_negative(p.release_time) &&
       non_negative(p.k_h) && positive(p.tau_h) && non_negative(p.k_o) && non_negative(p.c_stop) &&
       non_negative(p.c_slow) && positive(p.safety_sector) && p.safety_sector <= kPi<T> &&
-      positive(p.rho_rr) && non_negative(p.k_nr) && non_negative(p.k_tr) &&
-      positive(p.trap_window) && p.trap_window > p.control_period && positive(p.trap_progress) &&
-      p.trap_progress < T(1) && non_negative(p.leave_margin) && positive(p.c_ref) &&
-      non_negative(p.k_c) && positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
+      non_negative(p.a_brake) && non_negative(p.command_latency) && positive(p.rho_rr) &&
+      non_negative(p.k_nr) && non_negative(p.k_tr) && positive(p.trap_window) &&
+      p.trap_window > p.control_period && positive(p.trap_progress) && p.trap_progress < T(1) &&
+      non_negative(p.leave_margin) && positive(p.c_ref) && non_negative(p.k_c) &&
+      positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
       non_negative(p.traffic_clearance) && non_negative(p.traffic_patience) &&
       non_negative(p.stationary_time) && non_negative(p.stall_time) && positive(p.apf_d_star) &&
       positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&

@@ -524,6 +524,10 @@ PYBIND11_MODULE(_vpf, m) {
       .def_readwrite("c_slow", &P::c_slow, "slow-down band above c_stop [m], >= 0 (0 = off)")
       .def_readwrite("safety_sector", &P::safety_sector,
                      "half-angle of the front sector [rad], (0, pi]")
+      .def_readwrite("a_brake", &P::a_brake,
+                     "deceleration the drive is sure to give [m/s^2], >= 0 (0 = stops at once)")
+      .def_readwrite("command_latency", &P::command_latency,
+                     "from the scan to the wheels taking a command [s], >= 0")
       .def_readwrite("rho_rr", &P::rho_rr, "inter-robot window on clearance [m], > 0")
       .def_readwrite("k_nr", &P::k_nr, "inter-robot normal gain [m^2/s], >= 0")
       .def_readwrite("k_tr", &P::k_tr, "inter-robot \"keep right\" tangential gain [m^2/s], >= 0")

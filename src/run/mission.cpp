@@ -16,6 +16,10 @@ vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period)
   if (std::isfinite(control_period) && control_period > 0) {
     p.control_period = control_period;
   }
+  // the safety layer brakes with the robot's own drive, as firmware is configured from the
+  // drive's datasheet (an ideal drive, a_max = 0, stops at once)
+  p.a_brake = spec.actuators.a_max;
+  p.command_latency = spec.actuators.latency;
   const std::string& c = spec.controller;
   if (c != "vpf" && !c.empty()) {
     p.stationary_time = 0;  // the paper's laws and the APF: every robot keeps right (§3)

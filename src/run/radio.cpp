@@ -71,13 +71,13 @@ void Radio::tick(double t, const std::vector<RadioState>& robots) {
     b.seq = seq_[i]++;
     b.msg.id = static_cast<std::int32_t>(i);
     // every draw made on every broadcast: the stream does not depend on who hears it
-    b.msg.pose.x = noise_[i].normal(s.pose.x, spec_.position_sigma);
-    b.msg.pose.y = noise_[i].normal(s.pose.y, spec_.position_sigma);
-    b.msg.pose.theta = vpf::wrap(noise_[i].normal(s.pose.theta, spec_.heading_sigma));
+    b.msg.pose.x = noise_[i].normal(s.sent_pose.x, spec_.position_sigma);
+    b.msg.pose.y = noise_[i].normal(s.sent_pose.y, spec_.position_sigma);
+    b.msg.pose.theta = vpf::wrap(noise_[i].normal(s.sent_pose.theta, spec_.heading_sigma));
     b.msg.v = s.v;
     b.msg.omega = s.omega;
     b.msg.radius = s.radius;
-    b.msg.stamp = t;
+    b.msg.stamp = s.sent_stamp;
     air_.push_back(b);
   }
   if (air_.empty() || air_.front().arrival > t + 1e-9) {

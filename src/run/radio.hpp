@@ -31,9 +31,13 @@ inline constexpr int kNeighbourCapacity = 32;
 
 using NeighbourTableD = vpf::NeighbourTable<double, kNeighbourCapacity>;
 
-/// What a robot puts on the air: its true state (the radio adds the noise).
+/// One robot's state for the radio this tick. What it sends is what it believes (issue #19):
+/// the pose its localisation gave, stamped with the time of that estimate, and its last
+/// command; the radio adds the channel's noise. Its true position only decides who is in range.
 struct RadioState {
-  Pose2d pose;
+  Pose2d pose;            ///< true pose: range and reception
+  Pose2d sent_pose;       ///< the pose it broadcasts: its localised estimate
+  double sent_stamp = 0;  ///< when that estimate was made [s]
   double v = 0;
   double omega = 0;
   double radius = 0;

@@ -26,6 +26,11 @@ namespace vpf::sim {
 /// wanders, it does not jump between independent draws. Between fixes the estimate is dead
 /// reckoned from the wheel odometry: the true motion of the tick in the robot frame, with a
 /// Gaussian error of odometry_sigma per metre driven and per radian turned.
+///
+/// Beside that map-frame estimate it keeps the odometry frame of REP-105: the same noisy
+/// increments from the first fix on, never corrected, so it drifts slowly but never jumps.
+/// What a robot tracks relative to itself (a follower its leader, from range and bearing) is
+/// kept there: a fix's jump of a few centimetres would otherwise read as the leader moving.
 class Localiser {
  public:
   Localiser() = default;
@@ -40,6 +45,7 @@ class Localiser {
   /// The estimate for this tick, given the true pose now. Call once per tick, in tick order.
   Pose2d update(const Pose2d& truth) noexcept {
     if (spec_.mode == LocalisationSpec::Mode::kOracle) {
+      odometry_ = truth;
       return truth;
     }
     if (ticks_ > 0) {
@@ -48,10 +54,16 @@ class Localiser {
     if (ticks_ % fix_every_ == 0) {
       fix(truth);
     }
+    if (ticks_ == 0) {
+      odometry_ = estimate_;
+    }
     ++ticks_;
     last_truth_ = truth;
     return estimate_;
   }
+
+  /// The odometry-frame pose of the last update(): continuous, drifting (see the class).
+  [[nodiscard]] const Pose2d& odometry() const noexcept { return odometry_; }
 
  private:
   void fix(const Pose2d& truth) noexcept {
@@ -74,10 +86,12 @@ class Localiser {
     const double e_dist = spec_.odometry_sigma * dist * rng_.normal();
     const double e_turn = spec_.odometry_sigma * (std::abs(turn) + 0.1 * dist) * rng_.normal();
     const double f = dist > 0 ? (dist + e_dist) / dist : 1.0;
-    const double ce = std::cos(estimate_.theta), se = std::sin(estimate_.theta);
-    estimate_.x += f * (ce * fwd - se * side);
-    estimate_.y += f * (se * fwd + ce * side);
-    estimate_.theta = vpf::wrap(estimate_.theta + turn + e_turn);
+    for (Pose2d* q : {&estimate_, &odometry_}) {
+      const double ce = std::cos(q->theta), se = std::sin(q->theta);
+      q->x += f * (ce * fwd - se * side);
+      q->y += f * (se * fwd + ce * side);
+      q->theta = vpf::wrap(q->theta + turn + e_turn);
+    }
   }
 
   LocalisationSpec spec_{};
@@ -87,6 +101,7 @@ class Localiser {
   long ticks_ = 0;
   std::array<double, 3> error_{};
   Pose2d estimate_{0, 0, 0};
+  Pose2d odometry_{0, 0, 0};
   Pose2d last_truth_{0, 0, 0};
 };
 

@@ -146,6 +146,8 @@ struct Bot {
   Rng leader_rng{0, 0, Purpose::kLeader};
   Rng chain_rng{0, 0, Purpose::kChain};
   Localiser loc;                   ///< the pose its controller gets (issue #19)
+  Pose2d believed;                 ///< the pose loc gave last (its start before the first tick)
+  double believed_time = 0;        ///< when [s]
   Drive drive;                     ///< how its wheels follow the commands
   vpf::Command<double> applied{};  ///< the velocity it drives with in this tick
   vpf::Command<double> cmd{};
@@ -356,6 +358,7 @@ struct Simulation::Impl {
       b.stuck_anchor.reset(starts[i].position(), 0);
       b.still_anchor.reset(starts[i].position(), 0);
       b.park_anchor.reset(starts[i].position(), 0);
+      b.believed = starts[i];
     }
     for (std::size_t i = 0; i < n; ++i) {
       // root leader of each group (bounded walk; a follower without a valid leader is its own)
@@ -426,34 +429,41 @@ struct Simulation::Impl {
     }
   }
 
-  /// Broadcasts and receptions of this tick: every robot's true state before control.
+  /// Broadcasts and receptions of this tick, before control: every robot sends what it
+  /// believes, the pose its localisation gave in the last tick (one tick stale, stamped with
+  /// that tick's time) and its last command. A robot that is done stands where it stopped and
+  /// keeps sending that pose, now stamped and with zero velocity.
   void tick_radio() {
     if (!radio) {
       return;
     }
     for (std::size_t i = 0; i < n; ++i) {
       RadioState& s = radio_states[i];
+      const Bot& b = bots[i];
       s.pose = world->robot_pose(static_cast<int>(i));
-      s.v = bots[i].prev_cmd.v;
-      s.omega = bots[i].prev_cmd.omega;
-      s.radius = bots[i].params.radius;
+      s.sent_pose = b.believed;
+      s.sent_stamp = b.done ? t : b.believed_time;
+      s.v = b.done ? 0.0 : b.prev_cmd.v;
+      s.omega = b.done ? 0.0 : b.prev_cmd.omega;
+      s.radius = b.params.radius;
     }
     radio->tick(t, radio_states);
   }
 
-  /// A follower that is lost (stuck, collided) frees its slot: the others are re-assigned.
+  /// A follower that is lost (stuck, collided) frees its slot: the others are re-assigned from
+  /// the poses the group's robots believe they have (what they would tell each other by radio).
   void lose(Bot& b) {
     if (b.group == nullptr || !b.group->active(b.group_index)) {
       return;
     }
     std::vector<Vec2d> pos(static_cast<std::size_t>(b.group->follower_count()));
-    for (std::size_t i = 0; i < n; ++i) {
-      if (bots[i].group == b.group) {
-        pos[static_cast<std::size_t>(bots[i].group_index)] =
-            world->robot_pose(static_cast<int>(i)).position();
+    for (const Bot& other : bots) {
+      if (other.group == b.group) {
+        pos[static_cast<std::size_t>(other.group_index)] = other.believed.position();
       }
     }
-    b.group->mark_lost(b.group_index, world->robot_pose(b.leader), pos.data());
+    b.group->mark_lost(b.group_index, bots[static_cast<std::size_t>(b.leader)].believed,
+                       pos.data());
   }
 
   void finish_robot(Bot& b, const char* outcome, double time) {
@@ -651,9 +661,14 @@ struct Simulation::Impl {
     Bot& b = bots[i];
     const int ii = static_cast<int>(i);
     // the controller knows its pose from localisation; the laser is cast from the true one
-    o.pose = b.loc.update(world->robot_pose(ii));
+    const Pose2d map_pose = b.loc.update(world->robot_pose(ii));
+    b.believed = map_pose;
+    b.believed_time = t;
     scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, o.scan);
-    label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, o.pose, t, o.scan);
+    label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, map_pose, t, o.scan);
+    // a follower's task is relative to its leader: it runs in the odometry frame, which does
+    // not jump at a fix (Localiser); a goal is a place on the map
+    o.pose = b.follow_ctl ? b.loc.odometry() : map_pose;
     if (b.follow_ctl) {
       sense_follower(b, ii, o);
     }

@@ -246,6 +246,7 @@ std::string render(const Scenario& sc) {
       e.num("heading_sigma", l.heading_sigma);
       e.num("max_range", l.max_range);
       e.boolean("line_of_sight", l.line_of_sight);
+      e.num("dropout", l.dropout);
     }
     e.section("[robots.localisation]");
     const LocalisationSpec& lo = r.localisation;

@@ -165,6 +165,7 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
   if (auto it = t.get("localisation")) {
     read_localisation(ctx, it->table(), it->path, s.localisation);
   }
+  s.actuators.latency = sc.control_period;  // the default: one control period
   if (def_actuators) {
     read_actuators(ctx, def_actuators->table(), "actuators", sc.control_period, s.actuators);
   }

@@ -220,6 +220,11 @@ void read_leader_sensor(const Ctx& ctx, const toml::table& t, const std::string&
   if (auto it = tab.get("line_of_sight")) {
     s.line_of_sight = it->boolean();
   }
+  if (auto it = tab.get("dropout")) {
+    const double x = it->number();
+    it->require(x >= 0 && x < 1, "must be in [0, 1), got " + fmt(x));
+    s.dropout = x;
+  }
   const std::string deg = "angles are given in degrees: add _deg to the key";
   tab.finish({{"bearing_sigma", deg}, {"heading_sigma", deg}});
 }

@@ -242,6 +242,9 @@ vpf::LeaderObservation<double> observe_leader(const World& world, int follower, 
   const double nr = noise != nullptr ? noise->normal(0.0, spec.range_sigma) : 0.0;
   const double nb = noise != nullptr ? noise->normal(0.0, spec.bearing_sigma) : 0.0;
   const double nh = noise != nullptr ? noise->normal(0.0, spec.heading_sigma) : 0.0;
+  // a missed detection (a tag not found, a UWB packet lost): drawn only when it can happen
+  const bool missed =
+      noise != nullptr && spec.dropout > 0 && noise->uniform(0.0, 1.0) < spec.dropout;
   const Vec2d d = pl.position() - pf.position();
   const double range = d.norm();
   if (spec.estimator == LeaderSensorSpec::Estimator::kOracle) {
@@ -256,7 +259,7 @@ vpf::LeaderObservation<double> observe_leader(const World& world, int follower, 
     z.relative_heading = vpf::wrap(pl.theta - pf.theta);
     return z;
   }
-  z.visible = std::isfinite(range) && range <= spec.max_range &&
+  z.visible = !missed && std::isfinite(range) && range <= spec.max_range &&
               (!spec.line_of_sight || line_of_sight(world, follower, leader));
   if (!z.visible) {
     return z;

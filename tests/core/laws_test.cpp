@@ -159,6 +159,103 @@ TYPED_TEST(LawsTyped, SafetyLayerSlowBand) {
   EXPECT_EQ(limit_at(0.5), p.v_max);
 }
 
+// Braking (issue #19): the command is the highest speed from which the drive, acting
+// command_latency late and decelerating at a_brake, stops c_stop short of a return ahead:
+// v (T_c + latency) + v^2 / (2 a_brake) = c - c_stop. A robot ahead closes from its side too,
+// so each robot counts on half the gap; an ideal drive (a_brake = 0, no latency) is not
+// limited beyond the slow band.
+TYPED_TEST(LawsTyped, SafetyLayerBrakesWithTheDriveAndSharesTheGapWithARobot) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.v_max = T(1);  // faster than the braking curve at the distances below
+  p.a_brake = T(1);
+  p.command_latency = T(0.1);
+  const double c = 0.6;  // beyond the slow band (c_stop + c_slow = 0.35)
+  auto limit = [&](const Params<T>& q, bool robot) {
+    RayScan<T, 360> scan;
+    if (robot) {
+      scan_at(Pose2<T>{}, {}, {{0.5 + c, 0, 0.25, 1}}, scan);  // a robot disc, id 1
+    } else {
+      scan_at(Pose2<T>{}, {{0.25 + c, -2, 0.25 + c, 2}}, {}, scan);
+    }
+    return detail::safety_limit(scan, q, q.v_max);
+  };
+  const T tau = p.control_period + p.command_latency;
+  auto stops_within = [&](T v) {
+    return v * tau + v * v / (T(2) * p.a_brake);
+  };
+  const T v_static = limit(p, false);
+  const T v_robot = limit(p, true);
+  EXPECT_NEAR(stops_within(v_static), T(c) - p.c_stop, T(1e-3));
+  EXPECT_NEAR(stops_within(v_robot), T(0.5) * (T(c) - p.c_stop), T(1e-3));
+  EXPECT_LT(v_robot, v_static);
+  EXPECT_LT(v_static, p.v_max);
+  Params<T> ideal = p;
+  ideal.a_brake = T(0);
+  ideal.command_latency = T(0);
+  EXPECT_EQ(limit(ideal, false), p.v_max);
+  EXPECT_EQ(limit(ideal, true), p.v_max);
+}
+
+// The final approach (issue #19): a goal just ahead and within eps_goal of the heading line is
+// driven to straight (omega = 0), where the resultant law would turn toward it; one farther
+// off the line is steered to as before.
+TYPED_TEST(LawsTyped, GoalJustAheadOnTheLineIsReachedWithoutTurning) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  const Command<T> on_line = first_step(p, {}, Vec2<T>(T(0.2), T(0.03)));
+  EXPECT_EQ(on_line.omega, T(0));
+  EXPECT_GT(on_line.v, T(0));
+  const Command<T> off_line = first_step(p, {}, Vec2<T>(T(0.2), T(0.08)));
+  EXPECT_GT(off_line.omega, T(0.1));
+}
+
+// Passing the goal on the final line within 2 eps_goal is an arrival: turning back would not
+// bring a localised robot closer than its estimate jumps.
+TYPED_TEST(LawsTyped, PassingTheGoalOnTheFinalLineIsAnArrival) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  GoalController<T, 360> ctl(p);
+  RayScan<T, 360> scan;
+  scan_at(Pose2<T>{}, {}, {}, scan);
+  const Vec2<T> goal(T(1), T(0.07));
+  Command<T> cmd;
+  // onto the line 4 cm off it; the estimate then jumps to 7 cm off (within 2 eps_goal: kept);
+  // abeam of the goal, 7 cm from it, the robot has arrived
+  ASSERT_EQ(ctl.step(Pose2<T>{T(0.8), T(0.03), T(0)}, goal, scan, T(0.1), cmd), Status::kOk);
+  EXPECT_EQ(cmd.omega, T(0));
+  EXPECT_EQ(ctl.step(Pose2<T>{T(0.9), T(0), T(0)}, goal, scan, T(0.1), cmd), Status::kOk);
+  EXPECT_EQ(cmd.omega, T(0));
+  EXPECT_EQ(ctl.step(Pose2<T>{T(1.001), T(0), T(0)}, goal, scan, T(0.1), cmd), Status::kDelivered);
+  // a fresh controller that was never on the line does not count passing as arriving
+  GoalController<T, 360> fresh(p);
+  EXPECT_EQ(fresh.step(Pose2<T>{T(1.001), T(0), T(0)}, goal, scan, T(0.1), cmd), Status::kOk);
+}
+
+// The turn in flight (issue #19): with a command latency the heading law steers from the
+// heading the robot will have when the command acts, so after a turn command it asks for less.
+TYPED_TEST(LawsTyped, HeadingLawCountsTheTurnStillInFlight) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.command_latency = T(0.1);
+  auto second_omega = [&](const Params<T>& q) {
+    GoalController<T, 360> ctl(q);
+    RayScan<T, 360> scan;
+    scan_at(Pose2<T>{}, {}, {}, scan);
+    Command<T> cmd;
+    const Vec2<T> goal(T(0), T(3));  // to the left: full turn rate
+    (void)ctl.step(Pose2<T>{}, goal, scan, T(0.1), cmd);
+    EXPECT_EQ(cmd.omega, q.omega_max);
+    (void)ctl.step(Pose2<T>{T(0), T(0), T(1.2)}, goal, scan, T(0.1), cmd);
+    return cmd.omega;
+  };
+  Params<T> no_latency = p;
+  no_latency.command_latency = T(0);
+  const T dth = T(kPi<double> / 2 - 1.2);
+  EXPECT_NEAR(second_omega(no_latency), p.k_h * dth / p.tau_h, tol<T>() * 10);
+  EXPECT_NEAR(second_omega(p), p.k_h * (dth - p.omega_max * T(0.1)) / p.tau_h, tol<T>() * 10);
+}
+
 // ---- clusters (§2.2-2.4) ----
 
 template <class T>

@@ -45,6 +45,8 @@ std::vector<RadioState> states(double t) {
   out[2].pose = Pose2d{30, 5, 0};
   for (auto& s : out) {
     s.radius = 0.25;
+    s.sent_pose = s.pose;  // each knows its pose exactly, now
+    s.sent_stamp = t;
   }
   return out;
 }
@@ -120,6 +122,7 @@ TEST(RadioTest, LabelsOfAScan) {
   ASSERT_TRUE(scan.push_back(0.5, 2.0, HitClass::kStatic, -1));
   ASSERT_TRUE(scan.push_back(1.0, kInf<double>, HitClass::kNone, -1));
   sim::SensorSpec spec;
+  spec.labels = sim::SensorSpec::Labels::kOracle;  // the ablation (the default is kNeighbours)
   sim::Scan oracle = scan;
   sim::label_scan(spec, nullptr, Pose2d{}, 0.0, oracle);
   EXPECT_EQ(oracle.hit[0], HitClass::kRobot);

@@ -6,6 +6,7 @@
 
 #include "run/robot_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -31,12 +32,41 @@ LocalisationSpec model(double rate_hz, double tau_s, double odometry_sigma) {
 }
 
 TEST(LocaliserTest, OracleIsTheTruth) {
-  Localiser loc(LocalisationSpec{}, kTc, Rng(1, 2, Purpose::kLocalisation));
+  LocalisationSpec oracle;
+  oracle.mode = LocalisationSpec::Mode::kOracle;
+  Localiser loc(oracle, kTc, Rng(1, 2, Purpose::kLocalisation));
   const Pose2d p{1.5, -2.0, 0.3};
   const Pose2d e = loc.update(p);
   EXPECT_EQ(e.x, p.x);
   EXPECT_EQ(e.y, p.y);
   EXPECT_EQ(e.theta, p.theta);
+  EXPECT_EQ(loc.odometry().x, p.x);
+  EXPECT_EQ(loc.odometry().theta, p.theta);
+}
+
+// The odometry frame (REP-105) starts at the first fix and then only integrates odometry: on
+// a straight drive with fixes every tick it moves by the drive, tick by tick, while the
+// map-frame estimate jumps with every fix.
+TEST(LocaliserTest, OdometryFrameDoesNotJumpAtFixes) {
+  Localiser loc(model(10, 0, 0), kTc, Rng(5, 9, Purpose::kLocalisation));
+  Pose2d truth{0, 0, 0};
+  const Pose2d first = loc.update(truth);
+  EXPECT_EQ(loc.odometry().x, first.x);
+  EXPECT_EQ(loc.odometry().y, first.y);
+  double largest_map_step = 0;
+  Pose2d last_map = first, last_odometry = loc.odometry();
+  for (int k = 1; k < 50; ++k) {
+    truth.x += 0.04;
+    const Pose2d e = loc.update(truth);
+    const Pose2d o = loc.odometry();
+    EXPECT_NEAR(std::hypot(o.x - last_odometry.x, o.y - last_odometry.y), 0.04, 1e-9);
+    EXPECT_NEAR(o.theta, first.theta, 1e-12);
+    largest_map_step =
+        std::max(largest_map_step, std::abs(std::hypot(e.x - last_map.x, e.y - last_map.y) - 0.04));
+    last_map = e;
+    last_odometry = o;
+  }
+  EXPECT_GT(largest_map_step, 0.03);  // white fixes of sigma 3 cm per axis
 }
 
 // A fix every tick with white error: the error has the configured standard deviation.
@@ -115,8 +145,16 @@ TEST(LocaliserTest, DeadReckonsBetweenFixes) {
   EXPECT_GT(drift_long, 2.0 * drift_short);
 }
 
-TEST(DriveTest, LatencyDelaysTheCommandByWholeTicks) {
+ActuatorSpec ideal_drive() {
   ActuatorSpec a;
+  a.a_max = 0;
+  a.alpha_max = 0;
+  a.latency = 0;
+  return a;
+}
+
+TEST(DriveTest, LatencyDelaysTheCommandByWholeTicks) {
+  ActuatorSpec a = ideal_drive();
   a.latency = 0.2;
   Drive d(a, kTc);
   EXPECT_EQ(d.step({0.3, 0.1}).v, 0.0);
@@ -124,12 +162,12 @@ TEST(DriveTest, LatencyDelaysTheCommandByWholeTicks) {
   EXPECT_EQ(d.step({0.1, 0.0}).v, 0.3);
   EXPECT_EQ(d.step({0.0, 0.0}).v, 0.2);
   EXPECT_EQ(d.step({0.0, 0.0}).v, 0.1);
-  Drive ideal(ActuatorSpec{}, kTc);
-  EXPECT_EQ(ideal.step({0.3, -0.2}).omega, -0.2);  // the default drive is ideal
+  Drive ideal(ideal_drive(), kTc);
+  EXPECT_EQ(ideal.step({0.3, -0.2}).omega, -0.2);  // zero limits and latency: an ideal drive
 }
 
 TEST(DriveTest, AccelerationLimitsRampTheVelocity) {
-  ActuatorSpec a;
+  ActuatorSpec a = ideal_drive();
   a.a_max = 1.0;
   a.alpha_max = 3.0;
   Drive d(a, kTc);
@@ -157,20 +195,29 @@ TEST(RobotModelKeysTest, TablesSetEveryRobotAndARobotsOwnWins) {
   EXPECT_NE(text.find("[robots.localisation]\nmode = \"model\"\nrate_hz = 5.0\nsigma_xy = 0.05\n"),
             std::string::npos);
   EXPECT_NE(text.find("[robots.actuators]\na_max = 0.8\n"), std::string::npos);
-  // the defaults: the true pose and an ideal drive (until the bars are re-measured, issue #19)
+  // the defaults are a real robot (issue #19): localised, a drive with limits and one period
+  // of latency, labels from its own radio
   const Scenario d = load_scenario("narrow_passage");
-  EXPECT_EQ(d.robots[0].localisation.mode, LocalisationSpec::Mode::kOracle);
-  EXPECT_EQ(d.robots[0].actuators.latency, 0.0);
+  for (const RobotSpec& r : d.robots) {
+    EXPECT_EQ(r.localisation.mode, LocalisationSpec::Mode::kModel) << r.name;
+    EXPECT_EQ(r.actuators.a_max, 1.0) << r.name;
+    EXPECT_EQ(r.actuators.alpha_max, 3.0) << r.name;
+    EXPECT_EQ(r.actuators.latency, d.control_period) << r.name;
+    EXPECT_EQ(r.sensor.labels, SensorSpec::Labels::kNeighbours) << r.name;
+  }
+  // the latency's default is one control period, whatever the period
+  const Scenario slow = load_scenario("narrow_passage", {{"run.control_period", "0.2"}});
+  EXPECT_EQ(slow.robots[0].actuators.latency, 0.2);
 }
 
 // The models act in a run: a late, limited drive makes the same seed take longer, and the
 // outputs stay deterministic.
 TEST(RobotModelKeysTest, ARealDriveAndLocalisationChangeTheRunDeterministically) {
-  const Scenario ideal = load_scenario("transfer_1");
-  const Scenario real = load_scenario("transfer_1", {{"localisation.mode", "\"model\""},
-                                                     {"actuators.a_max", "1"},
-                                                     {"actuators.alpha_max", "3"},
-                                                     {"actuators.latency", "0.1"}});
+  const Scenario ideal = load_scenario("transfer_1", {{"localisation.mode", "\"oracle\""},
+                                                      {"actuators.a_max", "0"},
+                                                      {"actuators.alpha_max", "0"},
+                                                      {"actuators.latency", "0"}});
+  const Scenario real = load_scenario("transfer_1");
   const SeedResult a = run_seed(ideal, 0);
   const SeedResult b = run_seed(real, 0);
   const SeedResult b2 = run_seed(real, 0);

@@ -210,6 +210,10 @@ TEST(RunTest, MemoryEstimateGrowsWithRobotsAndCoversTheControllers) {
   EXPECT_LT(b - a, 97ULL * (1ULL << 20));
 }
 
+// How far from its goal a robot that arrived may truly be: eps_goal (0.05 m) plus four
+// standard deviations of the default localisation's radial error (0.03 m per axis)
+constexpr double kLocalisedArrival = 0.05 + 4 * 0.03 * 1.4142135623730951;
+
 TEST(RunTest, SingleRobotInOpenSpaceIsDelivered) {
   Scenario s = base();
   s.robots.push_back(single("R0", 2, 2, 0, 8, 6));
@@ -225,7 +229,9 @@ TEST(RunTest, SingleRobotInOpenSpaceIsDelivered) {
   EXPECT_LT(r.robots[0].time_s, s.termination.t_max);
   EXPECT_GT(r.robots[0].time_s, straight / 0.4);  // never faster than v_max
   const auto& last = r.trajectory.back();
-  EXPECT_LT(std::hypot(last.x_m - 8, last.y_m - 6), 0.06);
+  // delivered within eps_goal (0.05 m) of where its localisation puts it, whose error is
+  // sigma 0.03 m per axis (the default model, issue #19)
+  EXPECT_LT(std::hypot(last.x_m - 8, last.y_m - 6), kLocalisedArrival);
   EXPECT_GT(r.robots[0].min_clearance_static_m, 1.5);
   EXPECT_EQ(r.robots[0].min_clearance_robot_m, std::numeric_limits<double>::infinity());
 }
@@ -296,8 +302,8 @@ TEST(RunTest, AgvFollowersDriveTheirOwnRoutesOrToTheirSlot) {
     }
     return p;
   };
-  EXPECT_LT((end_of(1) - Vec2d(7, 6.5)).norm(), 0.06);
-  EXPECT_LT((end_of(2) - Vec2d(6, 3.5)).norm(), 0.06);
+  EXPECT_LT((end_of(1) - Vec2d(7, 6.5)).norm(), kLocalisedArrival);
+  EXPECT_LT((end_of(2) - Vec2d(6, 3.5)).norm(), kLocalisedArrival);
   // an AGV follower has no leader in the run: no formation metrics, no target
   EXPECT_EQ(r.robots[1].formation_rms_l_m, 0.0);
   for (const auto& t : r.trajectory) {
@@ -411,7 +417,9 @@ TEST(RunTest, ThousandRobotsWith360RayLasersStepWithoutError) {
     ASSERT_TRUE(std::isfinite(p.x_m) && std::isfinite(p.v_mps)) << p.robot;
     ASSERT_EQ(p.status, "ok") << p.robot;
   }
-  EXPECT_GT(out.path_length_m, 1000 * 0.02);  // they all started moving
+  // they all started moving: a drive with one period of latency and 1 m/s^2 covers at most
+  // 0.03 m in these 0.3 s
+  EXPECT_GT(out.path_length_m, 1000 * 0.01);
 }
 
 TEST(RunTest, OverlappingRobotsCollideAndAreStopped) {

@@ -378,8 +378,9 @@ route = [[1, 3], [4, 3]]
 
 TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
-  // data/scenarios/README.md; then update this size
-  EXPECT_EQ(sizeof(Params<double>), 456u) << "vpf::Params changed: map the new field";
+  // data/scenarios/README.md; then update this size. a_brake and command_latency are the
+  // robot's drive: they come from [actuators] (resolve_params), not from keys of their own
+  EXPECT_EQ(sizeof(Params<double>), 472u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
   for (const char* k :
        {"radius", "v_max", "k_t", "safety_sector", "est_window", "slot_seek_time", "slot_seek_near",
@@ -390,13 +391,13 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
 }
 
 TEST(ScenarioTest, ScanLabelsAndCommsAreReadPerRobotAndCanonical) {
-  // the default is the oracle (issue #19), written out like every resolved key
+  // the default is the robot's own classifier (issue #19), written out like every resolved key
   const Scenario np = sim::load_scenario("narrow_passage");
   for (const auto& r : np.robots) {
-    EXPECT_EQ(r.sensor.labels, sim::SensorSpec::Labels::kOracle) << r.name;
+    EXPECT_EQ(r.sensor.labels, sim::SensorSpec::Labels::kNeighbours) << r.name;
   }
   const std::string canon = sim::canonical_text(np);
-  EXPECT_NE(canon.find("\nlabels = \"oracle\"\nlabel_margin = 0.1\n"), std::string::npos);
+  EXPECT_NE(canon.find("\nlabels = \"neighbours\"\nlabel_margin = 0.1\n"), std::string::npos);
   EXPECT_NE(canon.find("\n[comms]\nrate_hz = 10.0\nlatency_s = 0.1\nloss = 0.05\n"),
             std::string::npos);
   TempDir dir;

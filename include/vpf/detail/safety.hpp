@@ -19,6 +19,19 @@
 
 namespace vpf::detail {
 
+/// The highest speed from which the drive stops within `room` [m]: the root of
+/// v (T_c + latency) + v^2 / (2 a_brake) = room, in a form without cancellation
+/// (v = 2 room / (tau + sqrt(tau^2 + 2 room / a))); a_brake = 0 is a drive that stops at once.
+template <class T>
+T braking_speed(T room, const Params<T>& p) noexcept {
+  if (!(room > T(0))) {
+    return T(0);
+  }
+  const T tau = p.control_period + p.command_latency;
+  const T reach = p.a_brake > T(0) ? T(2) * room / p.a_brake : T(0);
+  return T(2) * room / (tau + std::sqrt(tau * tau + reach));
+}
+
 /// Safety layer (§2.6): limits v by the minimum clearance over rays within the front sector,
 /// and by the free travel along the swept corridor of the body.
 ///
@@ -28,9 +41,17 @@ namespace vpf::detail {
 /// forward by s, the disc reaches a return p (robot frame) only if p_x > 0 and |p_y| < r,
 /// at s = p_x - sqrt(r^2 - p_y^2); that distance is limited like a clearance. The corridor
 /// is the body itself, not inflated: gaps of r + 0.05 per side (clutter) must stay passable.
+///
+/// Braking (issue #19): a real drive acts `command_latency` after the scan and then
+/// decelerates at a_brake at most, so a command v it holds for a control period is only safe
+/// if the robot can still stop within the free distance d = c - c_stop after it:
+/// v (T_c + latency) + v^2 / (2 a_brake) <= d. A robot return (kRobot) closes from both sides;
+/// the other robot brakes by the same rule, so each may count on half the gap (the
+/// reciprocity ORCA assumes). With the slow band above, this binds only for robots ahead.
 template <class T, int N>
 T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
   T c_front = std::numeric_limits<T>::infinity();
+  T c_robot = std::numeric_limits<T>::infinity();  // the part of c_front that is robots
   const T r2 = p.radius * p.radius;
   for (int k = 0; k < scan.count; ++k) {
     T r;
@@ -39,13 +60,18 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
       continue;
     }
     const T a = wrap(scan.angle[static_cast<std::size_t>(k)]);
+    T c = std::numeric_limits<T>::infinity();
     if (std::abs(a) < p.safety_sector) {
-      c_front = std::min(c_front, r - p.radius);
+      c = r - p.radius;
     }
     const T px = r * std::cos(a);
     const T py = r * std::sin(a);
     if (px > T(0) && py * py < r2) {
-      c_front = std::min(c_front, px - std::sqrt(r2 - py * py));
+      c = std::min(c, px - std::sqrt(r2 - py * py));
+    }
+    c_front = std::min(c_front, c);
+    if (scan.hit[static_cast<std::size_t>(k)] == HitClass::kRobot) {
+      c_robot = std::min(c_robot, c);
     }
   }
   if (!std::isfinite(c_front)) {
@@ -53,6 +79,10 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
   }
   if (c_front < p.c_stop) {
     return std::min(v, T(0));
+  }
+  v = std::min(v, braking_speed(c_front - p.c_stop, p));
+  if (std::isfinite(c_robot)) {
+    v = std::min(v, braking_speed(T(0.5) * (c_robot - p.c_stop), p));
   }
   if (p.c_slow > T(0)) {
     const T f = std::max(T(0.1), std::min(T(1), (c_front - p.c_stop) / p.c_slow));

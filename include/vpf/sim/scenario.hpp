@@ -90,7 +90,7 @@ struct SensorSpec {
   /// laser); kNeighbours, what the robot's own core infers from its radio neighbour table
   /// (vpf::NeighbourTable::classify, method.md §3).
   enum class Labels : std::uint8_t { kOracle, kNone, kNeighbours };
-  Labels labels = Labels::kOracle;
+  Labels labels = Labels::kNeighbours;
   double label_margin = 0.1;  ///< kNeighbours: a hit within r_j + this of neighbour j is j's [m]
 };
 
@@ -115,18 +115,17 @@ struct LeaderSensorSpec {
   double heading_sigma = 0.0;                   ///< relative-heading noise [rad]
   double max_range = 5.0;                       ///< beyond this the leader is not seen [m]
   bool line_of_sight = true;                    ///< occlusion by static geometry and other robots
+  double dropout = 0.02;  ///< probability that a tick's measurement is missed, [0, 1)
 };
 
 /// Where a robot's controller gets its pose from (issue #19): a localisation system that
 /// fixes the pose `rate_hz` times a second with a slowly varying error (first-order
 /// Gauss-Markov: AMCL on a map, fiducials or UWB anchors wander rather than jump), and
 /// wheel odometry between fixes, with an error that grows with the distance driven and the
-/// angle turned. `kOracle` hands the controller the true pose. The default stays kOracle until
-/// the shipped bars are re-measured with the model (issue #19); the model's defaults are the
-/// realistic values.
+/// angle turned. The model is the default; `kOracle`, the true pose, is an ablation.
 struct LocalisationSpec {
   enum class Mode : std::uint8_t { kModel, kOracle };
-  Mode mode = Mode::kOracle;
+  Mode mode = Mode::kModel;
   double rate_hz = 5.0;                       ///< fixes per second, > 0
   double sigma_xy = 0.03;                     ///< fix error per axis [m], >= 0
   double sigma_theta = 0.017453292519943295;  ///< fix heading error [rad] (1 degree)
@@ -136,12 +135,12 @@ struct LocalisationSpec {
 
 /// The drive between a command and the wheels (issue #19): a command takes effect `latency`
 /// after the controller computed it, and the velocity changes at most by a_max / alpha_max.
-/// Zero disables a limit. The defaults are an ideal drive until the shipped bars are
-/// re-measured with a real one (issue #19: a_max 1, alpha_max 3, latency one period).
+/// Zero disables a limit (an ideal drive: a_max = alpha_max = latency = 0). The defaults are
+/// a real drive (issue #19); the loader sets the latency's default to one control period.
 struct ActuatorSpec {
-  double a_max = 0;      ///< [m/s^2], >= 0
-  double alpha_max = 0;  ///< [rad/s^2], >= 0
-  double latency = 0;    ///< [s], >= 0, a whole number of control periods, at most 10
+  double a_max = 1;      ///< [m/s^2], >= 0
+  double alpha_max = 3;  ///< [rad/s^2], >= 0
+  double latency = 0.1;  ///< [s], >= 0, a whole number of control periods, at most 10
 };
 
 /// One robot. Invariants: unique name; start pose finite and not overlapping any static shape
