@@ -84,6 +84,7 @@
 #include <vpf/controller.hpp>
 #include <vpf/formation.hpp>
 #include <vpf/kinematics.hpp>
+#include <vpf/sim/controller_tap.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
@@ -257,6 +258,7 @@ struct Simulation::Impl {
     build_robots();
     build_groups();
     build_radio();
+    check_tap();
     radii.resize(n);
     centres.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -503,6 +505,28 @@ struct Simulation::Impl {
     world->sync();
   }
 
+  /// The tapped robot exists and, when the tap drives it, is a goal seeker of the vpf family.
+  void check_tap() const {
+    if (options.controller_tap == nullptr) {
+      return;
+    }
+    const int r = options.controller_tap_robot;
+    if (r < 0 || static_cast<std::size_t>(r) >= n) {
+      throw std::invalid_argument("run_seed: controller_tap_robot " + std::to_string(r) +
+                                  " is not a robot of the scenario");
+    }
+    const Bot& b = bots[static_cast<std::size_t>(r)];
+    if (b.agv_ctl) {
+      throw std::invalid_argument("run_seed: robot " + b.spec->name +
+                                  ": controller agv cannot be tapped (goal seekers and followers)");
+    }
+    if (options.controller_tap->replaces() && b.follow_ctl) {
+      throw std::invalid_argument("run_seed: robot " + b.spec->name +
+                                  " is a follower: only a goal seeker's commands can come from "
+                                  "a controller tap");
+    }
+  }
+
   void control_goal_seeker(Bot& b, const Pose2d& pose, const Scan& scan) {
     vpf::Status st = vpf::Status::kOk;
     if (b.agv_ctl) {
@@ -517,11 +541,16 @@ struct Simulation::Impl {
       b.circ_episodes = std::max(b.circ_episodes, info.circulation_episodes);
       b.mode = info.mode;
     }
+    settle_goal_seeker(b, st, b.goal_ctl && b.goal_ctl->info().circulation_failed);
+  }
+
+  /// A goal seeker's outcome from its step: delivered, or failed by an escape's timeout.
+  void settle_goal_seeker(Bot& b, vpf::Status st, bool circulation_failed) {
     b.status = st;
     if (st == vpf::Status::kDelivered) {
       finish_robot(b, "success", t);
       goal_delivered_now = true;
-    } else if (b.goal_ctl && b.goal_ctl->info().circulation_failed) {
+    } else if (circulation_failed) {
       // an escape ended by T_circ is a failure of its own (method.md §5.3): the robot stops
       finish_robot(b, "circulation_failed", t);
       lose(b);
@@ -665,6 +694,9 @@ struct Simulation::Impl {
     Bot& b = bots[i];
     if (external != nullptr) {
       control_external(b, o, *external);
+    } else if (options.controller_tap != nullptr &&
+               static_cast<std::size_t>(options.controller_tap_robot) == i) {
+      control_tapped(b, o);
     } else if (b.follow_ctl) {
       control_follower(b, o);
     } else {
@@ -674,6 +706,50 @@ struct Simulation::Impl {
       b.cmd = {};
     }
     count_wait(b);
+  }
+
+  /// The tapped robot (RunOptions::controller_tap, issue #24): its controller's inputs and
+  /// outputs go to the tap, which may supply the command instead (a goal seeker only).
+  void control_tapped(Bot& b, const Observation& o) {
+    ControllerTap& tap = *options.controller_tap;
+    ControllerInput in;
+    in.tick = tick;
+    in.time_s = t;
+    in.dt_s = tc;
+    in.follower = b.follow_ctl != nullptr;
+    in.params = &b.params;
+    in.pose = o.pose;
+    in.scan = &o.scan;
+    if (in.follower) {
+      in.leader = o.leader;
+      in.slot = b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
+    } else {
+      in.goal = b.spec->goal;
+    }
+    ControllerOutput out;
+    if (tap.replaces()) {
+      tap.replace(in, out);
+      b.cmd = out.cmd;
+      if (out.mode == vpf::Mode::kCirculate && b.mode != vpf::Mode::kCirculate) {
+        ++b.circ_episodes;
+      }
+      b.circ_episodes = std::max(b.circ_episodes, out.circulation_episodes);
+      b.mode = out.mode;
+      settle_goal_seeker(b, out.status, out.circulation_failed);
+    } else {
+      if (in.follower) {
+        control_follower(b, o);
+      } else {
+        control_goal_seeker(b, o.pose, o.scan);
+      }
+      const vpf::StepInfo<double>& info = in.follower ? b.follow_ctl->info() : b.goal_ctl->info();
+      out.cmd = b.cmd;
+      out.status = b.status;
+      out.mode = b.mode;
+      out.circulation_failed = info.circulation_failed;
+      out.circulation_episodes = info.circulation_episodes;
+    }
+    tap.record(in, out);
   }
 
   /// An external command: clamped to the robot's limits (the sub-steps are chosen for them);

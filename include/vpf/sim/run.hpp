@@ -32,7 +32,8 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct Scenario;  // defined in vpf/sim/scenario.hpp
+struct Scenario;      // defined in vpf/sim/scenario.hpp
+class ControllerTap;  // defined in vpf/sim/controller_tap.hpp
 
 /// One built-in scenario, as `vpfsim list` shows it.
 struct ScenarioInfo {
@@ -127,6 +128,10 @@ struct RunOptions {
   /// When set, every sample goes here instead (and SeedResult::trajectory stays empty): vpfsim
   /// streams a long seed's trajectory to disk rather than holding it for the whole seed.
   SampleSink on_sample;
+  /// When set, sees (and may drive) robot controller_tap_robot's controller every tick
+  /// (vpf/sim/controller_tap.hpp; issue #24). Not owned; it outlives the run.
+  ControllerTap* controller_tap = nullptr;
+  int controller_tap_robot = -1;
 };
 
 /// A conservative estimate of the memory (address space) one seed of `scenario` needs, so that
