@@ -98,6 +98,12 @@ if(VPF_BUILD_SIM)
     COMMENT "vpfsim: git commit of the sources" VERBATIM)
   add_dependencies(vpfsim vpf_git_commit)
   target_include_directories(vpfsim PRIVATE ${PROJECT_BINARY_DIR}/generated)
+  # firmware in the loop (issue #24): the record format and the image vpfsim --firmware runs
+  add_subdirectory(firmware)
+  target_include_directories(vpfsim PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
+  if(VPF_FIRMWARE_ELF)
+    target_compile_definitions(vpfsim PRIVATE VPF_FIRMWARE_IMAGE="${VPF_FIRMWARE_ELF}")
+  endif()
 endif()
 
 # ---- the Python package vpf (issue #25) ---------------------------------------------------------
