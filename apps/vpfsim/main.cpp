@@ -155,6 +155,20 @@ int vpfsim_main(int argc, char** argv) {
                "Do not draw DIR/pictures/seed_NNNNNN.svg of the first seed (drawn only with "
                "trajectories and without --shard)");
 
+  app.add_option("--record-controller", mo.record_controller,
+                 "Record what robot NAME's controller is given and returns each tick, in float "
+                 "(the firmware replay's input; firmware/fw_io.hpp); one seed, with --record-out")
+      ->type_name("NAME");
+  app.add_option("--record-out", mo.record_out, "The --record-controller file (written atomically)")
+      ->type_name("FILE");
+  app.add_option("--firmware", mo.firmware,
+                 "Drive goal-seeking robot NAME from the Cortex-M4F firmware image under "
+                 "qemu-system-arm (one QEMU per seed, a tick at a time; README, firmware)")
+      ->type_name("NAME");
+  app.add_option("--firmware-image", mo.firmware_image,
+                 "The image for --firmware (default: the one built with vpfsim)")
+      ->type_name("ELF");
+
   CLI::App* list =
       app.add_subcommand("list", "List the built-in scenarios with a one-line description");
 
@@ -308,7 +322,9 @@ int vpfsim_main(int argc, char** argv) {
     const bool run_opts_given =
         !run.scenario.empty() || !run.seeds.empty() || !run.controller.empty() ||
         !run.sets.empty() || run.no_trajectories || mo.jobs != 0 || !mo.out.empty() || mo.resume ||
-        mo.overwrite || !mo.shard.empty() || mo.quiet || mo.no_pictures;
+        mo.overwrite || !mo.shard.empty() || mo.quiet || mo.no_pictures ||
+        !mo.record_controller.empty() || !mo.record_out.empty() || !mo.firmware.empty() ||
+        !mo.firmware_image.empty();
     const bool any_subcommand =
         std::any_of(subcommands.begin(), subcommands.end(), [](const CLI::App* s) {
           return s->parsed();

@@ -18,6 +18,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "commands.hpp"
+#include "firmware.hpp"
 #include "report.hpp"
 #include "resources.hpp"
 #include "seeds.hpp"
@@ -25,6 +26,83 @@
 #include <unistd.h>
 
 namespace vpfsim::cli {
+
+namespace {
+
+/// --record-controller / --firmware, checked before anything is written.
+struct Tap {
+  bool record = false, firmware = false;
+  int robot = -1;
+  std::string record_out, qemu, image;
+};
+
+int robot_index(const vpf::sim::Scenario& sc, const std::string& name, const char* option) {
+  std::string names;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    if (sc.robots[i].name == name) {
+      return static_cast<int>(i);
+    }
+    names += (names.empty() ? "" : ", ") + sc.robots[i].name;
+  }
+  throw vpfsim::UsageError(std::string(option) + " " + name + ": no such robot (" + names + ")");
+}
+
+Tap plan_tap(const MainOptions& m, Loaded& l, std::size_t seeds) {
+  Tap t;
+  const auto& sc = l.scenario;
+  if (m.record_controller.empty() != m.record_out.empty()) {
+    throw vpfsim::UsageError("--record-controller NAME and --record-out FILE go together");
+  }
+  if (!m.firmware_image.empty() && m.firmware.empty()) {
+    throw vpfsim::UsageError("--firmware-image needs --firmware NAME");
+  }
+  if (!m.record_controller.empty()) {
+    if (!m.firmware.empty()) {
+      throw vpfsim::UsageError("--record-controller and --firmware exclude each other");
+    }
+    if (seeds != 1) {
+      throw vpfsim::UsageError("--record-controller records one seed: pass --seeds N");
+    }
+    t.record = true;
+    t.record_out = m.record_out;
+    t.robot = robot_index(sc, m.record_controller, "--record-controller");
+    const auto& rb = sc.robots[static_cast<std::size_t>(t.robot)];
+    if (rb.controller == "agv") {
+      throw vpfsim::UsageError("--record-controller " + rb.name +
+                               ": controller agv is not recorded (goal seekers and followers)");
+    }
+  }
+  if (!m.firmware.empty()) {
+    t.firmware = true;
+    t.robot = robot_index(sc, m.firmware, "--firmware");
+    const auto& rb = sc.robots[static_cast<std::size_t>(t.robot)];
+    if (!rb.leader.empty() || rb.controller == "agv") {
+      throw vpfsim::UsageError("--firmware " + rb.name +
+                               ": only a goal seeker (a leader or single robot, controller vpf, "
+                               "vpf-reactive, vpf-paper, vpf-kt0 or apf) runs on the image");
+    }
+    t.qemu = vpfsim::find_qemu();
+    if (t.qemu.empty()) {
+      throw vpfsim::UsageError(
+          "--firmware: qemu-system-arm not found on PATH (or $VPF_QEMU); Debian: apt-get install "
+          "qemu-system-arm (scripts/setup.sh)");
+    }
+    t.image = m.firmware_image.empty() ? vpfsim::default_firmware_image() : m.firmware_image;
+    std::error_code ec;
+    if (t.image.empty() || !vpfsim::fs::is_regular_file(t.image, ec)) {
+      throw vpfsim::UsageError(
+          "--firmware: no firmware image" + (t.image.empty() ? std::string() : " at " + t.image) +
+          " (built with vpfsim when arm-none-eabi-g++ is installed; or pass --firmware-image)");
+    }
+    // the run's identity says so: its scenario.toml, and the hash --resume compares
+    l.plan.canonical += "\n# vpfsim --firmware " + rb.name +
+                        ": this robot's commands came from the Cortex-M4F image under QEMU\n";
+    l.plan.hash = vpfsim::fnv1a64(l.plan.canonical);
+  }
+  return t;
+}
+
+}  // namespace
 
 int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::string>& argv) {
   if (m.resume && m.overwrite) {
@@ -43,6 +121,7 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
     p.shard = vpfsim::shard_from_slurm();
   }
   p.seeds = p.shard ? vpfsim::shard_seeds(p.all_seeds, *p.shard) : p.all_seeds;
+  const Tap tap = plan_tap(m, l, p.seeds.size());
   p.jobs = m.jobs > 0 ? m.jobs : default_jobs();
   p.jobs = static_cast<int>(std::max<std::size_t>(
       1, std::min<std::size_t>(static_cast<std::size_t>(p.jobs), p.seeds.size())));
@@ -116,10 +195,23 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
 
   const vpf::sim::Scenario& sc = l.scenario;
-  const vpfsim::SeedFn fn = [&sc](std::uint64_t seed, const vpf::sim::SampleSink& sink) {
+  const vpfsim::SeedFn fn = [&sc, &tap](std::uint64_t seed, const vpf::sim::SampleSink& sink) {
     vpf::sim::RunOptions o;
     o.record_trajectory = false;
     o.on_sample = sink;
+    o.controller_tap_robot = tap.robot;
+    if (tap.record) {
+      vpfsim::RecordTap rec;
+      o.controller_tap = &rec;
+      vpf::sim::SeedResult r = vpf::sim::run_seed(sc, seed, o);
+      rec.commit(tap.record_out);
+      return r;
+    }
+    if (tap.firmware) {
+      vpfsim::FirmwareTap fw(tap.qemu, tap.image);
+      o.controller_tap = &fw;
+      return vpf::sim::run_seed(sc, seed, o);
+    }
     return vpf::sim::run_seed(sc, seed, o);
   };
   const vpfsim::RunReport r = vpfsim::execute(p, fn);
