@@ -27,6 +27,8 @@ set -euo pipefail
 #                               frames; ffprobe counts them in the video test
 #   bsdutils (script, essential) the progress test runs vpfsim on a pseudo-terminal
 #   gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib   the core links into a Cortex-M4F image
+#   qemu-system-arm             the image runs on an emulated mps2-an386 (firmware.replay_*
+#                               tests, vpfsim --firmware; issue #24)
 #   slurm-wlm munge python3     the cluster test runs a real single-node Slurm; python3 (3.11,
 #                               tomllib) also writes the hostile-scenario family of the app tests
 #   time                        the soak test reads peak memory from GNU time
@@ -38,7 +40,7 @@ set -euo pipefail
 #   python3-matplotlib          docs/python_example.py plots success against a swept parameter
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
   libtomlplusplus-dev libcli11-dev libssl-dev libpng-dev libxml2-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
-  librsvg2-bin libxml2-utils ffmpeg gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib
+  librsvg2-bin libxml2-utils ffmpeg gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   slurm-wlm munge python3 time
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-mypy python3-matplotlib)
 if [[ "${1:-}" == "--full" ]]; then
