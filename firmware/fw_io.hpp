@@ -32,6 +32,9 @@ inline constexpr std::uint32_t kTickMarker = 0x4B434954u;   ///< "TICK"
 inline constexpr std::uint32_t kEndMarker = 0x20444E45u;    ///< "END "
 inline constexpr std::uint32_t kReplyMarker = 0x20444D43u;  ///< "CMD "
 inline constexpr std::uint32_t kKindGoal = 0, kKindFollower = 1;
+/// The scan capacity of the image's controllers (narrow_passage's laser); more rays in a frame
+/// make step() report kScanOverflow, as on a robot.
+inline constexpr int kImageRays = 360;
 
 /// Every field of vpf::Params, in stream order. Adding a field to Params breaks the
 /// static_assert below on purpose: add it here (at the end) and bump kVersion.

@@ -19,7 +19,7 @@
 
 namespace {
 
-constexpr int kRays = 360;  // the capacity of the image's scan: narrow_passage's laser
+constexpr int kRays = vpf::fw::kImageRays;
 using Goal = vpf::GoalController<float, kRays>;
 using Follower = vpf::FollowerController<float, kRays>;
 

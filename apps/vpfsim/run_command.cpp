@@ -19,6 +19,7 @@
 
 #include "commands.hpp"
 #include "firmware.hpp"
+#include "fw_io.hpp"
 #include "report.hpp"
 #include "resources.hpp"
 #include "seeds.hpp"
@@ -81,6 +82,11 @@ Tap plan_tap(const MainOptions& m, Loaded& l, std::size_t seeds) {
                                ": only a goal seeker (a leader or single robot, controller vpf, "
                                "vpf-reactive, vpf-paper, vpf-kt0 or apf) runs on the image");
     }
+    if (rb.sensor.rays > vpf::fw::kImageRays) {
+      throw vpfsim::UsageError("--firmware " + rb.name + ": its laser has " +
+                               std::to_string(rb.sensor.rays) + " rays, the image's scan holds " +
+                               std::to_string(vpf::fw::kImageRays));
+    }
     t.qemu = vpfsim::find_qemu();
     if (t.qemu.empty()) {
       throw vpfsim::UsageError(
@@ -94,7 +100,8 @@ Tap plan_tap(const MainOptions& m, Loaded& l, std::size_t seeds) {
           "--firmware: no firmware image" + (t.image.empty() ? std::string() : " at " + t.image) +
           " (built with vpfsim when arm-none-eabi-g++ is installed; or pass --firmware-image)");
     }
-    // the run's identity says so: its scenario.toml, and the hash --resume compares
+    // the run's identity says so: manifest.json's canonical scenario, and the hash --resume
+    // compares
     l.plan.canonical += "\n# vpfsim --firmware " + rb.name +
                         ": this robot's commands came from the Cortex-M4F image under QEMU\n";
     l.plan.hash = vpfsim::fnv1a64(l.plan.canonical);
