@@ -140,25 +140,28 @@ else()
 endif()
 set_tests_properties(firmware.cortex_m4 PROPERTIES LABELS firmware)
 
-# firmware in the loop (issue #24): narrow_passage seed 0 recorded for the leader and a
-# follower, replayed on the image under QEMU and on the host float build, compared per tick.
-# The tolerance (README, "Using the core in firmware") covers newlib's and glibc's float libm.
-find_program(VPF_QEMU_ARM qemu-system-arm)
-foreach(rays 360 64)
-  add_test(NAME firmware.replay_${rays} COMMAND ${CMAKE_COMMAND}
-    -DVPFSIM=$<TARGET_FILE:vpfsim> -DQEMU=${VPF_QEMU_ARM} -DIMAGE=${VPF_FIRMWARE_ELF}
-    -DHOST=$<TARGET_FILE:fw_replay_host> -DCOMPARE=$<TARGET_FILE:fw_compare>
-    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_replay/${rays} -DROBOTS=L\;F1
-    -DSCENARIO=narrow_passage -DSEED=0 -DSETS=sensor.rays=${rays}
-    -DTOL_V=1e-4 -DTOL_OMEGA=1e-4 -DMIN_TICKS=300
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/replay.cmake)
-  set_tests_properties(firmware.replay_${rays} PROPERTIES LABELS firmware TIMEOUT 900)
-endforeach()
-# closed loop: the leader driven by the image, twice (deterministic), beside the host run
-add_test(NAME firmware.closed_loop COMMAND ${CMAKE_COMMAND} -DVPFSIM=$<TARGET_FILE:vpfsim>
-  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_closed_loop -DROBOT=L -DSCENARIO=narrow_passage
-  -DSEED=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/closed_loop.cmake)
-set_tests_properties(firmware.closed_loop PROPERTIES LABELS firmware TIMEOUT 900)
+if(VPF_BUILD_SIM)
+  # firmware in the loop (issue #24): narrow_passage seed 0 recorded for the leader and a
+  # follower, replayed on the image under QEMU and on the host float build, compared per tick.
+  # The tolerance (README, "Firmware in the loop") covers newlib's vs glibc's float libm and
+  # the fused multiply-adds of the M4F build.
+  find_program(VPF_QEMU_ARM qemu-system-arm)
+  foreach(rays 360 64)
+    add_test(NAME firmware.replay_${rays} COMMAND ${CMAKE_COMMAND}
+      -DVPFSIM=$<TARGET_FILE:vpfsim> -DQEMU=${VPF_QEMU_ARM} -DIMAGE=${VPF_FIRMWARE_ELF}
+      -DHOST=$<TARGET_FILE:fw_replay_host> -DCOMPARE=$<TARGET_FILE:fw_compare>
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_replay/${rays} -DROBOTS=L\;F1
+      -DSCENARIO=narrow_passage -DSEED=0 -DSETS=sensor.rays=${rays}
+      -DTOL_V=1e-4 -DTOL_OMEGA=1e-4 -DMIN_TICKS=300
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/replay.cmake)
+    set_tests_properties(firmware.replay_${rays} PROPERTIES LABELS firmware TIMEOUT 900)
+  endforeach()
+  # closed loop: the leader driven by the image, twice (deterministic), beside the host run
+  add_test(NAME firmware.closed_loop COMMAND ${CMAKE_COMMAND} -DVPFSIM=$<TARGET_FILE:vpfsim>
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_closed_loop -DROBOT=L -DSCENARIO=narrow_passage
+    -DSEED=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/closed_loop.cmake)
+  set_tests_properties(firmware.closed_loop PROPERTIES LABELS firmware TIMEOUT 900)
+endif()
 
 # the README's firmware example compiles exactly as printed
 add_test(NAME readme.firmware_example COMMAND ${CMAKE_COMMAND}
