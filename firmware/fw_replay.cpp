@@ -8,7 +8,9 @@
 /// semihosting, step() timed with SysTick) and the host float replay, so that a difference
 /// between the two is the compiler, its libm and the FPU, nothing else. argv[1]/argv[2] may be
 /// FIFOs: `vpfsim --firmware` streams a run's ticks through them (a reply is flushed per tick).
-/// Exit status: 0 at the end of the stream, 2 on a bad stream or file.
+/// The image with the one argument --calibrate prints how many SysTick counts a loop of 2e6
+/// instructions takes (50000: 40 instructions a count). Exit status: 0 at the end of the
+/// stream, 2 on a bad stream or file.
 
 #include <cstdint>
 #include <cstdio>
@@ -34,7 +36,7 @@ unsigned char g_bytes[kMaxFrameBytes];  // NOLINT
 #if defined(VPF_FW_TARGET)
 // SysTick counts down at the processor clock QEMU gives the board (25 MHz); with
 // `-icount shift=0` the virtual clock advances 1 ns per instruction, so one count is 40
-// instructions (firmware/README.md).
+// instructions (measured with a 2e6-instruction loop; README, "Firmware in the loop").
 volatile std::uint32_t* const kSystCsr = reinterpret_cast<std::uint32_t*>(0xE000E010u);
 volatile std::uint32_t* const kSystRvr = reinterpret_cast<std::uint32_t*>(0xE000E014u);
 volatile std::uint32_t* const kSystCvr = reinterpret_cast<std::uint32_t*>(0xE000E018u);
@@ -63,6 +65,17 @@ __attribute__((noinline)) std::uint32_t* paint_stack() {
     *p = kPaint;
   }
   return sp;
+}
+
+/// SysTick counts of a loop of exactly 2,000,000 instructions (`subs` + `bne`, 1e6 times):
+/// 50000 when one count is 40 instructions, as fw_compare assumes.
+std::uint32_t calibrate() {
+  timer_start();
+  std::uint32_t n = 1000000;
+  const std::uint32_t before = *kSystCvr;
+  asm volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n));
+  const std::uint32_t after = *kSystCvr;
+  return (before - after) & 0x00FFFFFFu;
 }
 
 std::uint32_t stack_used(const std::uint32_t* sp) {
@@ -237,6 +250,13 @@ int replay(std::FILE* in, std::FILE* out) {
 extern "C" int vpf_fw_main(int argc, char** argv) {
 #else
 int main(int argc, char** argv) {
+#endif
+#if defined(VPF_FW_TARGET)
+  if (argc == 2 && argv[1][0] == '-') {  // --calibrate: the instructions one SysTick count is
+    std::printf("SysTick counts of 2000000 instructions: %lu\n",
+                static_cast<unsigned long>(calibrate()));
+    return 0;
+  }
 #endif
   if (argc != 3) {
     return fail("usage: fw_replay IN OUT (vpfctl record in, replies out)");

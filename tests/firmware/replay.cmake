@@ -20,6 +20,14 @@ if(NOT EXISTS ${QEMU})
   message(FATAL_ERROR "qemu-system-arm not found (${QEMU}): apt-get install qemu-system-arm")
 endif()
 file(REMOVE_RECURSE ${OUT})
+# the cost per tick counts SysTick ticks x 40 (fw_compare): a loop of 2e6 instructions must
+# take 50000 counts under -icount shift=0
+execute_process(COMMAND ${QEMU} -M mps2-an386 -nographic -monitor none -serial none
+  -semihosting-config enable=on,target=native -icount shift=0 -kernel ${IMAGE}
+  -append --calibrate TIMEOUT 60 RESULT_VARIABLE rc OUTPUT_VARIABLE cal ERROR_VARIABLE qerr)
+if(NOT rc EQUAL 0 OR NOT cal MATCHES "instructions: 50000\n")
+  message(FATAL_ERROR "the image's SysTick is not 40 instructions a count (${rc}): ${cal}${qerr}")
+endif()
 set(set_args "")
 foreach(s ${SETS})
   list(APPEND set_args --set ${s})
