@@ -57,7 +57,7 @@ struct MainOptions {
   bool table = true;              ///< the end-of-run table on stdout (compare prints its own)
   std::string progress_label;     ///< put before the progress line ("pair 3/12 wall/vpf")
   std::string record_controller;  ///< --record-controller: robot whose controller is recorded
-  std::string record_out;         ///< --record-out: the record file (firmware/fw_io.hpp)
+  std::string record_out;         ///< --record-out: the record file (apps/firmware/fw_io.hpp)
   std::string firmware;           ///< --firmware: robot driven by the Cortex-M4F image (QEMU)
   std::string firmware_image;     ///< --firmware-image: that image (default: the built one)
 };

@@ -157,7 +157,7 @@ int vpfsim_main(int argc, char** argv) {
 
   app.add_option("--record-controller", mo.record_controller,
                  "Record what robot NAME's controller is given and returns each tick, in float "
-                 "(the firmware replay's input; firmware/fw_io.hpp); one seed, with --record-out")
+                 "(the firmware replay's input; apps/firmware/fw_io.hpp); one seed, with --record-out")
       ->type_name("NAME");
   app.add_option("--record-out", mo.record_out, "The --record-controller file (written atomically)")
       ->type_name("FILE");

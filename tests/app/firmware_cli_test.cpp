@@ -1,7 +1,7 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 // Firmware in the loop (issue #24), vpfsim's side without QEMU: --record-controller writes
-// every tick the robot was controlled (header, frames, end marker of firmware/fw_io.hpp) with
+// every tick the robot was controlled (header, frames, end marker of apps/firmware/fw_io.hpp) with
 // the recording run's commands, and the --firmware/--record-* mistakes are usage errors that
 // write nothing. The QEMU runs are the firmware.* tests (label firmware).
 

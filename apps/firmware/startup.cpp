@@ -1,7 +1,7 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 /// @file
-/// Bare-metal start of the Cortex-M4F image on QEMU's mps2-an386 (firmware/mps2_an386.ld):
+/// Bare-metal start of the Cortex-M4F image on QEMU's mps2-an386 (apps/firmware/mps2_an386.ld):
 /// vector table, FPU on (CPACR) before any float code, .data/.bss, newlib's semihosting
 /// handles, constructors, the command line from the host (SYS_GET_CMDLINE), main, and the exit
 /// status back to QEMU (SYS_EXIT_EXTENDED). Any fault ends the run with status 3.

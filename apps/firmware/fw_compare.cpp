@@ -4,7 +4,7 @@
 /// fw_compare RECORD MCU_REPLIES HOST_REPLIES [--tol-v M] [--tol-omega R] [--min-ticks N]
 ///            [--insns-per-count K]
 /// Compares, per tick, the firmware image's commands (QEMU) with the host float build's on the
-/// same record (firmware/fw_io.hpp): the largest |dv| and |domega| and the first tick where
+/// same record (apps/firmware/fw_io.hpp): the largest |dv| and |domega| and the first tick where
 /// the modes (or statuses) differ; then the host float replay against the recording run's
 /// double commands (reported, not checked: what float costs); then the image's cost per tick
 /// (SysTick counts x K instructions, K = 40 under `-icount shift=0` on mps2-an386) and stack.

@@ -4,7 +4,7 @@
 /// @file
 /// The controller record ("vpfctl" stream, issue #24): what one robot's controller received and
 /// returned each tick, in float, as little-endian 32-bit words. One format for three uses:
-/// `vpfsim --record-controller` writes it to a file, the firmware image (firmware/fw_replay.cpp)
+/// `vpfsim --record-controller` writes it to a file, the firmware image (apps/firmware/fw_replay.cpp)
 /// and its host float build replay it, and `vpfsim --firmware` streams it to the image through a
 /// FIFO tick by tick (closed loop). Freestanding: compiles for the MCU (no heap, no exceptions).
 ///
