@@ -70,7 +70,7 @@ if(VPF_BUILD_SIM)
   if(TARGET app_tests)
     add_dependencies(app_tests vpfsim)
     target_include_directories(app_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/vpfsim
-      ${PROJECT_SOURCE_DIR}/firmware)
+      ${PROJECT_SOURCE_DIR}/apps/firmware)
     target_link_libraries(app_tests PRIVATE OpenSSL::Crypto nlohmann_json::nlohmann_json)
     target_compile_definitions(app_tests PRIVATE VPF_APP_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/app")
     if(VPF_SANITIZE)

@@ -4,9 +4,10 @@
 /// @file
 /// The controller record ("vpfctl" stream, issue #24): what one robot's controller received and
 /// returned each tick, in float, as little-endian 32-bit words. One format for three uses:
-/// `vpfsim --record-controller` writes it to a file, the firmware image (apps/firmware/fw_replay.cpp)
-/// and its host float build replay it, and `vpfsim --firmware` streams it to the image through a
-/// FIFO tick by tick (closed loop). Freestanding: compiles for the MCU (no heap, no exceptions).
+/// `vpfsim --record-controller` writes it to a file, the firmware image
+/// (apps/firmware/fw_replay.cpp) and its host float build replay it, and `vpfsim --firmware`
+/// streams it to the image through a FIFO tick by tick (closed loop). Freestanding: compiles for
+/// the MCU (no heap, no exceptions).
 ///
 /// Stream = header, then frames, then kEndMarker (or the end of the file).
 /// Header: 8 bytes "vpfctl\0\0", then words: version (kVersion), kind (0 goal seeker, 1 follower),
@@ -27,7 +28,7 @@
 namespace vpf::fw {
 
 inline constexpr char kMagic[8] = {'v', 'p', 'f', 'c', 't', 'l', '\0', '\0'};
-inline constexpr std::uint32_t kVersion = 1;
+inline constexpr std::uint32_t kVersion = 2;  ///< 2: a_brake, command_latency (issue #19)
 inline constexpr std::uint32_t kTickMarker = 0x4B434954u;   ///< "TICK"
 inline constexpr std::uint32_t kEndMarker = 0x20444E45u;    ///< "END "
 inline constexpr std::uint32_t kReplyMarker = 0x20444D43u;  ///< "CMD "
@@ -51,11 +52,12 @@ void for_each_param(P& p, F&& f) {
   f(p.apf_eta), f(p.offset_d), f(p.a1), f(p.a2), f(p.est_alpha), f(p.est_v_threshold);
   f(p.slot_seek_time), f(p.slot_seek_near), f(p.est_window), f(p.dead_reckon_time);
   f(p.agv_lookahead), f(p.agv_safety_distance), f(p.agv_safety_sector);
+  f(p.a_brake), f(p.command_latency);
 }
 
-inline constexpr std::uint32_t kParamCount = 60;
-// 60 fields with their padding: a new one changes the size (and the count: kParamCount)
-static_assert(sizeof(Params<float>) == 228, "vpf::Params changed: update for_each_param");
+inline constexpr std::uint32_t kParamCount = 62;
+// 62 fields with their padding: a new one changes the size (and the count: kParamCount)
+static_assert(sizeof(Params<float>) == 236, "vpf::Params changed: update for_each_param");
 
 /// A parameter as the f32 the stream carries.
 template <class X>

@@ -94,7 +94,9 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
     ASSERT_EQ(f.size(), 19U) << robots[i];
     EXPECT_EQ(f[4], "success") << robots[i];
     EXPECT_EQ(f[15], "1") << robots[i];
-    EXPECT_EQ(f[17], "0") << robots[i];
+    // blocked is a flag (on the default real robot an AGV is sometimes held 20 s: transfer_1
+    // has 3 such runs of 100)
+    EXPECT_TRUE(f[17] == "0" || f[17] == "1") << robots[i];
   }
   EXPECT_EQ(lines_of(slurp(dir_ / "agv" / "summary.csv"))[0],
             "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,"

@@ -17,9 +17,9 @@
 //   within kBarTolerance seeds for the others, whose borderline seeds may flip with another
 //   libm or compiler (the golden tests' reason for tolerances, tests/golden);
 // - clearance: every seed of every cell keeps kClearanceFloor. docs/compare.md's least
-//   minimum over 100 seeds is 0.008 m (dish/vpf-reactive, transfer_2/agv); 5 mm leaves 3 mm
-//   for the same libm effects, and is still ten times the depth of a graze the collision
-//   check would miss (none: it is exact);
+//   minimum over 100 seeds is 0.003 m (dish/vpf-reactive: the paper's law on a real robot's
+//   drive and localisation, issue #19; vpf's least is 0.012 m); 2 mm leaves 1 mm for the
+//   same libm effects (the collision check itself is exact);
 // - medians the README quotes: +-kMedianTolerance (two control ticks).
 
 #include <algorithm>
@@ -46,7 +46,7 @@
 namespace vpf::sim {
 namespace {
 
-constexpr double kClearanceFloor = 0.005;  // [m], see the top
+constexpr double kClearanceFloor = 0.002;  // [m], see the top
 constexpr int kBarTolerance = 2;           // seeds of 100, cells strictly between 0 and 100
 constexpr double kMedianTolerance = 0.2;   // [s]
 constexpr int kFastSeeds = 3;              // seeds 0:3 in the default suite
@@ -100,44 +100,57 @@ const std::vector<Cell>& readme_table() {
       {"u_trap", "vpf-kt0", 0},
       {"u_trap", "apf", 0},
       {"u_trap", "agv", 0},
-      {"clutter", "vpf", 99, kNan, kNan, 98},
-      {"clutter", "vpf-reactive", 87},
-      {"clutter", "vpf-paper", 76},
+      {"clutter", "vpf", 98, kNan, kNan, 96},
+      {"clutter", "vpf-reactive", 90},
+      {"clutter", "vpf-paper", 74},
       {"clutter", "vpf-kt0", 59},
-      {"clutter", "apf", 63},
-      {"clutter", "agv", 7},
-      {"narrow_passage", "vpf", 100, kNan, kNan, 97},
-      {"narrow_passage", "vpf-reactive", 100},
-      {"narrow_passage", "vpf-paper", 99},
-      {"narrow_passage", "vpf-kt0", 98},
-      {"narrow_passage", "apf", 96},
+      {"clutter", "apf", 53},
+      {"clutter", "agv", 6},
+      {"narrow_passage", "vpf", 100, kNan, kNan, 91},
+      {"narrow_passage", "vpf-reactive", 96},
+      {"narrow_passage", "vpf-paper", 93},
+      {"narrow_passage", "vpf-kt0", 99},
+      {"narrow_passage", "apf", 98},
       {"narrow_passage", "agv", 0},
-      {"transfer_1", "vpf", 100, 20.5},
+      {"transfer_1", "vpf", 100, 21.4},
       {"transfer_1", "vpf-reactive", 100},
-      {"transfer_1", "vpf-paper", 49},
+      {"transfer_1", "vpf-paper", 86},
       {"transfer_1", "vpf-kt0", 100},
-      {"transfer_1", "apf", 0},
-      {"transfer_1", "agv", 100, 21.0},
-      {"transfer_2", "vpf", 100, 17.0},
+      {"transfer_1", "apf", 51},
+      {"transfer_1", "agv", 99, 21.6},
+      {"transfer_2", "vpf", 99, 17.8},
       {"transfer_2", "vpf-reactive", 100},
-      {"transfer_2", "vpf-paper", 88},
+      {"transfer_2", "vpf-paper", 95},
       {"transfer_2", "vpf-kt0", 100},
-      {"transfer_2", "apf", 0},
-      {"transfer_2", "agv", 100, 17.2},
-      {"transfer_3", "vpf", 100, 21.5, kNan, 52},
+      {"transfer_2", "apf", 22},
+      {"transfer_2", "agv", 95, 17.6},
+      {"transfer_3", "vpf", 100, 36.6, kNan, 76},
       {"transfer_3", "vpf-reactive", 100},
-      {"transfer_3", "vpf-paper", 100},
+      {"transfer_3", "vpf-paper", 96},
       {"transfer_3", "vpf-kt0", 100},
-      {"transfer_3", "apf", 11},
-      {"transfer_3", "agv", 100, 16.6},
-      {"dynamic_obstacle", "vpf", 100, 17.0, 0.0},
+      {"transfer_3", "apf", 65},
+      {"transfer_3", "agv", 97, 16.9},
+      {"dynamic_obstacle", "vpf", 100, 17.7, 0.1},
       {"dynamic_obstacle", "vpf-reactive", 100},
-      {"dynamic_obstacle", "vpf-paper", 100},
+      {"dynamic_obstacle", "vpf-paper", 98},
       {"dynamic_obstacle", "vpf-kt0", 100},
-      {"dynamic_obstacle", "apf", 0},
-      {"dynamic_obstacle", "agv", 100, 103.0, 42.6, 0},
+      {"dynamic_obstacle", "apf", 19},
+      {"dynamic_obstacle", "agv", 97, 103.6, 45.9, 0},
   };
   return cells;
+}
+
+// The ideal robot of the ablations (issue #19): the true pose, the simulator's labels and a
+// drive that takes each command at once. The mechanism tests below name seeds measured on it.
+const std::vector<std::pair<std::string, std::string>>& ideal_robot() {
+  static const std::vector<std::pair<std::string, std::string>> o = {
+      {"localisation.mode", "\"oracle\""},
+      {"sensor.labels", "\"oracle\""},
+      {"actuators.a_max", "0"},
+      {"actuators.alpha_max", "0"},
+      {"actuators.latency", "0"},
+      {"leader_sensor.dropout", "0"}};
+  return o;
 }
 
 // What the checks need of one seed; small enough to come back from a worker process as text.
@@ -358,10 +371,16 @@ TEST(OutcomeHow, WithoutTheVortexTheRobotStallsInFrontOfTheWall) {
     EXPECT_GT(e.x_m, 4.0) << c << ": it drove up to the wall";
     EXPECT_LT(std::abs(e.y_m), 2.0) << c << ": it did not get round the end";
     // the VP ablations stand (the stuck rule: within 0.05 m of one point for 20 s); the APF
-    // trembles in front of the wall (0.24 m over the last 10 s of seed 0: the laser noise on a
-    // steep 1/c^2 repulsion), so the stuck rule does not fire and compare calls it a timeout
-    EXPECT_LT(e.span_last_10s_m, std::string(c) == "apf" ? 0.5 : 0.1) << c << ": it stalls";
-    EXPECT_EQ(e.outcome, std::string(c) == "apf" ? "timeout" : "stuck") << c;
+    // stands (71 of 100 seeds, seed 0 among them) or trembles in front of the wall (the laser
+    // noise on a steep 1/c^2 repulsion, within half a metre), so that the stuck rule does not
+    // fire and compare calls it a timeout (29 of 100)
+    const bool apf = std::string(c) == "apf";
+    EXPECT_LT(e.span_last_10s_m, apf ? 0.5 : 0.1) << c << ": it stalls";
+    if (apf) {
+      EXPECT_TRUE(e.outcome == "stuck" || e.outcome == "timeout") << e.outcome;
+    } else {
+      EXPECT_EQ(e.outcome, "stuck") << c;
+    }
   }
 }
 
@@ -394,10 +413,10 @@ TEST(OutcomeHow, FormationsDriveRoundTheAppearingStationAgvsWaitForIt) {
 
 // README, "How failures are counted": §4.5 parks a follower (a success) that stood still for
 // 10 s near its slot behind its delivered leader, which §5.3's 10 s rule calls stuck. In
-// transfer_3 seed 0 the right-wing follower R1 stops behind the leader's slow final approach
+// transfer_3 seed 4 the right-wing follower R1 stops near its slot behind the delivered leader
 // and parks so: it succeeds, still for exactly park_time.
 TEST(OutcomeHow, AParkedFollowerIsStillForTenSecondsWhichSection53CallsStuck) {
-  const SeedResult r = run_seed(load_scenario("transfer_3"), 0, no_trajectory());
+  const SeedResult r = run_seed(load_scenario("transfer_3"), 4, no_trajectory());
   ASSERT_EQ(r.outcome, "success");
   const RobotResult& f = r.robots.at(1);
   ASSERT_EQ(f.name, "R1");
@@ -412,7 +431,7 @@ TEST(OutcomeHow, AParkedFollowerIsStillForTenSecondsWhichSection53CallsStuck) {
 // stuck on seeds 8, 12, 60 and 93 (and vpf-paper 88/100 against 99). Seeds 8 and 12 are the
 // first two of those.
 TEST(OutcomeHow, JammedWedgeFollowersFallInBehindEachOtherAtTheGap) {
-  const Scenario s = load_scenario("narrow_passage", {}, "vpf-reactive");
+  const Scenario s = load_scenario("narrow_passage", ideal_robot(), "vpf-reactive");
   for (const std::uint64_t seed : {8u, 12u}) {
     const Seed r = summarize(run_seed(s, seed, no_trajectory()));
     EXPECT_EQ(r.outcome, "success") << "seed " << seed;
@@ -426,7 +445,7 @@ TEST(OutcomeHow, JammedWedgeFollowersFallInBehindEachOtherAtTheGap) {
 // out. Seeds 7 and 28 are delivered with it well before t_max (89 s and 99 s; seed 6 only at
 // 239 s, too close to t_max to tell).
 TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
-  const Scenario s = load_scenario("clutter", {}, "vpf");
+  const Scenario s = load_scenario("clutter", ideal_robot(), "vpf");
   for (const std::uint64_t seed : {7u, 28u}) {
     const Seed r = summarize(run_seed(s, seed, no_trajectory()));
     EXPECT_EQ(r.outcome, "success") << "seed " << seed;
@@ -434,14 +453,15 @@ TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
   }
 }
 
-// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (926 of 1,000 on seed 0
+// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (840 of 1,000 on seed 0
 // at 900 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
-// four flows to leave the docks and meet. Measured on the commit that added this test: 37,579 m
-// driven by the 1,000 robots (0.31 m/s each on average against v_max 0.4), no collision,
-// clearance 0.031 m, nobody stuck. A jam at the docks or where the flows first meet shows as
-// robots that stand; the bound allows a quarter less driving than measured.
-constexpr double kWarehouseShortPathM = 37579;
+// four flows to leave the docks and meet. Measured on the robot as it is (issue #19): 36,483 m
+// driven by the 1,000 robots (0.30 m/s each on average against v_max 0.4), no collision,
+// clearance 0.027 m, nobody stuck, one delivery (37,579 m on the ideal robot). A jam at the
+// docks or where the flows first meet shows as robots that stand; the bound allows a quarter
+// less driving than measured.
+constexpr double kWarehouseShortPathM = 36483;
 
 TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksWithoutCollisions) {
   const Scenario s = load_scenario("warehouse_1000", {{"termination.t_max", "120"}});
@@ -523,28 +543,32 @@ TEST(OutcomeBarsMap, FloorPlanScenariosDeliverAHundredSeeds) {
 }
 
 // README, "Does it work?": the escape was tuned on clutter seeds 0:100; on seeds it was not
-// tuned on it still fails about 2-4 % of the time (100:300: 196/200, 300:600: 289/300) with
-// zero collisions. One collision in 300:600 is what the creep after a stall removed (commit
-// 9efcc73, docs/method-extensions.md).
+// tuned on it still fails about 1-3 % of the time (100:300: 199/200, 300:600: 292/300, the
+// robot as it is by default) with zero collisions. One collision in 300:600 is what the creep
+// after a stall removed (commit 9efcc73, docs/method-extensions.md).
 TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
   const Scenario s = load_scenario("clutter", {}, "vpf");
   const std::vector<Seed> a = run_seeds(s, 100, 300, jobs());
   ASSERT_EQ(a.size(), 200u);
-  EXPECT_NEAR(successes(a), 196, kBarTolerance) << outcomes(a);
+  EXPECT_NEAR(successes(a), 199, kBarTolerance) << outcomes(a);
   EXPECT_TRUE(safe(a));
   const std::vector<Seed> b = run_seeds(s, 300, 600, jobs());
   ASSERT_EQ(b.size(), 300u);
-  EXPECT_NEAR(successes(b), 289, kBarTolerance) << outcomes(b);
+  EXPECT_NEAR(successes(b), 292, kBarTolerance) << outcomes(b);
   EXPECT_TRUE(safe(b));
 }
 
-// README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with the labels a real
-// robot has. "neighbours" (its own classifier fed by the simulated radio) keeps every cell of
-// the table; "none" (a plain laser, no radio) costs narrow_passage 44 seeds and nothing else.
+// README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with each of the scan
+// labels over seeds 0:100, the rest of the robot as it is by default (issue #19).
+// "neighbours" (its own classifier fed by the simulated radio) is the default and the README
+// table's vpf column; "oracle" is the simulator's truth (an ablation); "none" is a plain laser
+// and no radio: narrow_passage then collides (the braking of the safety layer takes a robot
+// ahead for a wall), which the table reports, not a bar.
 struct LabelCell {
   const char* scenario;
   const char* labels;
-  int successes;  // of seeds 0:100, vpf
+  int successes;   // of seeds 0:100, vpf
+  int collisions;  // contacts over the 100 seeds
 };
 
 void PrintTo(const LabelCell& c, std::ostream* os) {
@@ -552,17 +576,41 @@ void PrintTo(const LabelCell& c, std::ostream* os) {
 }
 
 const std::vector<LabelCell>& label_table() {
-  static const std::vector<LabelCell> cells = [] {
-    std::vector<LabelCell> v;
-    for (const char* sc : {"wall", "dish", "u_trap", "clutter", "narrow_passage", "transfer_1",
-                           "transfer_2", "transfer_3", "dynamic_obstacle"}) {
-      const bool clutter = std::string(sc) == "clutter";
-      const bool passage = std::string(sc) == "narrow_passage";
-      v.push_back({sc, "neighbours", clutter ? 99 : 100});
-      v.push_back({sc, "none", clutter ? 99 : passage ? 56 : 100});
-    }
-    return v;
-  }();
+  static const std::vector<LabelCell> cells = {
+      {"wall", "none", 100, 0},
+      {"wall", "neighbours", 100, 0},
+      {"wall", "oracle", 100, 0},
+      {"dish", "none", 100, 0},
+      {"dish", "neighbours", 100, 0},
+      {"dish", "oracle", 100, 0},
+      {"u_trap", "none", 100, 0},
+      {"u_trap", "neighbours", 100, 0},
+      {"u_trap", "oracle", 100, 0},
+      {"clutter", "none", 98, 0},
+      {"clutter", "neighbours", 98, 0},
+      {"clutter", "oracle", 98, 0},
+      {"narrow_passage", "none", 94, 8},
+      {"narrow_passage", "neighbours", 100, 0},
+      {"narrow_passage", "oracle", 98, 0},
+      {"transfer_1", "none", 100, 0},
+      {"transfer_1", "neighbours", 100, 0},
+      {"transfer_1", "oracle", 100, 0},
+      {"transfer_2", "none", 100, 0},
+      {"transfer_2", "neighbours", 99, 0},
+      {"transfer_2", "oracle", 99, 0},
+      {"transfer_3", "none", 100, 0},
+      {"transfer_3", "neighbours", 100, 0},
+      {"transfer_3", "oracle", 100, 0},
+      {"dynamic_obstacle", "none", 100, 0},
+      {"dynamic_obstacle", "neighbours", 100, 0},
+      {"dynamic_obstacle", "oracle", 100, 0},
+      {"plant_map", "none", 100, 0},
+      {"plant_map", "neighbours", 100, 0},
+      {"plant_map", "oracle", 98, 0},
+      {"svg_plan", "none", 100, 0},
+      {"svg_plan", "neighbours", 100, 0},
+      {"svg_plan", "oracle", 100, 0},
+  };
   return cells;
 }
 
@@ -580,7 +628,9 @@ TEST_P(OutcomeLabels, FirstSeedsAgreeWithTheLabelsTable) {
   const LabelCell& c = GetParam();
   const std::vector<Seed> seeds = first_seeds(with_labels(c));
   EXPECT_TRUE(agrees(successes(seeds), c.successes, seeds));
-  EXPECT_TRUE(safe(seeds));
+  if (c.collisions == 0) {
+    EXPECT_TRUE(safe(seeds));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(LabelsTable, OutcomeLabels, ::testing::ValuesIn(label_table()),
@@ -597,7 +647,15 @@ TEST_P(OutcomeBarsLabels, HundredSeedsGiveTheLabelsTableCount) {
   } else {
     EXPECT_NEAR(successes(seeds), c.successes, kBarTolerance) << outcomes(seeds);
   }
-  EXPECT_TRUE(safe(seeds));
+  if (c.collisions == 0) {
+    EXPECT_TRUE(safe(seeds));
+  } else {
+    int contacts = 0;
+    for (const Seed& s : seeds) {
+      contacts += s.collisions;
+    }
+    EXPECT_NEAR(contacts, c.collisions, 2 * kBarTolerance);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(LabelsTable, OutcomeBarsLabels, ::testing::ValuesIn(label_table()),
@@ -624,8 +682,8 @@ const std::vector<SweepCell>& sweep_table() {
     const char* values[] = {"0", "0.05", "0.1", "0.2", "0.4", "0.8"};
     const int wall_vpf[] = {50, 50, 50, 50, 50, 50};
     const int wall_reactive[] = {0, 50, 50, 50, 50, 50};
-    const int clutter_vpf[] = {49, 49, 48, 50, 50, 50};
-    const int clutter_reactive[] = {31, 43, 40, 42, 47, 49};
+    const int clutter_vpf[] = {49, 50, 49, 49, 49, 50};
+    const int clutter_reactive[] = {31, 39, 40, 44, 47, 50};
     std::vector<SweepCell> v;
     for (int k = 0; k < 6; ++k) {
       v.push_back({"wall", "vpf", values[k], wall_vpf[k]});
@@ -682,44 +740,33 @@ TEST_P(OutcomeBarsSweep, FiftySeedsGiveTheSweepTableCount) {
 INSTANTIATE_TEST_SUITE_P(SweepTable, OutcomeBarsSweep, ::testing::ValuesIn(sweep_table()),
                          sweep_name);
 
-// data/scenarios/README.md, "Localisation and drive": vpf with the realistic localisation and
-// drive (still off by default, issue #19) over seeds 0:100. narrow_passage falls to 87 with
-// collisions in 8 seeds, which is why the models stay off; the table's other cells are 98
-// (clutter) or 100.
-TEST(OutcomeBarsRobotModel, RealisticLocalisationAndDriveGiveTheDocumentedCounts) {
-  const std::vector<std::pair<std::string, std::string>> real = {{"localisation.mode", "\"model\""},
-                                                                 {"actuators.a_max", "1"},
-                                                                 {"actuators.alpha_max", "3"},
-                                                                 {"actuators.latency", "0.1"}};
+// data/scenarios/README.md, "Localisation and drive": vpf on the ideal robot of the ablation
+// (the true pose, the simulator's labels, a drive that acts at once, a leader sensor that never
+// misses) over seeds 0:100: what the robot model costs. Every cell is 100 but clutter, 99.
+TEST(OutcomeBarsRobotModel, TheIdealRobotAblationGivesTheDocumentedCounts) {
   for (const char* sc : {"wall", "dish", "u_trap", "clutter", "narrow_passage", "transfer_1",
-                         "transfer_2", "transfer_3", "dynamic_obstacle"}) {
-    const std::vector<Seed> seeds = run_seeds(load_scenario(sc, real, "vpf"), 0, 100, jobs());
+                         "transfer_2", "transfer_3", "dynamic_obstacle", "plant_map", "svg_plan"}) {
+    const std::vector<Seed> seeds =
+        run_seeds(load_scenario(sc, ideal_robot(), "vpf"), 0, 100, jobs());
     ASSERT_EQ(seeds.size(), 100u) << sc;
-    const std::string name(sc);
-    if (name == "narrow_passage") {
-      EXPECT_NEAR(successes(seeds), 87, kBarTolerance) << outcomes(seeds);
-      const auto collided = std::count_if(seeds.begin(), seeds.end(), [](const Seed& s) {
-        return s.outcome == "collision";
-      });
-      EXPECT_NEAR(static_cast<double>(collided), 8, kBarTolerance);
-    } else {
-      EXPECT_NEAR(successes(seeds), name == "clutter" ? 98 : 100,
-                  name == "clutter" ? kBarTolerance : 0)
-          << sc << outcomes(seeds);
-      EXPECT_TRUE(safe(seeds)) << sc;
-    }
+    const bool clutter = std::string(sc) == "clutter";
+    EXPECT_NEAR(successes(seeds), clutter ? 99 : 100, clutter ? kBarTolerance : 0)
+        << sc << outcomes(seeds);
+    EXPECT_TRUE(safe(seeds)) << sc;
   }
 }
 
-// README, "At scale": seed 0 of warehouse_1000 delivers 926 of 1,000 within 900 s with zero
-// collisions, 43 robots circulation_failed (data/scenarios/README.md); about 7 minutes on one
-// core. The issue's bar is 90 %; the tolerance, 1 % of the robots, is for another libm.
+// README, "At scale": seed 0 of warehouse_1000 delivers 840 of 1,000 within 900 s with zero
+// collisions on the robot as it is (issue #19; 926 on the ideal robot), 43 robots
+// circulation_failed, 36 stuck (data/scenarios/README.md); about 17 minutes of one core (the
+// radio and the labels cost most of it). The issue's bar is 90 %: not met. The tolerance,
+// 1 % of the robots, is for another libm.
 TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
   const SeedResult r = run_seed(load_scenario("warehouse_1000"), 0, no_trajectory());
   ASSERT_EQ(r.robots.size(), 1000u);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_clearance_m, kClearanceFloor);
-  EXPECT_NEAR(r.pallets_delivered, 926, 10);
+  EXPECT_NEAR(r.pallets_delivered, 840, 10);
   const auto failed = std::count_if(r.robots.begin(), r.robots.end(), [](const RobotResult& b) {
     return b.outcome == "circulation_failed";
   });

@@ -38,7 +38,7 @@ def test_observations_in_scenario_order():
     assert leader.ranges.dtype == np.float64 and leader.angles.shape == leader.ranges.shape
     assert np.all(np.diff(leader.angles) > 0)
     assert set(np.unique(leader.hit)) <= {0, 1, 2}
-    assert leader.labels == "oracle"
+    assert leader.labels == "neighbours"  # the default: its own classifier and radio
     assert leader.goal is not None and follower.goal is None
     assert leader.leader is None
     assert follower.leader["robot_id"] == 0 and follower.leader["range"] > 0
