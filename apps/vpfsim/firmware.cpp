@@ -230,19 +230,8 @@ void FirmwareTap::start() {
                                    image_,
                                    "-append",
                                    append};
-  std::vector<char*> argv;
-  for (auto& a : args) {
-    argv.push_back(a.data());
-  }
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  const int rc = ::posix_spawn(&pid_, qemu_.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  // qemu_ is a path (or a name looked up in PATH): spawn_logged takes either
+  const int rc = spawn_logged(args, log, false, pid_);
   if (rc != 0) {
     pid_ = -1;
     died("cannot start: " + errno_text(rc));

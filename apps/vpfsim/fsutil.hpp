@@ -21,6 +21,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -393,6 +394,28 @@ inline bool update_symlink(const fs::path& link, const fs::path& target) {
     return false;
   }
   return true;
+}
+
+/// Starts `args` (args[0] the program: a path, or looked up in PATH when it has no '/'; no
+/// shell) with stdin from /dev/null and stdout and stderr into `log`, truncated or appended
+/// to. Returns 0 with the child's `pid`, or posix_spawn's error number. One place for the
+/// tools vpfsim runs (rsvg-convert, ffmpeg, qemu-system-arm).
+inline int spawn_logged(std::vector<std::string> args, const fs::path& log, bool append,
+                        pid_t& pid) {
+  std::vector<char*> argv;
+  for (auto& a : args) {
+    argv.push_back(a.data());
+  }
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC), 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  const int rc = ::posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc;
 }
 
 }  // namespace vpfsim

@@ -94,20 +94,8 @@ class TempDir {
 /// signal when a signal ended it).
 inline int run_tool(std::vector<std::string> args, const fs::path& log, const std::string& package,
                     const std::string& why) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  std::vector<char*> argv;
-  for (auto& a : args) {
-    argv.push_back(a.data());
-  }
-  argv.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = ::posix_spawnp(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
+  const int rc = spawn_logged(args, log, true, pid);
   if (rc != 0) {
     throw IoError("cannot run " + args[0] + " (" + errno_text(rc) + "): " + why +
                   "; install Debian's " + package + " (scripts/setup.sh does)");
