@@ -3,9 +3,9 @@
 #pragma once
 /// @file
 /// Firmware in the loop (issue #24), vpfsim's side: the controller record ("vpfctl" stream,
-/// apps/firmware/fw_io.hpp) written from a ControllerTap (--record-controller NAME --record-out FILE)
-/// and a tap whose commands come from the Cortex-M4F image running under QEMU (--firmware NAME):
-/// one qemu-system-arm process per seed, fed one input frame per tick through a FIFO and
+/// apps/firmware/fw_io.hpp) written from a ControllerTap (--record-controller NAME --record-out
+/// FILE) and a tap whose commands come from the Cortex-M4F image running under QEMU (--firmware
+/// NAME): one qemu-system-arm process per seed, fed one input frame per tick through a FIFO and
 /// answering with one reply frame through another (semihosting opens both as host files).
 
 #include <string>

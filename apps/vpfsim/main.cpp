@@ -155,9 +155,10 @@ int vpfsim_main(int argc, char** argv) {
                "Do not draw DIR/pictures/seed_NNNNNN.svg of the first seed (drawn only with "
                "trajectories and without --shard)");
 
-  app.add_option("--record-controller", mo.record_controller,
-                 "Record what robot NAME's controller is given and returns each tick, in float "
-                 "(the firmware replay's input; apps/firmware/fw_io.hpp); one seed, with --record-out")
+  app.add_option(
+         "--record-controller", mo.record_controller,
+         "Record what robot NAME's controller is given and returns each tick, in float "
+         "(the firmware replay's input; apps/firmware/fw_io.hpp); one seed, with --record-out")
       ->type_name("NAME");
   app.add_option("--record-out", mo.record_out, "The --record-controller file (written atomically)")
       ->type_name("FILE");
