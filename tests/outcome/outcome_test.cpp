@@ -106,7 +106,7 @@ const std::vector<Cell>& readme_table() {
       {"clutter", "vpf-kt0", 59},
       {"clutter", "apf", 53},
       {"clutter", "agv", 6},
-      {"narrow_passage", "vpf", 100, kNan, kNan, 91},
+      {"narrow_passage", "vpf", 100, 27.4, kNan, 91},
       {"narrow_passage", "vpf-reactive", 96},
       {"narrow_passage", "vpf-paper", 93},
       {"narrow_passage", "vpf-kt0", 99},
