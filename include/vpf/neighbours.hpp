@@ -8,6 +8,7 @@
 /// labels the returns of an unlabelled range scan: a return whose hit point lies within
 /// r_j + margin of the predicted centre of neighbour j is a return of robot j.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -94,8 +95,9 @@ class NeighbourTable {
 
   /// Forgets every neighbour.
   void reset() noexcept {
-    for (Entry& e : entries_) {
-      e.used = false;
+    for (int i = 0; i < Capacity; ++i) {
+      entries_[static_cast<std::size_t>(i)].used = false;
+      sync(i);
     }
   }
 
@@ -126,15 +128,17 @@ class NeighbourTable {
     }
     int free_slot = -1;
     for (int i = 0; i < Capacity; ++i) {
-      Entry& e = entries_[static_cast<std::size_t>(i)];
-      if (e.used && e.msg.id == m.id) {
-        if (m.stamp >= e.msg.stamp) {
-          blend(e, m);  // out-of-order (older) messages are ignored
+      const Key& key = keys_[static_cast<std::size_t>(i)];
+      const bool used = key.id >= 0;
+      if (used && key.id == m.id) {
+        if (m.stamp >= key.stamp) {
+          blend(entries_[static_cast<std::size_t>(i)], m);  // older messages are ignored
+          sync(i);
         }
         return Status::kOk;
       }
-      const bool stale = e.used && m.stamp - e.msg.stamp > params_.stale_time;
-      if (free_slot < 0 && (!e.used || stale)) {
+      const bool stale = used && m.stamp - key.stamp > params_.stale_time;
+      if (free_slot < 0 && (!used || stale)) {
         free_slot = i;
       }
     }
@@ -142,17 +146,19 @@ class NeighbourTable {
       store(free_slot, m);
       return Status::kOk;
     }
-    // full of fresh entries: the nearest Capacity neighbours are kept
+    // full of fresh entries: the nearest Capacity neighbours are kept (compared by squared
+    // distance: a crowd overflows the table on every message, and roots would dominate)
     int farthest = -1;
-    T far_d = T(-1);
+    T far_d2 = T(-1);
     for (int i = 0; i < Capacity; ++i) {
-      const T d = (entries_[static_cast<std::size_t>(i)].msg.pose.position() - p_W_self).norm();
-      if (d > far_d) {
-        far_d = d;
+      const Key& key = keys_[static_cast<std::size_t>(i)];
+      const T d2 = (Vec2<T>(key.x, key.y) - p_W_self).squaredNorm();
+      if (d2 > far_d2) {
+        far_d2 = d2;
         farthest = i;
       }
     }
-    if (farthest >= 0 && (m.pose.position() - p_W_self).norm() < far_d) {
+    if (farthest >= 0 && (m.pose.position() - p_W_self).squaredNorm() < far_d2) {
       store(farthest, m);
     }
     return Status::kNeighbourOverflow;
@@ -161,9 +167,11 @@ class NeighbourTable {
   /// Drops every entry older than stale_time at time `now` [s] (receive() reuses them anyway;
   /// this only makes size() count fresh entries). A non-finite `now` drops nothing.
   void expire(T now) noexcept {
-    for (Entry& e : entries_) {
+    for (int i = 0; i < Capacity; ++i) {
+      Entry& e = entries_[static_cast<std::size_t>(i)];
       if (e.used && std::isfinite(now) && now - e.msg.stamp > params_.stale_time) {
         e.used = false;
+        sync(i);
       }
     }
   }
@@ -207,6 +215,9 @@ class NeighbourTable {
     std::array<Vec2<T>, Capacity> centre{};
     std::array<T, Capacity> reach{};
     std::array<std::int32_t, Capacity> id{};
+    // the rays that can hit j's reach disc lie within half_width[j] of bearing[j] (robot frame)
+    std::array<T, Capacity> bearing{};
+    std::array<T, Capacity> half_width{};
     int n = 0;
     const T horizon = std::isfinite(scan.range_max) ? scan.range_max : kInf<T>;
     for (const Entry& e : entries_) {
@@ -219,41 +230,48 @@ class NeighbourTable {
       centre[nu] = p.position();
       reach[nu] = r + params_.margin;
       id[nu] = e.msg.id;
-      if ((centre[nu] - self.position()).norm() <= horizon + reach[nu]) {
+      const Vec2<T> d = centre[nu] - self.position();
+      const T dist = d.norm();
+      if (dist <= horizon + reach[nu]) {
+        bearing[nu] = wrap(std::atan2(d.y(), d.x()) - self.theta);
+        // a ray farther than asin(reach / dist) from the bearing passes the disc by; the slack
+        // covers the rounding of the hit point, so skipping such rays never changes a label
+        half_width[nu] =
+            dist > T(1.01) * reach[nu] ? std::asin(reach[nu] / dist) + T(1e-3) : T(4) * kPi<T>;
         ++n;
       }
     }
     if (n == 0) {
       return Status::kOk;
     }
+    // neighbour by neighbour over the rays of its bearing interval only; robot_id holds the
+    // index of the nearest neighbour found so far (the lowest index wins a tie, as j ascends)
+    const bool sorted = sorted_in_two_turns(scan, count);
+    for (int j = 0; j < n; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      RayRanges ranges;
+      bearing_ranges(scan, count, sorted, bearing[ju], half_width[ju], ranges);
+      for (int q = 0; q < ranges.n; ++q) {
+        for (int k = ranges.k0[q]; k < ranges.k1[q]; ++k) {
+          T excess;
+          if (!excess_over_reach(self, scan, k, centre[ju], reach[ju], excess)) {
+            continue;
+          }
+          const std::int32_t cur = scan.robot_id[static_cast<std::size_t>(k)];
+          T cur_excess = T(0);
+          if (cur < 0 || (excess_over_reach(self, scan, k, centre[static_cast<std::size_t>(cur)],
+                                            reach[static_cast<std::size_t>(cur)], cur_excess) &&
+                          excess < cur_excess)) {
+            scan.robot_id[static_cast<std::size_t>(k)] = j;
+          }
+        }
+      }
+    }
     for (int k = 0; k < count; ++k) {
       const auto ku = static_cast<std::size_t>(k);
-      T r = scan.range[ku];
-      if (scan.hit[ku] == HitClass::kNone || !std::isfinite(scan.angle[ku]) || std::isnan(r) ||
-          r == kInf<T>) {
-        continue;
-      }
-      if (!(r > T(0))) {
-        r = T(0);  // -inf: too close to measure
-      }
-      const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
-      T best = T(0);
-      int pick = -1;
-      for (int j = 0; j < n; ++j) {
-        const auto ju = static_cast<std::size_t>(j);
-        const T d2 = (hit - centre[ju]).squaredNorm();
-        if (!(d2 <= reach[ju] * reach[ju])) {
-          continue;  // the common case, without a square root
-        }
-        const T excess = std::sqrt(d2) - reach[ju];
-        if (pick < 0 || excess < best) {
-          best = excess;
-          pick = j;
-        }
-      }
-      if (pick >= 0) {
+      if (scan.robot_id[ku] >= 0) {
         scan.hit[ku] = HitClass::kRobot;
-        scan.robot_id[ku] = id[static_cast<std::size_t>(pick)];
+        scan.robot_id[ku] = id[static_cast<std::size_t>(scan.robot_id[ku])];
       }
     }
     return Status::kOk;
@@ -265,10 +283,82 @@ class NeighbourTable {
     NeighbourMessage<T> msg{};
   };
 
+  /// Up to three index ranges [k0, k1) of rays.
+  struct RayRanges {
+    int n = 0;
+    std::array<int, 3> k0{};
+    std::array<int, 3> k1{};
+  };
+
+  // the first `count` angles are sorted and in [-2 pi, 2 pi] (as check_scan requires)
+  template <int MaxRays>
+  static bool sorted_in_two_turns(const RayScan<T, MaxRays>& scan, int count) noexcept {
+    for (int k = 0; k < count; ++k) {
+      const T a = scan.angle[static_cast<std::size_t>(k)];
+      if (!(a >= -T(2) * kPi<T> && a <= T(2) * kPi<T>) ||
+          (k > 0 && a < scan.angle[static_cast<std::size_t>(k - 1)])) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // the rays k < count whose angle is within `half_width` of `bearing` (in (-pi, pi]): for a
+  // sorted scan found by binary search of the interval shifted by -2 pi, 0 and 2 pi (disjoint,
+  // as half_width < pi); otherwise every ray
+  template <int MaxRays>
+  static void bearing_ranges(const RayScan<T, MaxRays>& scan, int count, bool sorted, T bearing,
+                             T half_width, RayRanges& out) noexcept {
+    if (!sorted || !(half_width < kPi<T>)) {
+      out.n = 1;
+      out.k0[0] = 0;
+      out.k1[0] = count;
+      return;
+    }
+    const auto first = scan.angle.begin();
+    const auto last = first + count;
+    for (int m = -1; m <= 1; ++m) {
+      const T shift = T(2) * kPi<T> * T(m);
+      const auto k0 =
+          static_cast<int>(std::lower_bound(first, last, bearing - half_width + shift) - first);
+      const auto k1 =
+          static_cast<int>(std::upper_bound(first, last, bearing + half_width + shift) - first);
+      if (k0 < k1) {
+        out.k0[static_cast<std::size_t>(out.n)] = k0;
+        out.k1[static_cast<std::size_t>(out.n)] = k1;
+        ++out.n;
+      }
+    }
+  }
+
+  // how far the hit point of return k (range along its ray from `self`; -inf counts as 0) lies
+  // beyond `reach` of `centre` [m, <= 0]; false for a ray without a return or outside reach
+  template <int MaxRays>
+  static bool excess_over_reach(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
+                                const Vec2<T>& centre, T reach, T& excess) noexcept {
+    const auto ku = static_cast<std::size_t>(k);
+    T r = scan.range[ku];
+    if (scan.hit[ku] == HitClass::kNone || !std::isfinite(scan.angle[ku]) || std::isnan(r) ||
+        r == kInf<T>) {
+      return false;
+    }
+    if (!(r > T(0))) {
+      r = T(0);  // -inf: too close to measure
+    }
+    const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
+    const T d2 = (hit - centre).squaredNorm();
+    if (!(d2 <= reach * reach)) {
+      return false;  // the common case, without a square root
+    }
+    excess = std::sqrt(d2) - reach;
+    return true;
+  }
+
   void store(int i, const NeighbourMessage<T>& m) noexcept {
     Entry& e = entries_[static_cast<std::size_t>(i)];
     e.used = true;
     e.msg = m;
+    sync(i);
   }
 
   // the entry's prediction to m's stamp moved toward m by `smoothing`; m as it is when the
@@ -307,6 +397,23 @@ class NeighbourTable {
 
   NeighbourParams<T> params_{};
   std::array<Entry, Capacity> entries_{};
+
+  /// what receive() scans of each entry, packed (a crowd sends a robot dozens of messages per
+  /// tick, each looked up among all entries): id (-1: unused), stamp, last position
+  struct Key {
+    std::int32_t id = -1;
+    T stamp = T(0);
+    T x = T(0);
+    T y = T(0);
+  };
+
+  std::array<Key, Capacity> keys_{};
+
+  void sync(int i) noexcept {
+    const Entry& e = entries_[static_cast<std::size_t>(i)];
+    keys_[static_cast<std::size_t>(i)] =
+        Key{e.used ? e.msg.id : -1, e.msg.stamp, e.msg.pose.x, e.msg.pose.y};
+  }
 };
 
 }  // namespace vpf

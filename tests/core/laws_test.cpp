@@ -317,3 +317,43 @@ TYPED_TEST(LawsTyped, GapClosingMergesFacesAcrossANarrowGapOnly) {
 
 }  // namespace
 }  // namespace vpf
+
+namespace vpf {
+namespace {
+
+// The safety layer skips the sin and cos of a return that cannot be in the forward corridor
+// (issue #21). The skip must never drop a return that is in it: over a grid of angles (dense
+// near +-pi/2 and near the corridor's edge asin(radius / r)) and ranges, in float and double.
+TYPED_TEST(LawsTyped, CorridorPrefilterNeverSkipsAReturnInTheCorridor) {
+  using T = TypeParam;
+  int in_corridor = 0, skipped = 0;
+  for (const double radius : {0.05, 0.25, 0.5}) {
+    for (int i = 0; i <= 400; ++i) {
+      const double r = 6.0 * i / 400.0;
+      std::vector<double> angles;
+      for (int k = -2000; k <= 2000; ++k) {
+        angles.push_back(3.14159265358979 * k / 2000.0);
+      }
+      for (const double base : {1.5707963267948966, r > radius ? std::asin(radius / r) : 1.0}) {
+        for (int k = -50; k <= 50; ++k) {
+          angles.push_back(base + k * 1e-7);
+          angles.push_back(-base + k * 1e-7);
+        }
+      }
+      for (const double a : angles) {
+        const T ta = T(a), tr = T(r), trad = T(radius);
+        const T px = tr * std::cos(ta), py = tr * std::sin(ta);
+        const bool inside = px > T(0) && py * py < trad * trad;
+        const bool may = detail::may_enter_corridor(ta, tr, trad);
+        in_corridor += inside ? 1 : 0;
+        skipped += may ? 0 : 1;
+        ASSERT_TRUE(may || !inside) << "a " << a << " r " << r << " radius " << radius;
+      }
+    }
+  }
+  EXPECT_GT(in_corridor, 1000);
+  EXPECT_GT(skipped, in_corridor);  // and it does skip most returns
+}
+
+}  // namespace
+}  // namespace vpf

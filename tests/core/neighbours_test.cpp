@@ -304,5 +304,89 @@ TYPED_TEST(NeighboursTyped, OwnEchoIsIgnored) {
   EXPECT_EQ(table.size(), 0);
 }
 
+// The classifier looks only at the rays within asin(reach / distance) of each neighbour's
+// bearing (issue #21: it used to test every ray against every neighbour). That must never
+// change a label: against the brute-force rule over random crowds (neighbours across the
+// +-pi seam, overlapping the robot, beyond the range) and random scans (+-inf, NaN, no-return
+// rays; sorted and unsorted angles), every label is the same, in float and double.
+TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
+  using T = TypeParam;
+  std::uint64_t state = 12345;
+  const auto u01 = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  int labelled = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    NeighbourTable<T, 16> table;
+    const Pose2<T> self{T(u01() * 4 - 2), T(u01() * 4 - 2), T(u01() * 6.2 - 3.1)};
+    const int neighbours = 1 + static_cast<int>(u01() * 15);
+    for (int j = 0; j < neighbours; ++j) {
+      // mostly near (0.2 .. 3 m), some overlapping the robot, some behind it across the seam
+      const double d = trial % 7 == 0 && j == 0 ? u01() * 0.3 : 0.2 + u01() * 6;
+      const double a = double(self.theta) +
+                       (j % 3 == 0 ? 3.14159 + (u01() - 0.5) * 0.2 : (u01() * 2 - 1) * 3.14159);
+      (void)table.receive(
+          message<T>(j, double(self.x) + d * std::cos(a), double(self.y) + d * std::sin(a), u01(),
+                     u01(), u01() - 0.5, 0.0),
+          self.position());
+    }
+    RayScan<T, 360> scan;
+    scan.range_max = T(5);
+    const int rays = 1 + static_cast<int>(u01() * 359);
+    const bool shuffled = trial % 11 == 0;
+    for (int k = 0; k < rays; ++k) {
+      const double angle = shuffled ? (u01() * 2 - 1) * 6.2 : -3.14159 + (k + 0.5) * 6.28318 / rays;
+      const double pick = u01();
+      const T range = pick < 0.05   ? -std::numeric_limits<T>::infinity()
+                      : pick < 0.1  ? std::numeric_limits<T>::quiet_NaN()
+                      : pick < 0.15 ? std::numeric_limits<T>::infinity()
+                                    : T(u01() * 5.5);
+      const HitClass hit = std::isinf(range) && range > 0 ? HitClass::kNone : HitClass::kStatic;
+      ASSERT_TRUE(scan.push_back(T(angle), range, hit));
+    }
+    const T now = T(0.2);
+    RayScan<T, 360> got = scan;
+    ASSERT_EQ(table.classify(self, now, got), Status::kOk);
+    // the rule as written: every return against every fresh neighbour in range, nearest wins
+    for (int k = 0; k < scan.count; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      T r = scan.range[ku];
+      std::int32_t want = -1;
+      if (scan.hit[ku] != HitClass::kNone && !std::isnan(r) && r != kInf<T>) {
+        r = r > T(0) ? r : T(0);
+        const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
+        T best = T(0);
+        for (int j = 0; j < neighbours; ++j) {
+          Pose2<T> c;
+          if (!table.predicted(j, now, c)) {
+            continue;
+          }
+          const T reach = T(0.25) + table.params().margin;
+          if ((c.position() - self.position()).norm() > scan.range_max + reach) {
+            continue;
+          }
+          const T d2 = (hit - c.position()).squaredNorm();
+          if (!(d2 <= reach * reach)) {
+            continue;
+          }
+          const T excess = std::sqrt(d2) - reach;
+          if (want < 0 || excess < best) {
+            best = excess;
+            want = j;
+          }
+        }
+      }
+      const HitClass want_hit = scan.hit[ku] == HitClass::kNone ? HitClass::kNone
+                                : want >= 0                     ? HitClass::kRobot
+                                                                : HitClass::kStatic;
+      ASSERT_EQ(got.hit[ku], want_hit) << "trial " << trial << " ray " << k;
+      ASSERT_EQ(got.robot_id[ku], want) << "trial " << trial << " ray " << k;
+      labelled += want >= 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(labelled, 1000);  // the crowds put neighbours in the scans
+}
+
 }  // namespace
 }  // namespace vpf

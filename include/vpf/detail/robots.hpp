@@ -85,14 +85,16 @@ class StationaryRobots {
     new_.valid = false;
   }
 
-  /// Returns `scan` with the returns of standing robots marked static (a copy kept here).
+  /// Returns `scan` with the returns of standing robots marked static: `scan` itself when
+  /// there are none (the common case costs no copy), else a copy kept here. Valid until the
+  /// next call and while `scan` lives.
   const RayScan<T, MaxRays>& classify(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
                                       const Params<T>& p, T dt) noexcept {
-    out_ = scan;
+    bool copied = false;
     clock_ += dt;
     standing_ahead_ = std::numeric_limits<T>::infinity();
     if (!(p.stationary_time > T(0))) {
-      return out_;
+      return scan;
     }
     const T tol = std::max(p.est_v_threshold * p.stationary_time, T(0.02));
     const Vec2<T> p_W = pose.position();
@@ -105,7 +107,6 @@ class StationaryRobots {
       if (centre_valid_[ku]) {
         centre_[ku] = p_W + (r + p.radius) * unit(pose.theta + scan.angle[ku]);
       }
-      match_[ku] = centre_valid_[ku] && old_.valid && seen_before(centre_[ku], tol);
     }
     // one decision per contiguous run of robot rays (one robot, seen over several rays)
     int k = 0;
@@ -120,8 +121,13 @@ class StationaryRobots {
              (end == k ||
               (centre_[static_cast<std::size_t>(end)] - centre_[static_cast<std::size_t>(end - 1)])
                       .norm() < p.radius)) {
-        any = any || match_[static_cast<std::size_t>(end)];
+        // one match marks the whole run: the rest of it need not be looked up
+        any = any || (old_.valid && seen_before(centre_[static_cast<std::size_t>(end)], tol));
         ++end;
+      }
+      if (any && !copied) {
+        copy_rays(scan);
+        copied = true;
       }
       for (int j = k; j < end && any; ++j) {
         const auto ju = static_cast<std::size_t>(j);
@@ -147,7 +153,7 @@ class StationaryRobots {
         new_.centre[ju] = centre_[ju];
       }
     }
-    return out_;
+    return copied ? out_ : scan;
   }
 
   /// Clearance to the closest return of the last classify() that it marked static and that
@@ -165,6 +171,42 @@ class StationaryRobots {
     std::array<Vec2<T>, MaxRays> centre{};
   };
 
+  // out_ = scan, copying only the rays in use
+  void copy_rays(const RayScan<T, MaxRays>& scan) noexcept {
+    out_.count = scan.count;
+    out_.overflow = scan.overflow;
+    out_.full_circle = scan.full_circle;
+    out_.range_max = scan.range_max;
+    const int n = scan.count < 0 ? 0 : (scan.count > MaxRays ? MaxRays : scan.count);
+    for (int j = 0; j < n; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      out_.angle[ju] = scan.angle[ju];
+      out_.range[ju] = scan.range[ju];
+      out_.hit[ju] = scan.hit[ju];
+      out_.robot_id[ju] = scan.robot_id[ju];
+    }
+  }
+
+  // std::lower_bound of a in o's sorted angles, started from where evenly spaced rays put it:
+  // a laser's rays are, so the walk is a step or two instead of a binary search's cache misses
+  static int first_at_least(const Snapshot& o, T a) noexcept {
+    const int n = o.count;
+    int g = 0;
+    if (n > 1) {
+      const T lo = o.angle[0];
+      const T span = o.angle[static_cast<std::size_t>(n - 1)] - lo;
+      const T x = span > T(0) ? (a - lo) / span * T(n - 1) : T(0);
+      g = x > T(0) ? (x < T(n) ? static_cast<int>(x) : n) : 0;
+    }
+    while (g > 0 && !(o.angle[static_cast<std::size_t>(g - 1)] < a)) {
+      --g;
+    }
+    while (g < n && o.angle[static_cast<std::size_t>(g)] < a) {
+      ++g;
+    }
+    return g;
+  }
+
   // a robot centre of the old snapshot near c, among the old rays around c's bearing
   bool seen_before(const Vec2<T>& c, T tol) const noexcept {
     const Snapshot& o = old_;
@@ -177,13 +219,21 @@ class StationaryRobots {
     while (a < lo) {
       a += T(2) * kPi<T>;
     }
-    const auto first = o.angle.begin();
-    const int idx = static_cast<int>(std::lower_bound(first, first + o.count, a) - first);
+    const int idx = first_at_least(o, a);
     constexpr int kSpan = 6;
     for (int j = idx - kSpan; j <= idx + kSpan; ++j) {
-      const int jj = ((j % o.count) + o.count) % o.count;
+      // j mod count (idx is in [0, count]: one wrap suffices unless the scan is tiny)
+      int jj = j < 0 ? j + o.count : (j >= o.count ? j - o.count : j);
+      if (jj < 0 || jj >= o.count) {
+        jj = ((j % o.count) + o.count) % o.count;
+      }
       const auto ju = static_cast<std::size_t>(jj);
-      if (o.has[ju] && (o.centre[ju] - c).norm() < tol) {
+      if (!o.has[ju]) {
+        continue;
+      }
+      const Vec2<T> e = o.centre[ju] - c;
+      // |e| < tol needs both |e_x| and |e_y| below tol: most centres fail that without a root
+      if (std::abs(e.x()) < tol && std::abs(e.y()) < tol && e.norm() < tol) {
         return true;
       }
     }
@@ -196,7 +246,6 @@ class StationaryRobots {
   Snapshot new_{};
   RayScan<T, MaxRays> out_{};
   std::array<bool, MaxRays> centre_valid_{};
-  std::array<bool, MaxRays> match_{};
   std::array<Vec2<T>, MaxRays> centre_{};
 };
 

@@ -48,6 +48,19 @@ T braking_speed(T room, const Params<T>& p) noexcept {
 /// v (T_c + latency) + v^2 / (2 a_brake) <= d. A robot return (kRobot) closes from both sides;
 /// the other robot brakes by the same rule, so each may count on half the gap (the
 /// reciprocity ORCA assumes). With the slow band above, this binds only for robots ahead.
+/// False only when a return at angle a (in (-pi, pi]) and range r [m] is surely outside the
+/// forward corridor |p_y| < radius, p_x > 0: behind (|a| > 1.58 > pi/2), or off to the side,
+/// by sin|a| >= (2/pi) min(|a|, 1.5) with 0.1 % slack for rounding. Why: it spares the sin and
+/// cos of almost every ray and never changes which rays are tested.
+template <class T>
+bool may_enter_corridor(T a, T r, T radius) noexcept {
+  const T abs_a = std::abs(a);
+  if (abs_a > T(1.58)) {
+    return false;
+  }
+  return !(r * T(0.6366) * std::min(abs_a, T(1.5)) > radius * T(1.001));
+}
+
 template <class T, int N>
 T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
   T c_front = std::numeric_limits<T>::infinity();
@@ -64,10 +77,12 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
     if (std::abs(a) < p.safety_sector) {
       c = r - p.radius;
     }
-    const T px = r * std::cos(a);
-    const T py = r * std::sin(a);
-    if (px > T(0) && py * py < r2) {
-      c = std::min(c, px - std::sqrt(r2 - py * py));
+    if (may_enter_corridor(a, r, p.radius)) {
+      const T px = r * std::cos(a);
+      const T py = r * std::sin(a);
+      if (px > T(0) && py * py < r2) {
+        c = std::min(c, px - std::sqrt(r2 - py * py));
+      }
     }
     c_front = std::min(c_front, c);
     if (scan.hit[static_cast<std::size_t>(k)] == HitClass::kRobot) {
