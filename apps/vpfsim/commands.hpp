@@ -48,6 +48,7 @@ struct Loaded {
 struct MainOptions {
   bool no_pictures = false;
   int jobs = 0;
+  int threads = 0;  ///< --threads: threads inside each seed (0: not given, 1)
   std::string out;
   bool resume = false;
   bool overwrite = false;
@@ -84,6 +85,7 @@ struct CompareArgs {
   std::vector<std::string> sweeps;  ///< --sweep KEY=a,b,c (at most two: a grid)
   std::string labels;               ///< --labels none,neighbours,oracle: the sweep of sensor.labels
   int jobs = 0;
+  int threads = 0;
   std::string out;
   bool quiet = false;
 };

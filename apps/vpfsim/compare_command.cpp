@@ -251,6 +251,7 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
     ra.no_trajectories = true;
     MainOptions mo;
     mo.jobs = c.jobs;
+    mo.threads = c.threads;
     mo.out = job.dir.string();
     mo.quiet = c.quiet;
     mo.table = false;  // compare prints its own table

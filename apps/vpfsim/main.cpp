@@ -136,8 +136,12 @@ int vpfsim_main(int argc, char** argv) {
   add_run_args(app, run);
   app.add_option("--jobs,-j", mo.jobs,
                  "Seeds run in parallel, one worker process each (default: the usable cores, or "
-                 "SLURM_CPUS_PER_TASK)")
+                 "SLURM_CPUS_PER_TASK; with --threads T, the cores / T)")
       ->type_name("J");
+  app.add_option("--threads", mo.threads,
+                 "Threads inside each seed: a control period's sensing, control and radio run on "
+                 "T threads (default 1; outputs are byte-identical for every T)")
+      ->type_name("T");
   CLI::Option* out_option =
       app.add_option("--out,-o", mo.out,
                      "Output directory (default: runs/<scenario>/<UTC timestamp>/); must be new or "
@@ -241,8 +245,12 @@ int vpfsim_main(int argc, char** argv) {
                    "Run every pair with each of these scan labels (none, neighbours, oracle): "
                    "the same as --sweep 'sensor.labels=\"none\",...'")
       ->type_name("L,L,...");
-  compare->add_option("--jobs,-j", cargs.jobs, "Seeds in parallel (default: the cores)")
+  compare
+      ->add_option("--jobs,-j", cargs.jobs,
+                   "Seeds in parallel (default: the cores, or the cores / T with --threads)")
       ->type_name("J");
+  compare->add_option("--threads", cargs.threads, "Threads inside each seed (default 1)")
+      ->type_name("T");
   compare->add_option("--out,-o", cargs.out, "Output directory")->required()->type_name("DIR");
   compare->add_flag("--quiet,-q", cargs.quiet, "No progress lines and no table");
 
@@ -327,10 +335,10 @@ int vpfsim_main(int argc, char** argv) {
   try {
     const bool run_opts_given =
         !run.scenario.empty() || !run.seeds.empty() || !run.controller.empty() ||
-        !run.sets.empty() || run.no_trajectories || mo.jobs != 0 || !mo.out.empty() || mo.resume ||
-        mo.overwrite || !mo.shard.empty() || mo.quiet || mo.no_pictures ||
-        !mo.record_controller.empty() || !mo.record_out.empty() || !mo.firmware.empty() ||
-        !mo.firmware_image.empty();
+        !run.sets.empty() || run.no_trajectories || mo.jobs != 0 || mo.threads != 0 ||
+        !mo.out.empty() || mo.resume || mo.overwrite || !mo.shard.empty() || mo.quiet ||
+        mo.no_pictures || !mo.record_controller.empty() || !mo.record_out.empty() ||
+        !mo.firmware.empty() || !mo.firmware_image.empty();
     const bool any_subcommand =
         std::any_of(subcommands.begin(), subcommands.end(), [](const CLI::App* s) {
           return s->parsed();

@@ -71,6 +71,7 @@ inline Json manifest_head(const RunPlan& plan, const std::string& status,
   inv["cwd"] = Json(fs::current_path(ec).string());
   inv["out_dir"] = Json(fs::absolute(plan.out, ec).string());
   inv["jobs"] = Json(plan.jobs);
+  inv["threads"] = Json(plan.threads);
   inv["pid"] = Json(static_cast<long>(::getpid()));
   m["invocation"] = inv;
   m["started_utc"] = Json(started);

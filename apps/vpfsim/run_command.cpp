@@ -118,6 +118,10 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   if (m.jobs < 0) {
     throw vpfsim::UsageError("--jobs must be at least 1");
   }
+  if (m.threads < 0 || m.threads > 256) {
+    throw vpfsim::UsageError("--threads must be 1..256");
+  }
+  const int threads = std::max(m.threads, 1);
   Loaded l = load(a, argv);
   auto& p = l.plan;
 
@@ -129,7 +133,9 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
   p.seeds = p.shard ? vpfsim::shard_seeds(p.all_seeds, *p.shard) : p.all_seeds;
   const Tap tap = plan_tap(m, l, p.seeds.size());
-  p.jobs = m.jobs > 0 ? m.jobs : default_jobs();
+  // by default jobs x threads fills the cores and no more
+  p.jobs = m.jobs > 0 ? m.jobs : std::max(1, default_jobs() / threads);
+  p.threads = threads;
   p.jobs = static_cast<int>(std::max<std::size_t>(
       1, std::min<std::size_t>(static_cast<std::size_t>(p.jobs), p.seeds.size())));
   // memory before anything is written: refuse a seed that cannot fit, cut jobs that cannot
@@ -202,8 +208,10 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
 
   const vpf::sim::Scenario& sc = l.scenario;
-  const vpfsim::SeedFn fn = [&sc, &tap](std::uint64_t seed, const vpf::sim::SampleSink& sink) {
+  const vpfsim::SeedFn fn = [&sc, &tap, threads](std::uint64_t seed,
+                                                 const vpf::sim::SampleSink& sink) {
     vpf::sim::RunOptions o;
+    o.threads = threads;
     o.record_trajectory = false;
     o.on_sample = sink;
     o.controller_tap_robot = tap.robot;

@@ -39,6 +39,7 @@ struct RunPlan {
   double control_period = 0.1;  ///< [s]: trajectory times print as tick x control_period
   bool trajectories = true;
   int jobs = 1;
+  int threads = 1;  ///< inside each seed (RunOptions::threads); not part of the run's identity
   bool quiet = false;
   bool progress = false;       ///< the redrawn progress line (stderr is a terminal)
   bool seed_lines = false;     ///< one line per finished seed instead (stderr is not a terminal)

@@ -55,7 +55,7 @@ Radio::Radio(const Scenario& scenario, std::uint64_t seed, const std::vector<boo
   cell_ = std::max({spec_.range, extent.x() / 65536.0, extent.y() / 65536.0, 1e-6});
 }
 
-void Radio::tick(double t, const std::vector<RadioState>& robots) {
+void Radio::tick(double t, const std::vector<RadioState>& robots, Workers* workers) {
   // on the air: the broadcasts due now (all robots, listening or not)
   for (std::size_t i = 0; i < robots.size(); ++i) {
     if (t + 1e-9 < next_send_[i]) {
@@ -92,13 +92,48 @@ void Radio::tick(double t, const std::vector<RadioState>& robots) {
     }
   }
   std::sort(cells_.begin(), cells_.end());
+  due_.clear();
   while (!air_.empty() && air_.front().arrival <= t + 1e-9) {
-    receive(air_.front(), robots);
+    due_.push_back(air_.front());
     air_.pop_front();
+  }
+  deliveries_.clear();
+  for (std::size_t q = 0; q < due_.size(); ++q) {
+    deliver(due_[q], static_cast<std::uint32_t>(q), robots);
+  }
+  // grouped by receiver, each receiver's messages in the order they were heard
+  const std::size_t n = robots.size();
+  first_.assign(n + 1, 0);
+  for (const auto& d : deliveries_) {
+    ++first_[d.first + 1];
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    first_[j + 1] += first_[j];
+  }
+  by_receiver_.resize(deliveries_.size());
+  {
+    std::vector<std::uint32_t> fill(first_.begin(), first_.end() - 1);
+    for (const auto& d : deliveries_) {
+      by_receiver_[fill[d.first]++] = d.second;
+    }
+  }
+  const auto receive = [&](int /*worker*/, std::size_t j) {
+    const Vec2d at = robots[j].pose.position();
+    for (std::uint32_t k = first_[j]; k < first_[j + 1]; ++k) {
+      // overflow (more than kNeighbourCapacity heard) keeps the nearest: data, not an error
+      (void)tables_[j].receive(due_[by_receiver_[k]].msg, at);
+    }
+  };
+  if (workers != nullptr) {
+    workers->for_each(n, receive);
+  } else {
+    for (std::size_t j = 0; j < n; ++j) {
+      receive(0, j);
+    }
   }
 }
 
-void Radio::receive(const Broadcast& b, const std::vector<RadioState>& robots) {
+void Radio::deliver(const Broadcast& b, std::uint32_t q, const std::vector<RadioState>& robots) {
   const Vec2d from = robots[b.from].pose.position();
   if (!all_finite(from.x(), from.y())) {
     return;
@@ -111,12 +146,11 @@ void Radio::receive(const Broadcast& b, const std::vector<RadioState>& robots) {
       for (; it != cells_.end() && it->first == key; ++it) {
         const std::uint32_t j = it->second;
         const Vec2d at = robots[j].pose.position();
-        if (j == b.from || (at - from).norm() > spec_.range ||
+        if (j == b.from || (at - from).squaredNorm() > spec_.range * spec_.range ||
             link_draw(seed_, keys_[b.from], keys_[j], b.seq) < spec_.loss) {
           continue;
         }
-        // overflow (more than kNeighbourCapacity heard) keeps the nearest: data, not an error
-        (void)tables_[j].receive(b.msg, at);
+        deliveries_.emplace_back(j, q);
       }
     }
   }

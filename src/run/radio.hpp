@@ -22,6 +22,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "common/rng.hpp"
+#include "run/workers.hpp"
 #include "world/world.hpp"
 
 namespace vpf::sim {
@@ -51,7 +52,9 @@ class Radio {
 
   /// At time t [s]: the broadcasts due now go on the air, then every broadcast whose latency has
   /// passed is received. `robots` holds every robot's state now, in scenario order.
-  void tick(double t, const std::vector<RadioState>& robots);
+  /// With `workers`, the tables are filled in parallel, receiver by receiver: each table gets
+  /// the same messages in the same order for any number of workers.
+  void tick(double t, const std::vector<RadioState>& robots, Workers* workers = nullptr);
 
   /// The neighbour table of robot i (empty for a robot that does not listen).
   const NeighbourTableD& table(std::size_t i) const { return tables_[i]; }
@@ -64,7 +67,8 @@ class Radio {
     vpf::NeighbourMessage<double> msg;
   };
 
-  void receive(const Broadcast& b, const std::vector<RadioState>& robots);
+  /// Who hears broadcast `b` (index `q` in due_): appended to deliveries_.
+  void deliver(const Broadcast& b, std::uint32_t q, const std::vector<RadioState>& robots);
 
   CommsSpec spec_;
   std::uint64_t seed_;
@@ -80,6 +84,11 @@ class Radio {
   double cell_ = 1;
   Vec2d origin_{0, 0};
   std::vector<std::pair<std::int64_t, std::uint32_t>> cells_;
+  // this tick's received broadcasts, and (receiver, due_ index) pairs in the order they are
+  // heard, then grouped by receiver (counting sort: each receiver's stay in that order)
+  std::vector<Broadcast> due_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> deliveries_;
+  std::vector<std::uint32_t> by_receiver_, first_;
 };
 
 /// The labels of `spec` applied to a scan taken at `pose` at time t: kOracle keeps the world's,

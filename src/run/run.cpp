@@ -74,7 +74,9 @@
 ///   one farther from the leader then falls in 1 m behind the other, which frees the way.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -92,6 +94,7 @@
 #include "run/mission.hpp"
 #include "run/radio.hpp"
 #include "run/robot_model.hpp"
+#include "run/workers.hpp"
 #include "world/clearance.hpp"
 #include "world/sensor.hpp"
 #include "world/world.hpp"
@@ -230,7 +233,10 @@ struct Simulation::Impl {
   RobotIndex robot_index;
   std::size_t next_event = 0;
   std::vector<const WorldEvent*> pending;
-  Observation current;                    ///< run_seed(): the robot being sensed and controlled
+  /// run_seed(): the robot being sensed and controlled, one per worker
+  std::vector<Observation> current = std::vector<Observation>(1);
+  /// with RunOptions::threads > 1: the seed's workers (sense and control, the radio)
+  std::unique_ptr<Workers> workers;
   std::vector<Observation> observations;  ///< observe(): every robot's, this tick
   bool observed = false;                  ///< observations are this tick's, not yet stepped
   std::unique_ptr<Radio> radio;           ///< only when a robot listens (labels "neighbours")
@@ -240,7 +246,7 @@ struct Simulation::Impl {
   long tick = 0;
   bool finished = false;
   bool paper_stop = false;
-  bool goal_delivered_now = false;
+  std::atomic<bool> goal_delivered_now{false};  ///< set by workers
 
   Impl(const Scenario& s, std::uint64_t sd, const RunOptions& o)
       : scenario(s), seed(sd), options(o), n(s.robots.size()), tc(s.control_period) {
@@ -261,6 +267,11 @@ struct Simulation::Impl {
     build_groups();
     build_radio();
     check_tap();
+    if (options.threads > 1) {
+      workers = std::make_unique<Workers>(options.threads);
+      world->set_scan_threads(options.threads);
+      current.resize(static_cast<std::size_t>(options.threads));
+    }
     radii.resize(n);
     centres.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -449,7 +460,7 @@ struct Simulation::Impl {
       s.omega = b.done ? 0.0 : b.prev_cmd.omega;
       s.radius = b.params.radius;
     }
-    radio->tick(t, radio_states);
+    radio->tick(t, radio_states, workers.get());
   }
 
   /// A follower that is lost (stuck, collided) frees its slot: the others are re-assigned from
@@ -686,14 +697,14 @@ struct Simulation::Impl {
   /// follower, the leader measurement. Only robot i's own state and streams change, and the
   /// world does not, so robots can be sensed one by one between controls (run_seed) or all
   /// before any control (observe()) with the same numbers.
-  void sense_robot(std::size_t i, Observation& o) {
+  void sense_robot(std::size_t i, Observation& o, int worker) {
     Bot& b = bots[i];
     const int ii = static_cast<int>(i);
     // the controller knows its pose from localisation; the laser is cast from the true one
     const Pose2d map_pose = b.loc.update(world->robot_pose(ii));
     b.believed = map_pose;
     b.believed_time = t;
-    scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, o.scan);
+    scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, o.scan, worker);
     label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, map_pose, t, o.scan);
     // a follower's task is relative to its leader: it runs in the odometry frame, which does
     // not jump at a fix (Localiser); a goal is a place on the map
@@ -933,17 +944,34 @@ struct Simulation::Impl {
     }
   }
 
+  /// fn(worker, i) for every robot i: in turn, or on the seed's workers. Sensing and control of
+  /// robot i read the world (which does not change until integrate()) and the others' state
+  /// of the last tick, and write only robot i's own state and streams, so the order does not
+  /// matter. The exceptions are shared flags (goal_delivered_now, atomic) and lose(), which
+  /// only followers reach and only outside this phase (a goal seeker has no group).
+  void for_each_robot(const std::function<void(int, std::size_t)>& fn) {
+    if (workers) {
+      world->prepare_scans();
+      workers->for_each(n, fn);
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      fn(0, i);
+    }
+  }
+
   /// One tick of run_seed(): each robot senses and is controlled in turn over one scan.
   bool step() {
     if (!start_tick()) {
       return false;
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_robot([&](int w, std::size_t i) {
       if (!bots[i].done) {
-        sense_robot(i, current);
-        control_robot(i, current, nullptr);
+        Observation& o = current[static_cast<std::size_t>(w)];
+        sense_robot(i, o, w);
+        control_robot(i, o, nullptr);
       }
-    }
+    });
     return end_tick();
   }
 
@@ -956,16 +984,16 @@ struct Simulation::Impl {
       return false;
     }
     observations.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_robot([&](int w, std::size_t i) {
       Observation& o = observations[i];
       o.robot = static_cast<int>(i);
       o.done = bots[i].done;
       o.target = bots[i].target;
       o.leader = {};
       if (!o.done) {
-        sense_robot(i, o);
+        sense_robot(i, o, w);
       }
-    }
+    });
     observed = true;
     return true;
   }
@@ -980,11 +1008,11 @@ struct Simulation::Impl {
       return false;
     }
     observed = false;
-    for (std::size_t i = 0; i < n; ++i) {
+    for_each_robot([&](int /*worker*/, std::size_t i) {
       if (!bots[i].done) {
         control_robot(i, observations[i], external[i] ? &*external[i] : nullptr);
       }
-    }
+    });
     return end_tick();
   }
 

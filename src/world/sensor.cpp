@@ -43,6 +43,11 @@ RayNoise draw_noise(const SensorSpec& spec, Rng* noise, bool apply_range_noise) 
   return n;
 }
 
+/// The laser sits at the robot centre: its readings are already in the robot-centre frame.
+bool mount_centred(const SensorSpec& spec) {
+  return spec.mount.x == 0.0 && spec.mount.y == 0.0;
+}
+
 Vec2d mount_in_world(const Pose2d& pose, const SensorSpec& spec) {
   return pose.position() + vpf::rotate(Vec2d(spec.mount.x, spec.mount.y), pose.theta);
 }
@@ -66,7 +71,7 @@ Reading finish_ray(const Pose2d& pose, const SensorSpec& spec, double alpha_R, c
   }
   r.hit = h.hit;
   r.robot = h.robot;
-  const bool centred = spec.mount.x == 0.0 && spec.mount.y == 0.0;
+  const bool centred = mount_centred(spec);
   double range = h.range;
   if (!centred) {
     // report the hit in the robot-centre polar frame the controllers use
@@ -129,12 +134,13 @@ double laser_ray_angle(const SensorSpec& spec, int k) noexcept {
          (static_cast<double>(k) + 0.5) * spec.fov / static_cast<double>(n);
 }
 
-void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out) {
+void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out,
+                int thread) {
   const int n = std::clamp(spec.rays, 0, kMaxRays);
   // reused buffers: no allocation per scan
   thread_local std::vector<Reading> rs;
   thread_local std::vector<RayNoise> noises;
-  thread_local std::vector<double> angles, ranges;
+  thread_local std::vector<double> nominal, angles, ranges;
   thread_local std::vector<vpf::HitClass> hits;
   thread_local std::vector<std::int32_t> ids;
   const auto nu = static_cast<std::size_t>(n);
@@ -144,25 +150,29 @@ void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* nois
   ranges.resize(nu);
   hits.resize(nu);
   ids.resize(nu);
+  nominal.resize(nu);
   for (std::size_t k = 0; k < nu; ++k) {
     noises[k] = draw_noise(spec, noise, true);
-    angles[k] = laser_ray_angle(spec, static_cast<int>(k)) + noises[k].jitter;
+    nominal[k] = laser_ray_angle(spec, static_cast<int>(k));
+    angles[k] = nominal[k] + noises[k].jitter;
   }
   // every ray of the scan in one call (FastScanner; exact in double, see fast_scan.hpp)
   const Pose2d& pose = world.robot_pose(robot);
   const Vec2d mount_W = mount_in_world(pose, spec);
+  const bool centred = mount_centred(spec);
   world.scan_fast(mount_W, pose.theta, angles.data(), n, spec.range_max, robot,
-                  FastScanOut{ranges.data(), hits.data(), ids.data(), nullptr});
+                  FastScanOut{ranges.data(), hits.data(), ids.data(), nullptr}, thread);
   for (std::size_t k = 0; k < nu; ++k) {
     RayHit h;
     h.valid = !std::isnan(ranges[k]);
     h.range = ranges[k];
     h.hit = hits[k];
     h.robot = ids[k];
-    if (h.valid && h.hit != vpf::HitClass::kNone) {
+    // finish_ray needs the hit point only to re-centre an off-centre mount's reading
+    if (!centred && h.valid && h.hit != vpf::HitClass::kNone) {
       h.point = mount_W + ranges[k] * vpf::unit(pose.theta + angles[k]);
     }
-    rs[k] = finish_ray(pose, spec, laser_ray_angle(spec, static_cast<int>(k)), noises[k], h);
+    rs[k] = finish_ray(pose, spec, nominal[k], noises[k], h);
   }
   emit(rs, spec, spec.fov >= 2 * kPiD - 1e-9, out);
 }
@@ -209,11 +219,12 @@ void scan_sonar(const World& world, int robot, const SensorSpec& spec, Rng* nois
   emit(rs, spec, false, out);
 }
 
-void scan_robot(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out) {
+void scan_robot(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out,
+                int thread) {
   if (spec.kind == SensorSpec::Kind::kSonar) {
-    scan_sonar(world, robot, spec, noise, out);
+    scan_sonar(world, robot, spec, noise, out);  // Box2D casts: safe from any thread
   } else {
-    scan_laser(world, robot, spec, noise, out);
+    scan_laser(world, robot, spec, noise, out, thread);
   }
 }
 

@@ -23,7 +23,8 @@ std::vector<double> pioneer_sonar_angles();
 double laser_ray_angle(const SensorSpec& spec, int k) noexcept;
 
 /// Range scan of robot `robot` (see scan_robot in world.hpp; same function).
-void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out);
+void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out,
+                int thread = 0);
 
 /// Sonar scan: each beam the minimum of `sub_rays` rays spread over its cone (edges included).
 void scan_sonar(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out);

@@ -266,7 +266,7 @@ bool World::add_obstacle(const std::string& name, const Shape& shape) {
   // while the constructor adds shapes it indexes them once at the end (a map has many)
   if (fast_ready_) {
     index_.build(geoms_);
-    fast_.update_static(geoms_, static_cast<int>(geoms_.size()) - 1);
+    update_scanners(static_cast<int>(geoms_.size()) - 1);
   }
   return true;
 }
@@ -291,7 +291,7 @@ bool World::move_obstacle(const std::string& name, const Vec2d& to) {
   n.body->SetTransform(to_b2(body_origin(n.shape)), n.body->GetAngle());
   geoms_[static_cast<std::size_t>(n.geom)] = make_geom(n.shape);
   index_.build(geoms_);
-  fast_.update_static(geoms_, n.geom);
+  update_scanners(n.geom);
   sync();
   return true;
 }
@@ -306,7 +306,7 @@ bool World::remove_obstacle(const std::string& name) {
   n.body = nullptr;
   geoms_[static_cast<std::size_t>(n.geom)].active = false;
   index_.build(geoms_);
-  fast_.update_static(geoms_, n.geom);
+  update_scanners(n.geom);
   return true;
 }
 
@@ -336,17 +336,45 @@ bool World::set_robot_pose(int i, const Pose2d& pose) {
   return true;
 }
 
-void World::scan_fast(const Vec2d& origin, double heading, const double* angle_R, int n,
-                      double max_range, int ignore_robot, const FastScanOut& out) const {
-  if (robots_dirty_) {
-    centres_.resize(poses_.size());
-    for (std::size_t i = 0; i < poses_.size(); ++i) {
-      centres_[i] = poses_[i].position();
-    }
-    fast_.set_robots(centres_, radii_);
-    robots_dirty_ = false;
+void World::update_scanners(int geom) {
+  fast_.update_static(geoms_, geom);
+  for (FastScanner& f : fast_more_) {
+    f.update_static(geoms_, geom);
   }
-  fast_.scan(origin, heading, angle_R, n, max_range, ignore_robot, out);
+}
+
+void World::set_scan_threads(int threads) {
+  // copies of the scanner as it is: the same static index (and the same future updates)
+  fast_more_.assign(static_cast<std::size_t>(std::max(threads, 1) - 1), fast_);
+  robots_dirty_ = true;
+}
+
+void World::prepare_scans() const {
+  if (!robots_dirty_) {
+    return;
+  }
+  centres_.resize(poses_.size());
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    centres_[i] = poses_[i].position();
+  }
+  fast_.set_robots(centres_, radii_);
+  for (FastScanner& f : fast_more_) {
+    f.set_robots(centres_, radii_);
+  }
+  robots_dirty_ = false;
+}
+
+void World::scan_fast(const Vec2d& origin, double heading, const double* angle_R, int n,
+                      double max_range, int ignore_robot, const FastScanOut& out,
+                      int thread) const {
+  if (thread <= 0) {
+    prepare_scans();
+    fast_.scan(origin, heading, angle_R, n, max_range, ignore_robot, out);
+    return;
+  }
+  // a worker's scan: prepare_scans() ran before the workers started
+  fast_more_.at(static_cast<std::size_t>(thread - 1))
+      .scan(origin, heading, angle_R, n, max_range, ignore_robot, out);
 }
 
 void World::sync() {

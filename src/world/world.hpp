@@ -39,7 +39,9 @@ struct RayHit {
   Vec2d point{0, 0};  ///< hit point (world) when hit != kNone
 };
 
-/// Static geometry and robot bodies of one run. Not copyable; single-threaded.
+/// Static geometry and robot bodies of one run. Not copyable; single-threaded, except for the
+/// queries a seed's workers make concurrently between two moves (scan_fast with their own
+/// scanner, cast, robot_pose, nearest_static).
 class World {
  public:
   /// Builds the walls, obstacles, stations and `extra` obstacles (e.g. procedural clutter),
@@ -71,8 +73,18 @@ class World {
   /// The closest hits of n rays from `origin` at world angles heading + angle_R[k], in
   /// double precision (FastScanner: one broad-phase query per scan), with the semantics of
   /// cast(): rays starting inside a shape do not hit it, robot `ignore_robot` is not seen.
+  /// `thread` picks the scanner (its scratch buffers): 0 in a single-threaded run; worker w of
+  /// a seed's Workers uses w, after set_scan_threads and with prepare_scans() called since the
+  /// robots last moved.
   void scan_fast(const Vec2d& origin, double heading, const double* angle_R, int n,
-                 double max_range, int ignore_robot, const FastScanOut& out) const;
+                 double max_range, int ignore_robot, const FastScanOut& out, int thread = 0) const;
+
+  /// One scanner per thread from now on (issue #21): scan_fast(..., w) for w < threads may run
+  /// concurrently. cast() (Box2D's read-only query) may always run concurrently.
+  void set_scan_threads(int threads);
+
+  /// Hands the robots' current poses to every scanner; call before concurrent scan_fast.
+  void prepare_scans() const;
 
   /// The grid cell of the fast scanner's broad phase [m] (2 m; a traced map's segments are
   /// grouped into chains of a few edges, so its cells hold as many shapes as a warehouse's).
@@ -112,6 +124,7 @@ class World {
   };
 
   b2Body* create_static(const Shape& shape);
+  void update_scanners(int geom);
   int find(const std::string& name) const;
 
   std::unique_ptr<b2World> world_;
@@ -123,6 +136,7 @@ class World {
   std::vector<Named> named_;
   // the scanner caches ray directions and the robot grid: state, not part of the world
   mutable FastScanner fast_;
+  mutable std::vector<FastScanner> fast_more_;  ///< workers 1.. (set_scan_threads)
   bool fast_ready_ = false;  ///< set_static done (the constructor adds shapes before)
   double scan_cell_ = 2.0;
   mutable bool robots_dirty_ = true;
@@ -134,6 +148,8 @@ class World {
 /// -inf closer than range_min, NaN dropout. This is the swappable scanner: benchmarks call it
 /// on a World they build from a Scenario (a faster scanner can replace its body).
 class Rng;
-void scan_robot(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out);
+/// `thread`: the World's scanner to use (World::scan_fast); 0 unless called by a seed's workers.
+void scan_robot(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out,
+                int thread = 0);
 
 }  // namespace vpf::sim

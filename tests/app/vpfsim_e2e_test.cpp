@@ -75,6 +75,31 @@ TEST_F(VpfsimE2E, DeterministicAcrossJobs) {
   }
 }
 
+// --threads (issue #21): the threads inside each seed change no output byte, with any --jobs;
+// the manifest records them as part of the invocation only (a resume may use another count).
+// The TSan stage of CI runs this test, so it also checks the workers for data races.
+TEST_F(VpfsimE2E, DeterministicAcrossThreadsInsideASeed) {
+  const auto args = cat(kShort, {"--seeds", "0:2", "--quiet"});
+  const Result a = run(cat(args, {"--jobs", "1", "--out", "t1"}), dir_);
+  const Result b = run(cat(args, {"--jobs", "1", "--threads", "2", "--out", "t2"}), dir_);
+  const Result c = run(cat(args, {"--jobs", "2", "--threads", "3", "--out", "t3"}), dir_);
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  ASSERT_EQ(c.status, 0) << c.err;
+  EXPECT_TRUE(same_outputs(dir_ / "t1", dir_ / "t2"));
+  EXPECT_TRUE(same_outputs(dir_ / "t1", dir_ / "t3"));
+  EXPECT_NE(slurp(dir_ / "t2" / "manifest.json").find("\"threads\": 2"), std::string::npos);
+  // resuming a finished run with another thread count is allowed and rewrites nothing
+  const Result r =
+      run(cat(args, {"--jobs", "1", "--threads", "1", "--out", "t2", "--resume"}), dir_);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(same_outputs(dir_ / "t1", dir_ / "t2"));
+  const Result bad = run(cat(args, {"--threads", "-1", "--out", "bad"}), dir_);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--threads"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+}
+
 TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
   // --controller agv runs every robot, the follower too, on its floor trace
   const Result a = run({"--scenario", "transfer_1", "--controller", "agv", "--seeds", "0:2",

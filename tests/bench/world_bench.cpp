@@ -3,6 +3,7 @@
 // BM_WorldStep/<robots>: one full control period (sense, control, integrate, clearance) of a
 // hall with that many robots in crossing traffic at a fixed density; items = robot-steps, so
 // the cost per robot-step at 1,000 robots can be compared with that at 10.
+// BM_WorldStepThreads/<threads>: the same at 1,000 robots on that many threads inside the seed.
 // BM_BatchSeeds/<jobs>: seeds per second of `vpfsim --scenario narrow_passage` with 1 or 2
 // worker processes (wall-clock time: the work happens in the workers).
 #include <cmath>
@@ -70,11 +71,11 @@ vpf::sim::Scenario crossing_hall(int robots) {
   return s;
 }
 
-void BM_WorldStep(benchmark::State& state) {
-  const int robots = static_cast<int>(state.range(0));
+void world_step(benchmark::State& state, int robots, int threads) {
   const vpf::sim::Scenario s = crossing_hall(robots);
   vpf::sim::RunOptions o;
   o.record_trajectory = false;
+  o.threads = threads;
   // one iteration is a whole window, so every size averages over the same traffic
   for (auto _ : state) {
     state.PauseTiming();
@@ -91,6 +92,16 @@ void BM_WorldStep(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.SetItemsProcessed(state.iterations() * robots * kWindowTicks);
+}
+
+void BM_WorldStep(benchmark::State& state) {
+  world_step(state, static_cast<int>(state.range(0)), 1);
+}
+
+// BM_WorldStepThreads/<threads>: BM_WorldStep/1000 with the seed's sensing, control and radio on
+// that many threads (RunOptions::threads); items are robot-steps per wall-clock second.
+void BM_WorldStepThreads(benchmark::State& state) {
+  world_step(state, 1000, static_cast<int>(state.range(0)));
 }
 
 void BM_BatchSeeds(benchmark::State& state) {
@@ -116,6 +127,7 @@ void BM_BatchSeeds(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_WorldStep)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_WorldStepThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchSeeds)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 namespace {

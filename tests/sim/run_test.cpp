@@ -4,7 +4,10 @@
 #include <cstring>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -140,6 +143,62 @@ TEST(RunTest, SameScenarioAndSeedGiveIdenticalResults) {
   ASSERT_FALSE(a.trajectory.empty());
   const SeedResult c = run_seed(s, 18);
   EXPECT_FALSE(same(a, c));  // a different seed draws different jitter/noise/clutter
+}
+
+// Threads inside a seed (issue #21) change nothing: the same seed on 1, 2 and 3 threads gives
+// the same result bit for bit, sample for sample. The scenarios cover what the workers share:
+// the radio and neighbour labels (every scenario, the default), formations with chain
+// re-targeting (narrow_passage), world events (dynamic_obstacle, busy), a crowd that fills the
+// neighbour tables, and the step API.
+TEST(RunTest, ThreadsInsideASeedGiveIdenticalResults) {
+  std::vector<std::pair<std::string, Scenario>> cases;
+  cases.emplace_back("busy", busy());
+  Scenario np = load_scenario("narrow_passage");
+  np.termination.t_max = 25;
+  cases.emplace_back("narrow_passage", np);
+  Scenario dyn = load_scenario("dynamic_obstacle");
+  dyn.termination.t_max = 15;
+  cases.emplace_back("dynamic_obstacle", dyn);
+  Scenario crowd = base(40, 40);
+  crowd.termination.t_max = 3;
+  for (int i = 0; i < 150; ++i) {
+    const double x = 2 + 2.5 * (i % 15), y = 2 + 2.5 * (i / 15);
+    crowd.robots.push_back(single("r" + std::to_string(i), x, y, 0.4 * i, 38 - x, 38 - y));
+  }
+  cases.emplace_back("crowd", crowd);
+  for (const auto& [name, s] : cases) {
+    const SeedResult one = run_seed(s, 4);
+    ASSERT_FALSE(one.trajectory.empty()) << name;
+    for (const int threads : {2, 3}) {
+      RunOptions o;
+      o.threads = threads;
+      EXPECT_TRUE(same(one, run_seed(s, 4, o))) << name << " on " << threads << " threads";
+    }
+  }
+  // the step API on threads: observe() on the workers, then external commands for some robots
+  RunOptions o;
+  o.threads = 2;
+  const Scenario bs = busy();  // Simulation keeps a reference to its scenario
+  Simulation a(bs, 9), b(bs, 9, o);
+  for (int tick = 0; tick < 200 && !a.finished(); ++tick) {
+    const auto& oa = a.observe();
+    const auto& ob = b.observe();
+    ASSERT_EQ(oa.size(), ob.size());
+    for (std::size_t i = 0; i < oa.size(); ++i) {
+      ASSERT_EQ(oa[i].done, ob[i].done) << "tick " << tick << " robot " << i;
+      if (oa[i].done) {
+        continue;  // not sensed: the rest is stale
+      }
+      ASSERT_EQ(oa[i].pose.x, ob[i].pose.x) << "tick " << tick << " robot " << i;
+      ASSERT_EQ(oa[i].scan.count, ob[i].scan.count);
+      ASSERT_EQ(0, std::memcmp(oa[i].scan.range.data(), ob[i].scan.range.data(),
+                               sizeof(double) * static_cast<std::size_t>(oa[i].scan.count)));
+    }
+    std::vector<std::optional<vpf::Command<double>>> cmds(a.robot_count());
+    cmds[2] = vpf::Command<double>{0.2, tick % 20 < 10 ? 0.3 : -0.3};
+    ASSERT_EQ(a.step(cmds), b.step(cmds));
+  }
+  EXPECT_TRUE(same(a.result(), b.result()));
 }
 
 TEST(RunTest, SteppingASimulationGivesTheSameResultAsRunSeed) {

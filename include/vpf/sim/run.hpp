@@ -132,6 +132,10 @@ struct RunOptions {
   /// (vpf/sim/controller_tap.hpp; issue #24). Not owned; it outlives the run.
   ControllerTap* controller_tap = nullptr;
   int controller_tap_robot = -1;
+  /// Threads inside the seed (issue #21): the sense and control phases of each control period
+  /// and the radio's reception run on this many threads (1: the caller's only). The results
+  /// are byte-identical for every value.
+  int threads = 1;
 };
 
 /// A conservative estimate of the memory (address space) one seed of `scenario` needs, so that
