@@ -852,9 +852,13 @@ struct Simulation::Impl {
     }
   }
 
-  /// Trajectory: the state at the start of the tick with the command computed from it.
-  void record() {
+  /// Trajectory: the state at the start of the tick with the command computed from it; only
+  /// every record_every_ticks-th tick and the `last` one (the final state; tick 0 is a multiple).
+  void record(bool last) {
     if (!options.record_trajectory && !options.on_sample) {
+      return;
+    }
+    if (!last && tick % std::max(1LL, options.record_every_ticks) != 0) {
       return;
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -991,16 +995,20 @@ struct Simulation::Impl {
   /// Bookkeeping, recording, integration and the stuck rule after every robot's control.
   bool end_tick() {
     follower_bookkeeping();
-    record();
+    // whether this tick is the run's last is known before it is recorded: the paper's stop,
+    // every robot done, or t_max reached at the next start_tick()
+    const bool paper_end =
+        scenario.termination.mode == Termination::Mode::kPaper && goal_delivered_now;
+    const bool all_done = std::all_of(bots.begin(), bots.end(), [](const Bot& b) {
+      return b.done;
+    });
+    record(paper_end || all_done || tick + 1 >= max_ticks);
     // paper termination: stop everything when the first goal-seeking robot is delivered
-    if (scenario.termination.mode == Termination::Mode::kPaper && goal_delivered_now) {
+    if (paper_end) {
       paper_stop = true;
       finished = true;
       return false;
     }
-    const bool all_done = std::all_of(bots.begin(), bots.end(), [](const Bot& b) {
-      return b.done;
-    });
     if (all_done) {
       finished = true;
       return false;

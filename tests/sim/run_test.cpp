@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -194,6 +195,49 @@ TEST(RunTest, TrajectoryHasOneSamplePerTickAndRobot) {
     EXPECT_EQ(got[k].mode, a.trajectory[k].mode);
   }
   EXPECT_EQ(c.time_s, a.time_s);
+}
+
+// --trajectory-period (issue #21): every k-th tick and the last, recorded as such (in memory
+// and streamed alike), the run itself unchanged
+TEST(RunTest, RecordEveryKTicksKeepsTheFirstEveryKthAndTheLastTick) {
+  const Scenario s = busy();
+  const SeedResult all = run_seed(s, 3);
+  ASSERT_FALSE(all.trajectory.empty());
+  const long long last = all.trajectory.back().tick;
+  for (const long long k : {1LL, 4LL, 7LL, last, last + 5}) {
+    std::vector<TrajectorySample> want;
+    for (const auto& t : all.trajectory) {
+      if (t.tick % k == 0 || t.tick == last) {
+        want.push_back(t);
+      }
+    }
+    RunOptions held;
+    held.record_every_ticks = k;
+    const SeedResult a = run_seed(s, 3, held);
+    RunOptions streamed = held;
+    std::vector<TrajectorySample> got;
+    streamed.on_sample = [&got](const TrajectorySample& t) {
+      got.push_back(t);
+    };
+    const SeedResult b = run_seed(s, 3, streamed);
+    for (const auto* samples :
+         std::vector<const std::vector<TrajectorySample>*>{&a.trajectory, &got}) {
+      ASSERT_EQ(samples->size(), want.size()) << "k " << k;
+      for (std::size_t i = 0; i < want.size(); ++i) {
+        EXPECT_EQ((*samples)[i].tick, want[i].tick) << "k " << k;
+        EXPECT_EQ((*samples)[i].robot, want[i].robot) << "k " << k;
+        EXPECT_EQ((*samples)[i].x_m, want[i].x_m) << "k " << k;
+        EXPECT_EQ((*samples)[i].status, want[i].status) << "k " << k;
+      }
+    }
+    // each robot's first row is tick 0 and its last the final tick
+    EXPECT_EQ(a.trajectory.front().tick, 0);
+    EXPECT_EQ(a.trajectory.back().tick, last);
+    EXPECT_EQ(a.outcome, all.outcome);
+    EXPECT_EQ(a.time_s, all.time_s);
+    EXPECT_EQ(b.path_length_m, all.path_length_m);
+  }
+  ASSERT_NE(last % 4, 0) << "pick another k: the last tick is a multiple of 4";
 }
 
 TEST(RunTest, MemoryEstimateGrowsWithRobotsAndCoversTheControllers) {

@@ -117,6 +117,7 @@ struct SeedResult {
   int robots_blocked = 0;
   std::vector<RobotResult> robots;
   std::vector<TrajectorySample> trajectory;  ///< empty unless RunOptions::record_trajectory
+                                             ///< (every record_every_ticks-th tick)
 };
 
 /// Receives each trajectory sample as the run produces it (RunOptions::on_sample).
@@ -125,6 +126,11 @@ using SampleSink = std::function<void(const TrajectorySample&)>;
 /// Options of one run that are not part of the scenario.
 struct RunOptions {
   bool record_trajectory = true;  ///< keep the samples in SeedResult::trajectory
+  /// Record only every k-th control tick (tick % k == 0), plus each robot's last row (the
+  /// final tick, whatever its number): 1 records every tick. Applies to SeedResult::trajectory
+  /// and to on_sample alike, so a subsampled trajectory is never held in full (issue #21).
+  /// Must be >= 1.
+  long long record_every_ticks = 1;
   /// When set, every sample goes here instead (and SeedResult::trajectory stays empty): vpfsim
   /// streams a long seed's trajectory to disk rather than holding it for the whole seed.
   SampleSink on_sample;
