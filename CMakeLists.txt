@@ -65,6 +65,13 @@ if(VPF_BUILD_SIM)
   find_package(nlohmann_json 3.11 REQUIRED CONFIG)
   find_package(PNG REQUIRED)      # floor-plan images (issue #22)
   find_package(LibXml2 REQUIRED)  # SVG floor plans (issue #22)
+  # compressed trajectories, vpfsim --compress zstd (issue #21): Debian's libzstd-dev
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ZSTD IMPORTED_TARGET libzstd)
+  if(NOT ZSTD_FOUND)
+    message(FATAL_ERROR "vpf: libzstd not found by pkg-config (compressed trajectories, "
+      "vpfsim --compress zstd); Debian: apt-get install libzstd-dev (scripts/setup.sh)")
+  endif()
 
   # src/<role>/*.cpp: world/, scenario/, run/, render/, io/, common/ (README.md, Layout)
   file(GLOB_RECURSE VPF_SIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
@@ -80,7 +87,7 @@ if(VPF_BUILD_SIM)
     VPF_VERSION_STRING="${PROJECT_VERSION}")
   target_link_libraries(vpf_sim PUBLIC vpf::core
     PRIVATE box2d::box2d fcl ccd tomlplusplus::tomlplusplus Threads::Threads
-    PNG::PNG LibXml2::LibXml2 OpenSSL::Crypto
+    PNG::PNG LibXml2::LibXml2 OpenSSL::Crypto PkgConfig::ZSTD
     $<BUILD_INTERFACE:vpf_warnings>)
 
   file(GLOB VPFSIM_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/vpfsim/*.cpp)

@@ -18,6 +18,8 @@ set -euo pipefail
 #                               and of map files (issue #22)
 #   libpng-dev libxml2-dev      floor plans: PNG occupancy maps and SVG plans ([map], issue #22)
 #   nlohmann-json3-dev          manifest.json and the per-seed metadata (ordered_json: stable bytes)
+#   libzstd-dev zstd            vpfsim --compress zstd writes trajectories/*.csv.zst (libzstd);
+#                               the app tests decompress them with the zstd CLI
 #   libgtest-dev libgmock-dev   unit tests
 #   libbenchmark-dev            benchmarks registered in ctest
 #   clang-format                format check in CI
@@ -39,7 +41,7 @@ set -euo pipefail
 #   python3-mypy                stubgen writes the type stubs vpf/_vpf.pyi at build time
 #   python3-matplotlib          docs/python_example.py plots success against a swept parameter
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libbox2d-dev libfcl-dev libccd-dev
-  libtomlplusplus-dev libcli11-dev libssl-dev libpng-dev libxml2-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev clang-format
+  libtomlplusplus-dev libcli11-dev libssl-dev libpng-dev libxml2-dev nlohmann-json3-dev libzstd-dev zstd libgtest-dev libgmock-dev libbenchmark-dev clang-format
   librsvg2-bin libxml2-utils ffmpeg gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm
   slurm-wlm munge python3 time
   python3-dev pybind11-dev python3-numpy python3-pandas python3-pytest python3-mypy python3-matplotlib)

@@ -8,14 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/compress.hpp>
 #include <vpf/sim/csv.hpp>
 #include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
@@ -63,16 +62,11 @@ std::vector<std::string> fields_of(const std::string& text, const std::string& p
   return std::move(*f);
 }
 
-/// Lines of a file without their line ends ('\n', and a '\r' before it); throws path:0 when it
-/// cannot be read.
+/// Lines of a file without their line ends ('\n', and a '\r' before it), decompressed first
+/// when it is a zstd frame (trajectories/seed_NNNNNN.csv.zst); throws path:0 when it cannot be
+/// read.
 std::vector<std::string> read_lines(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw std::runtime_error(path + ":0: cannot open file");
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  const std::string all = text.str();
+  const std::string all = read_maybe_compressed(path);
   std::vector<std::string> lines;
   for (const std::string_view l : csv::split_lines(all, nullptr)) {
     lines.emplace_back(!l.empty() && l.back() == '\r' ? l.substr(0, l.size() - 1) : l);

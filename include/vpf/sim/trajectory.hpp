@@ -39,7 +39,9 @@ inline constexpr std::string_view kTrajectoryCsvHeaderBeforeTarget =
     kTrajectoryCsvHeaderBeforeSeed.substr(
         0, kTrajectoryCsvHeaderBeforeSeed.size() - std::string_view(",target").size());
 
-/// Reads trajectories/seed_NNNNNN.csv as vpfsim writes it. The header must be exactly
+/// Reads trajectories/seed_NNNNNN.csv as vpfsim writes it, or its zstd frame (seed_NNNNNN.csv.zst
+/// of `vpfsim --compress zstd`, recognised by its magic number; vpf/sim/compress.hpp). A file of
+/// `--trajectory-period` has the same schema with fewer rows. The header must be exactly
 /// kTrajectoryCsvHeader, or that of an older file (kTrajectoryCsvHeaderBeforeSeed,
 /// kTrajectoryCsvHeaderBeforeTarget: the missing columns read as -1 / 0 / "" / -1); empty
 /// formation errors read as 0; CRLF line ends are accepted. Throws std::runtime_error "path:line:
