@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/csv.hpp>
 #include <vpf/sim/render.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
@@ -61,6 +62,15 @@ void add_run_args(CLI::App& app, RunArgs& a) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_flag("--no-trajectories", a.no_trajectories,
                "Do not write trajectories/ (summary.csv and robots.csv only; much faster I/O)");
+  app.add_option("--trajectory-period", a.trajectory_period,
+                 "Write the trajectory rows of every S seconds of simulated time only (S a whole "
+                 "multiple of the scenario's run.control_period), and each robot's last row "
+                 "(default: every control tick)")
+      ->type_name("S");
+  app.add_option("--compress", a.compress,
+                 "zstd: write each trajectory as trajectories/seed_NNNNNN.csv.zst, one zstd frame "
+                 "of the same bytes (level 3, deterministic); none (default): .csv")
+      ->type_name("zstd|none");
 }
 
 std::vector<std::pair<std::string, std::string>> parse_sets(const std::vector<std::string>& sets) {
@@ -157,6 +167,15 @@ Loaded load(const RunArgs& a, const std::vector<std::string>& argv) {
   }
   p.control_period = l.scenario.control_period;
   p.trajectories = !a.no_trajectories;
+  p.trajectory_every_ticks = vpfsim::trajectory_period_ticks(a.trajectory_period, p.control_period);
+  p.trajectory_period_s = *vpf::sim::csv::parse_double(
+      vpf::sim::csv::format_ticks(p.trajectory_every_ticks, p.control_period));
+  p.compression = vpfsim::parse_compression(a.compress);
+  if (a.no_trajectories && (!a.trajectory_period.empty() || !a.compress.empty())) {
+    throw vpfsim::UsageError(
+        std::string(a.trajectory_period.empty() ? "--compress" : "--trajectory-period") +
+        " shapes trajectories/, which --no-trajectories turns off");
+  }
   p.argv = argv;
   p.vpf_version = VPF_VERSION_STRING;
   p.binary = vpfsim::self_identity();

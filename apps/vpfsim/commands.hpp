@@ -37,6 +37,8 @@ struct RunArgs {
   std::string controller;
   std::vector<std::string> sets;
   bool no_trajectories = false;
+  std::string trajectory_period;  ///< --trajectory-period S ("" = every control tick)
+  std::string compress;           ///< --compress zstd|none ("" = none)
 };
 
 /// Loaded scenario plus the common plan fields. Throws ScenarioError / UsageError.

@@ -34,7 +34,8 @@ constexpr const char* kFooter =
     R"(Outputs (in DIR; default runs/<scenario>/<UTC timestamp>/, runs/<scenario>/latest -> it):
   summary.csv     one row per seed, sorted by seed (outcome success only when every robot succeeded)
   robots.csv      one row per (seed, robot) with its metrics
-  trajectories/   seed_NNNNNN.csv, one row per (control tick, robot)
+  trajectories/   seed_NNNNNN.csv, one row per (control tick, robot); with --trajectory-period S
+                  only every S seconds and each robot's last row; .csv.zst with --compress zstd
   seeds/          per-seed records; a seed is done when its record exists (used by --resume, merge)
   manifest.json   scenario (canonical, with overrides) and hash, seeds, controller, versions,
                   the binary's identity (version, commit, SHA-256 of the executable), the
@@ -327,10 +328,10 @@ int vpfsim_main(int argc, char** argv) {
   try {
     const bool run_opts_given =
         !run.scenario.empty() || !run.seeds.empty() || !run.controller.empty() ||
-        !run.sets.empty() || run.no_trajectories || mo.jobs != 0 || !mo.out.empty() || mo.resume ||
-        mo.overwrite || !mo.shard.empty() || mo.quiet || mo.no_pictures ||
-        !mo.record_controller.empty() || !mo.record_out.empty() || !mo.firmware.empty() ||
-        !mo.firmware_image.empty();
+        !run.sets.empty() || run.no_trajectories || !run.trajectory_period.empty() ||
+        !run.compress.empty() || mo.jobs != 0 || !mo.out.empty() || mo.resume || mo.overwrite ||
+        !mo.shard.empty() || mo.quiet || mo.no_pictures || !mo.record_controller.empty() ||
+        !mo.record_out.empty() || !mo.firmware.empty() || !mo.firmware_image.empty();
     const bool any_subcommand =
         std::any_of(subcommands.begin(), subcommands.end(), [](const CLI::App* s) {
           return s->parsed();

@@ -59,6 +59,10 @@ inline Json manifest_head(const RunPlan& plan, const std::string& status,
   seeds["run_count"] = Json(plan.seeds.size());
   m["seeds"] = seeds;
   m["trajectories"] = Json(plan.trajectories);
+  // --trajectory-period in seconds and in ticks, and --compress (issue #21)
+  m["trajectory_period_s"] = json_number(plan.trajectory_period_s);
+  m["trajectory_every_ticks"] = Json(plan.trajectory_every_ticks);
+  m["trajectory_compression"] = Json(compression_name(plan.compression));
   m["identity"] = identity_json(plan);
   Json inv = Json::object();
   Json argv = Json::array();
@@ -149,7 +153,7 @@ inline std::unique_ptr<AtomicFile> manifest_file(const RunPlan& plan, const std:
   head.resize(head.size() - kEmptyTail.size());
   f->write(head);
   f->write("[\n");
-  const RunPaths paths(plan.out);
+  const RunPaths paths(plan);
   std::string entry;
   for (std::size_t i = 0; i < records.size(); ++i) {
     entry.assign("    ");

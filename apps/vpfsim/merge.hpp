@@ -10,6 +10,7 @@
 /// has no complete record anywhere, or when two inputs hold different records for one seed.
 
 #include <chrono>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -68,6 +69,19 @@ inline RunPlan plan_from_manifest(const Json& m) {
     p.all_seeds = seeds_from_text(json_string(s, "all").value_or(""));
   }
   p.trajectories = json_bool(m, "trajectories").value_or(true);
+  const Json* id = json_find(m, "identity");
+  if (const auto every = identity_field(id, "trajectory_every_ticks");
+      every && every->is_number_integer()) {
+    p.trajectory_every_ticks = every->get<long long>();
+  }
+  // (unknown for a run from before issue #21: null in the merged manifest)
+  const Json* period = json_find(m, "trajectory_period_s");
+  p.trajectory_period_s = period != nullptr && period->is_number()
+                              ? period->get<double>()
+                              : std::numeric_limits<double>::quiet_NaN();
+  if (const auto c = identity_field(id, "trajectory_compression"); c && c->is_string()) {
+    p.compression = parse_compression(c->get<std::string>());
+  }
   p.vpf_version = json_string(m, "vpf_version").value_or("unknown");
   if (const auto b = BinaryIdentity::from_json(json_find(m, "binary"))) {
     p.binary = *b;
@@ -109,10 +123,11 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const Json* id = json_find(manifests[i], "identity");
     const Json* id0 = json_find(manifests[0], "identity");
-    for (const char* key : {"scenario_hash", "controller", "trajectories", "executable_sha256"}) {
-      const Json* a = json_find(id, key);
-      const Json* b = json_find(id0, key);
-      const bool same = a != nullptr && b != nullptr && *a == *b;
+    for (const char* key : {"scenario_hash", "controller", "trajectories", "trajectory_every_ticks",
+                            "trajectory_compression", "executable_sha256"}) {
+      const auto a = identity_field(id, key);
+      const auto b = identity_field(id0, key);
+      const bool same = a && b && *a == *b;
       if (!same && std::string_view(key) == "executable_sha256") {
         const auto bi = BinaryIdentity::from_json(json_find(manifests[i], "binary"));
         throw UsageError("merge: " + inputs[i].string() + " was made by another vpfsim binary (" +
@@ -144,7 +159,7 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   // so that merging a large campaign holds a few bytes per seed
   std::map<std::uint64_t, std::size_t> found;  // seed -> index in inputs
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    const RunPaths p(inputs[i]);
+    const RunPaths p(inputs[i], plan.compression);
     for (const auto& name : list_names(p.seeds, "seed_", ".csv")) {
       const auto seed = parse_seed_file_name(name, ".csv");
       if (!seed || expected.count(*seed) == 0) {
@@ -188,7 +203,7 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
 
   // the output directory: locked first, then checked (empty, or a run of the same
   // configuration), so that a run or merge starting at the same moment cannot slip in between
-  const RunPaths op(out);
+  const RunPaths op(out, plan.compression);
   std::error_code ec;
   if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
     throw UsageError("merge: --out " + out.string() + " exists and is not a directory");
@@ -206,7 +221,9 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
       const Json om = read_manifest(out);
       const Json* id = json_find(om, "identity");
       if (json_string(id, "scenario_hash") != std::optional<std::string>(plan.hash) ||
-          json_string(id, "controller") != std::optional<std::string>(plan.controller)) {
+          json_string(id, "controller") != std::optional<std::string>(plan.controller) ||
+          identity_field(id, "trajectory_compression") !=
+              std::optional<Json>(compression_name(plan.compression))) {
         throw UsageError("merge: --out " + out.string() + " holds a run of another configuration");
       }
     } else if (fs::exists(out / "summary.csv", ec) || fs::exists(op.seeds, ec) ||
@@ -249,7 +266,7 @@ inline MergeResult merge_runs(const std::vector<fs::path>& inputs, const fs::pat
   result.report.records.reserve(found.size());
   Tables tables(out);
   for (const auto& [seed, input] : found) {
-    const RunPaths ip(inputs[input]);
+    const RunPaths ip(inputs[input], plan.compression);
     const auto text = read_file(ip.record(seed));
     auto rec = text ? parse_record(*text) : std::nullopt;
     if (!rec || rec->seed != seed || rec->hash != plan.hash) {

@@ -59,8 +59,7 @@ vpf::sim::Scenario scenario_of_run(const path& dir) {
 
 /// DIR/pictures/seed_NNNNNN.svg of one seed of a run (trajectory and robots rows from DIR).
 std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed) {
-  const std::string id = vpfsim::seed_stem(seed);
-  const path traj = dir / "trajectories" / (id + ".csv");
+  const path traj = vpfsim::existing_trajectory(dir, seed);
   if (!vpfsim::fs::exists(traj)) {
     throw vpfsim::UsageError(traj.string() + " does not exist (run without --no-trajectories?)");
   }
@@ -102,23 +101,16 @@ int render_command(const RenderArgs& a) {
   } else {
     // the smallest seed that has a trajectory (by number: seed_1000000 comes after
     // seed_999999, and a seed of more than 6 digits keeps all of them)
-    std::optional<std::uint64_t> first;
-    for (const auto& name : vpfsim::list_names(dir / "trajectories", "seed_", ".csv")) {
-      const auto s = vpfsim::parse_seed_file_name(name, ".csv");
-      if (s && (!first || *s < *first)) {
-        first = s;
-      }
-    }
-    if (!first) {
+    const std::vector<std::uint64_t> seeds = vpfsim::trajectory_seeds(dir);
+    if (seeds.empty()) {
       throw vpfsim::UsageError(a.run + " has no trajectories (run without --no-trajectories)");
     }
-    seed = *first;
+    seed = seeds.front();
   }
   std::string doc;
   if (a.animate) {
-    const std::string id = vpfsim::seed_stem(seed);
     const auto traj =
-        vpf::sim::read_trajectory_csv((dir / "trajectories" / (id + ".csv")).string());
+        vpf::sim::read_trajectory_csv(vpfsim::existing_trajectory(dir, seed).string());
     const auto robots = vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed);
     vpf::sim::RenderOptions o;
     o.seed = seed;

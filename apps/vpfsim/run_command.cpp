@@ -202,10 +202,12 @@ int run_command(const RunArgs& a, const MainOptions& m, const std::vector<std::s
   }
 
   const vpf::sim::Scenario& sc = l.scenario;
-  const vpfsim::SeedFn fn = [&sc, &tap](std::uint64_t seed, const vpf::sim::SampleSink& sink) {
+  const vpfsim::SeedFn fn = [&sc, &tap, every = p.trajectory_every_ticks](
+                                std::uint64_t seed, const vpf::sim::SampleSink& sink) {
     vpf::sim::RunOptions o;
     o.record_trajectory = false;
     o.on_sample = sink;
+    o.record_every_ticks = every;  // --trajectory-period: subsampled as it is recorded
     o.controller_tap_robot = tap.robot;
     if (tap.record) {
       vpfsim::RecordTap rec;

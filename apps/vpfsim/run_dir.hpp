@@ -136,9 +136,16 @@ inline void check_resumable(const RunPlan& plan) {
              : v->get<bool>()                 ? "with trajectories"
                                               : "--no-trajectories";
     };
+    const Show period = [](const Json* v) -> std::string {
+      return v == nullptr || !v->is_number_integer() ? "?"
+             : v->get<long long>() == 1              ? "every tick"
+                                                     : "every " + json_text(*v) + " ticks";
+    };
     const auto diff = [&](const char* key, const std::string& what, Show show) {
-      const std::string there = show(json_find(id, key));
-      const std::string now = show(json_find(want, key));
+      const auto a = identity_field(id, key);
+      const auto b = identity_field(&want, key);
+      const std::string there = show(a ? &*a : nullptr);
+      const std::string now = show(b ? &*b : nullptr);
       if (there != now) {
         throw UsageError("--resume: " + what + " differs from the run in " + plan.out.string() +
                          " (there: " + there + ", now: " + now +
@@ -160,6 +167,8 @@ inline void check_resumable(const RunPlan& plan) {
     diff("trajectories", "--no-trajectories", trajectories);
     diff("all_seeds", "--seeds", plain);
     diff("shard", "--shard", plain);
+    diff("trajectory_every_ticks", "--trajectory-period", period);
+    diff("trajectory_compression", "--compress", plain);
     const auto there = BinaryIdentity::from_json(json_find(m, "binary"));
     if (!there || !there->same_binary(plan.binary)) {
       throw binary_differs(there ? there->describe() : std::string("unknown (an older vpfsim)"));
@@ -229,7 +238,7 @@ inline void remove_recorded_outputs(const fs::path& dir, const Json& manifest) {
     }
   };
   clear(paths.seeds, {".csv", ".json"});
-  clear(paths.trajectories, {".csv"});
+  clear(paths.trajectories, {".csv", ".csv.zst"});
   clear(dir / "pictures", {".svg"});
 }
 
@@ -258,7 +267,7 @@ inline std::optional<Json> check_out_dir(const RunPlan& plan) {
 /// and the `running` manifest is written. Throws UsageError with nothing written: a directory
 /// it created is removed again, a lock file it created too.
 inline void prepare_dir(const RunPlan& plan, DirLock& lock, const std::string& started) {
-  const RunPaths paths(plan.out);
+  const RunPaths paths(plan);
   std::error_code ec;
   const bool existed = fs::exists(plan.out, ec);
   fs::create_directories(plan.out);

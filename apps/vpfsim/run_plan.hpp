@@ -5,12 +5,16 @@
 /// What a run is (RunPlan: validated before anything is written), what it did (RunReport), where
 /// its files go (RunPaths), and the identity that --resume and merge compare.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <ctime>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <vpf/sim/csv.hpp>
 
 #include "fsutil.hpp"
 #include "identity.hpp"
@@ -21,6 +25,57 @@
 #include <unistd.h>
 
 namespace vpfsim {
+
+/// How trajectories/ is written (--compress; issue #21): plain CSV, or each file one zstd
+/// frame of the same bytes (seed_NNNNNN.csv.zst). A run directory holds one kind.
+enum class TrajectoryCompression { kNone, kZstd };
+
+/// "none" / "zstd", as --compress takes it and manifest.json records it.
+inline std::string compression_name(TrajectoryCompression c) {
+  return c == TrajectoryCompression::kZstd ? "zstd" : "none";
+}
+
+/// The file name suffix of a trajectory: ".csv" or ".csv.zst".
+inline std::string trajectory_suffix(TrajectoryCompression c) {
+  return c == TrajectoryCompression::kZstd ? ".csv.zst" : ".csv";
+}
+
+/// --compress NAME ("" is none); throws UsageError for anything else.
+inline TrajectoryCompression parse_compression(const std::string& name) {
+  if (name.empty() || name == "none") {
+    return TrajectoryCompression::kNone;
+  }
+  if (name == "zstd") {
+    return TrajectoryCompression::kZstd;
+  }
+  throw UsageError("--compress '" + name + "': expected zstd (trajectories/seed_NNNNNN.csv.zst) " +
+                   "or none");
+}
+
+/// --trajectory-period TEXT in control ticks: TEXT seconds must be a positive whole multiple of
+/// the scenario's `control_period` (within 1e-9 relative, so 0.3 s of 0.1 s ticks is 3 ticks).
+/// "" is every tick (1). Throws UsageError naming both values otherwise.
+inline long long trajectory_period_ticks(const std::string& text, double control_period) {
+  if (text.empty()) {
+    return 1;
+  }
+  const auto bad = [&](const std::string& why) {
+    return UsageError("--trajectory-period " + text + ": " + why + " (the scenario's " +
+                      "run.control_period is " + vpf::sim::csv::format_double(control_period) +
+                      " s; the period must be a positive whole multiple of it, e.g. " +
+                      vpf::sim::csv::format_ticks(10, control_period) + ")");
+  };
+  const auto s = vpf::sim::csv::parse_double(std::string(trim(text)));
+  if (!s || !std::isfinite(*s) || !(*s > 0)) {
+    throw bad("not a positive number of seconds");
+  }
+  const double ratio = *s / control_period;
+  const double k = std::round(ratio);
+  if (!(k >= 1) || std::abs(ratio - k) > 1e-9 * k || k > 1e15) {
+    throw bad("not a whole number of control ticks");
+  }
+  return static_cast<long long>(k);
+}
 
 /// Everything a run needs, validated before anything is written.
 struct RunPlan {
@@ -38,6 +93,10 @@ struct RunPlan {
   std::vector<RobotLabel> robots;
   double control_period = 0.1;  ///< [s]: trajectory times print as tick x control_period
   bool trajectories = true;
+  /// --trajectory-period in control ticks: rows of every k-th tick and each robot's last
+  long long trajectory_every_ticks = 1;
+  double trajectory_period_s = 0.1;  ///< the same in seconds (k x control_period, as printed)
+  TrajectoryCompression compression = TrajectoryCompression::kNone;  ///< --compress
   int jobs = 1;
   bool quiet = false;
   bool progress = false;       ///< the redrawn progress line (stderr is a terminal)
@@ -89,18 +148,55 @@ inline std::string signal_name(int sig) {
 
 struct RunPaths {
   fs::path dir, seeds, trajectories;
+  std::string trajectory_suffix = ".csv";  ///< ".csv.zst" in a run with --compress zstd
 
-  explicit RunPaths(const fs::path& d)
-      : dir(d), seeds(d / "seeds"), trajectories(d / "trajectories") {}
+  explicit RunPaths(const fs::path& d,
+                    TrajectoryCompression compression = TrajectoryCompression::kNone)
+      : dir(d)
+      , seeds(d / "seeds")
+      , trajectories(d / "trajectories")
+      , trajectory_suffix(vpfsim::trajectory_suffix(compression)) {}
+
+  /// The paths of `plan`'s run directory, trajectories named by its compression.
+  explicit RunPaths(const RunPlan& plan) : RunPaths(plan.out, plan.compression) {}
 
   [[nodiscard]] fs::path record(std::uint64_t s) const { return seeds / (seed_stem(s) + ".csv"); }
 
   [[nodiscard]] fs::path meta(std::uint64_t s) const { return seeds / (seed_stem(s) + ".json"); }
 
   [[nodiscard]] fs::path trajectory(std::uint64_t s) const {
-    return trajectories / (seed_stem(s) + ".csv");
+    return trajectories / (seed_stem(s) + trajectory_suffix);
   }
 };
+
+/// The trajectory of `seed` in run directory `dir`, whichever kind the run wrote (.csv, else
+/// .csv.zst); the .csv path when there is neither (for the message that it does not exist).
+inline fs::path existing_trajectory(const fs::path& dir, std::uint64_t seed) {
+  std::error_code ec;
+  for (const auto c : {TrajectoryCompression::kNone, TrajectoryCompression::kZstd}) {
+    const fs::path p = RunPaths(dir, c).trajectory(seed);
+    if (fs::exists(p, ec)) {
+      return p;
+    }
+  }
+  return RunPaths(dir).trajectory(seed);
+}
+
+/// The seeds of run directory `dir` that have a trajectory file (.csv or .csv.zst), sorted.
+inline std::vector<std::uint64_t> trajectory_seeds(const fs::path& dir) {
+  std::vector<std::uint64_t> out;
+  for (const auto c : {TrajectoryCompression::kNone, TrajectoryCompression::kZstd}) {
+    const std::string suffix = trajectory_suffix(c);
+    for (const auto& name : list_names(dir / "trajectories", "seed_", suffix)) {
+      if (const auto s = parse_seed_file_name(name, suffix)) {
+        out.push_back(*s);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 /// manifest.json's `format_version`: 2 since the seed records name their binary and trajectory
 /// hashes and the manifest its `binary` and `outputs` (issue #16). Fields are only added.
@@ -117,7 +213,24 @@ inline Json identity_json(const RunPlan& plan) {
                    ? Json(format_int(plan.shard->index) + "/" + format_int(plan.shard->count))
                    : Json(nullptr);
   j["executable_sha256"] = Json(plan.binary.sha256);
+  j["trajectory_every_ticks"] = Json(plan.trajectory_every_ticks);
+  j["trajectory_compression"] = Json(compression_name(plan.compression));
   return j;
+}
+
+/// `key` of a manifest's `identity`, with the value a run before that key existed had (every
+/// tick, no compression: issue #21); nullopt when absent otherwise.
+inline std::optional<Json> identity_field(const Json* identity, std::string_view key) {
+  if (const Json* v = json_find(identity, key); v != nullptr) {
+    return *v;
+  }
+  if (key == "trajectory_every_ticks") {
+    return Json(1);
+  }
+  if (key == "trajectory_compression") {
+    return Json("none");
+  }
+  return std::nullopt;
 }
 
 /// The record keys of `plan`'s seeds (a trajectory hash is added per seed).

@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include <vpf/sim/compress.hpp>
 #include <vpf/sim/run.hpp>
 
 #include "fsutil.hpp"
@@ -258,6 +259,50 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
   }
 }
 
+/// trajectories/seed_NNNNNN.csv[.zst] as the seed streams it: an AtomicFile of the text, or
+/// of its zstd frame with --compress zstd, and the SHA-256 of the bytes on disk (what the
+/// record names, and what --resume and merge check).
+class TrajectoryFile {
+ public:
+  TrajectoryFile(const fs::path& target, TrajectoryCompression compression) : file_(target) {
+    if (compression == TrajectoryCompression::kZstd) {
+      zstd_.emplace();
+    }
+  }
+
+  void write(std::string_view text) {
+    if (!zstd_) {
+      put(text);
+      return;
+    }
+    zstd_->write(text, frame_);
+    put(frame_);
+    frame_.clear();
+  }
+
+  /// Ends the file (and the frame) and publishes it; returns its bytes' SHA-256.
+  std::string commit() {
+    if (zstd_) {
+      zstd_->finish(frame_);
+      put(frame_);
+      frame_.clear();
+    }
+    file_.commit();
+    return hash_.hex();
+  }
+
+ private:
+  void put(std::string_view bytes) {
+    file_.write(bytes);
+    hash_.update(bytes);
+  }
+
+  AtomicFile file_;
+  Sha256 hash_;
+  std::optional<vpf::sim::ZstdWriter> zstd_;
+  std::string frame_;  // compressed bytes ready to go out
+};
+
 /// The body of a worker process. Never returns.
 [[noreturn]] inline void worker_main(const RunPlan& plan, const SeedFn& fn, std::uint64_t seed,
                                      pid_t parent, std::atomic<double>* clock,
@@ -272,7 +317,7 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
   std::signal(SIGHUP, SIG_DFL);
   // stdout belongs to the parent's table; anything a dependency prints goes to stderr
   ::dup2(STDERR_FILENO, STDOUT_FILENO);
-  const RunPaths paths(plan.out);
+  const RunPaths paths(plan);
   try {
     if (env_seed_listed("VPFSIM_TEST_CRASH_SEED", seed)) {
       std::signal(SIGSEGV, SIG_DFL);
@@ -280,12 +325,10 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     // the trajectory streams to its file as the seed runs (memory stays flat however long the
-    // seed), hashed on the way for the record
-    std::optional<AtomicFile> trajectory;
-    Sha256 trajectory_hash;
+    // seed), compressed and hashed on the way for the record
+    std::optional<TrajectoryFile> trajectory;
     const auto put = [&](std::string_view text) {
       trajectory->write(text);
-      trajectory_hash.update(text);
     };
     // only for the progress line on a terminal: the samples carry the simulated time and
     // each robot's first "delivered"
@@ -305,7 +348,7 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
     }
     vpf::sim::SampleSink sink;
     if (plan.trajectories) {
-      trajectory.emplace(paths.trajectory(seed));
+      trajectory.emplace(paths.trajectory(seed), plan.compression);
       put(std::string(kTrajectoryHeader) + "\n");
       sink = [&put, &plan, clock, &note_progress,
               line = std::string()](const vpf::sim::TrajectorySample& sample) mutable {
@@ -326,8 +369,7 @@ inline bool env_seed_listed(const char* var, std::uint64_t seed) {
       for (const auto& sample : r.trajectory) {
         sink(sample);
       }
-      trajectory->commit();
-      trajectory_sha256 = trajectory_hash.hex();
+      trajectory_sha256 = trajectory->commit();
     }
     if (const char* d = std::getenv("VPFSIM_TEST_SEED_DELAY_MS"); d != nullptr) {
       if (const auto ms = parse_u64(d)) {
@@ -642,7 +684,7 @@ inline std::string run_pool(const RunPlan& plan, const SeedFn& fn, const RunPath
 inline RunReport execute(const RunPlan& plan, const SeedFn& fn) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string started = utc_now();
-  const RunPaths paths(plan.out);
+  const RunPaths paths(plan);
   DirLock lock;
   prepare_dir(plan, lock, started);
 

@@ -28,6 +28,8 @@ struct SlurmOptions {
   std::string controller;
   std::vector<std::pair<std::string, std::string>> overrides;
   bool trajectories = true;
+  std::string trajectory_period;  ///< --trajectory-period as given ("" = every tick)
+  std::string compress;           ///< --compress as given ("" = none)
   std::uint64_t tasks = 1;
   std::string out;  ///< absolute campaign directory
   int cpus_per_task = 1;
@@ -94,6 +96,12 @@ inline std::string slurm_script(const SlurmOptions& o) {
   }
   if (!o.trajectories) {
     args += " --no-trajectories";
+  }
+  if (!o.trajectory_period.empty()) {
+    args += " --trajectory-period " + shell_quote(o.trajectory_period);
+  }
+  if (!o.compress.empty()) {
+    args += " --compress " + shell_quote(o.compress);
   }
   const std::string values = "VPFSIM=" + shell_quote(o.exe) + "\nOUT=" + shell_quote(o.out) + "\n";
   // Slurm expands %a, %j, ... in --output; a literal % in the directory is %%

@@ -48,6 +48,8 @@ int slurm_command(const RunArgs& a, const SlurmArgs& s, const std::vector<std::s
   o.controller = p.controller;
   o.overrides = p.overrides;
   o.trajectories = p.trajectories;
+  o.trajectory_period = a.trajectory_period;
+  o.compress = a.compress;
   o.tasks = s.tasks;
   if (o.tasks > p.all_seeds.size()) {
     std::cerr << "vpfsim: note: --tasks " << s.tasks << " is more than the " << p.all_seeds.size()

@@ -179,6 +179,36 @@ TEST(SeedFileNameTest, SixDigitsAndExactInverse) {
 // ---- CSV
 // ------------------------------------------------------------------------------------------
 
+// --trajectory-period S in control ticks (issue #21): positive whole multiples only
+TEST(TrajectoryPeriodTest, WholeMultiplesOfTheControlPeriodOnly) {
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("", 0.1), 1);
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("0.1", 0.1), 1);
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("0.3", 0.1), 3);  // 2.9999999999999996 ticks in doubles
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("0.7", 0.1), 7);
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("1", 0.1), 10);
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("1e1", 0.05), 200);
+  EXPECT_EQ(vpfsim::trajectory_period_ticks("0.02", 0.02), 1);
+  for (const char* bad : {"0", "-1", "0.25", "0.05", "0.1000001", "abc", "1s", "inf", "nan"}) {
+    try {
+      (void)vpfsim::trajectory_period_ticks(bad, 0.1);
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const vpfsim::UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--trajectory-period ") + bad),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("control_period is 0.1 s"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(vpfsim::parse_compression(""), vpfsim::TrajectoryCompression::kNone);
+  EXPECT_EQ(vpfsim::parse_compression("none"), vpfsim::TrajectoryCompression::kNone);
+  EXPECT_EQ(vpfsim::parse_compression("zstd"), vpfsim::TrajectoryCompression::kZstd);
+  EXPECT_THROW((void)vpfsim::parse_compression("gzip"), vpfsim::UsageError);
+  EXPECT_EQ(vpfsim::RunPaths("d", vpfsim::TrajectoryCompression::kZstd).trajectory(7),
+            fs::path("d/trajectories/seed_000007.csv.zst"));
+  EXPECT_EQ(vpfsim::RunPaths("d").trajectory(7), fs::path("d/trajectories/seed_000007.csv"));
+}
+
 TEST(CsvTest, DoublesRoundTripExactly) {
   std::mt19937_64 rng(7);
   std::vector<double> xs{0.0,
