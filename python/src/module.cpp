@@ -28,6 +28,7 @@
 #include <vpf/goal_controller.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
+#include <vpf/sim/compress.hpp>
 #include <vpf/sim/results_csv.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
@@ -658,6 +659,9 @@ PYBIND11_MODULE(_vpf, m) {
         return out;
       },
       "The built-in scenarios as (name, description)");
+
+  m.def("_read_text", &vpf::sim::read_maybe_compressed, py::arg("path"),
+        "The file's text, decompressed when it is a zstd frame (trajectories/*.csv.zst)");
 
   m.attr("SUMMARY_CSV_HEADER") = std::string(vpf::sim::csv::kSummaryCsvHeader);
   m.attr("ROBOTS_CSV_HEADER") = std::string(vpf::sim::kRobotsCsvHeader);

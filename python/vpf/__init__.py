@@ -197,7 +197,9 @@ class RunResult:
             raise KeyError(f"no trajectory of seed {seed} (run with trajectories=True; "
                            f"seeds with one: {self.trajectory_seeds[:10]}...)")
         t = self._trajectory_text[seed]
-        return t.read_text() if isinstance(t, pathlib.Path) else t
+        # a path: seed_NNNNNN.csv, or .csv.zst (vpfsim --compress zstd), which the binding's
+        # libzstd decompresses (pandas would need the zstandard module, not in Debian 12's set)
+        return _vpf._read_text(str(t)) if isinstance(t, pathlib.Path) else t
 
     def trajectory(self, seed: int):
         """One seed's trajectory as a DataFrame (columns of trajectories/seed_NNNNNN.csv)."""
@@ -262,9 +264,9 @@ def _result_of(rows, scenario: Scenario, directory: Optional[str] = None) -> Run
 
 
 def read_run(directory: Union[str, os.PathLike]) -> RunResult:
-    """Reads a vpfsim run directory (summary.csv, robots.csv, trajectories/) into a RunResult,
-    the same object vpf.run returns. A run written before later columns were appended reads with
-    the columns it has. Raises FileNotFoundError without summary.csv or robots.csv and ValueError
+    """Reads a vpfsim run directory (summary.csv, robots.csv, trajectories/ of .csv or, from
+    ``--compress zstd``, .csv.zst files) into a RunResult, the same object vpf.run returns. A run
+    written before later columns were appended reads with the columns it has. Raises FileNotFoundError without summary.csv or robots.csv and ValueError
     when a table's header is not vpf's."""
     d = pathlib.Path(directory)
     texts = {}
@@ -282,10 +284,11 @@ def read_run(directory: Union[str, os.PathLike]) -> RunResult:
     traj: Dict[int, Any] = {}
     tdir = d / "trajectories"
     if tdir.is_dir():
-        for f in tdir.glob("seed_*.csv"):
-            stem = f.stem[len("seed_"):]
-            if stem.isdigit():
-                traj[int(stem)] = f
+        for pattern in ("seed_*.csv", "seed_*.csv.zst"):
+            for f in tdir.glob(pattern):
+                stem = f.name.split(".", 1)[0][len("seed_"):]
+                if stem.isdigit():
+                    traj[int(stem)] = f
     return RunResult(texts["summary.csv"], texts["robots.csv"], traj, None, str(d))
 
 

@@ -88,6 +88,17 @@ def test_read_run_is_the_same_object(vpfsim, tmp_path):
     assert repr(float(read.robots["path_length_m"][0])) == repr(float(first[6]))
 
 
+def test_read_run_reads_zstd_trajectories(vpfsim, tmp_path):
+    # vpfsim --compress zstd (issue #21): the same frames as the plain run's CSV files
+    plain = cli_run(vpfsim, tmp_path / "plain", "u_trap", "0:2")
+    packed = cli_run(vpfsim, tmp_path / "zst", "u_trap", "0:2", "--compress", "zstd")
+    assert not list((packed / "trajectories").glob("*.csv"))
+    a, b = vpf.read_run(plain), vpf.read_run(packed)
+    assert b.trajectory_seeds == [0, 1]
+    assert b.trajectory_csv(1) == a.trajectory_csv(1)
+    pdt.assert_frame_equal(b.trajectory(1), a.trajectory(1), check_exact=True)
+
+
 def test_read_run_refuses_what_is_not_a_run(tmp_path):
     with pytest.raises(FileNotFoundError, match="summary.csv"):
         vpf.read_run(tmp_path)
