@@ -69,7 +69,7 @@ void add_run_args(CLI::App& app, RunArgs& a) {
       ->type_name("S");
   app.add_option("--compress", a.compress,
                  "zstd: write each trajectory as trajectories/seed_NNNNNN.csv.zst, one zstd frame "
-                 "of the same bytes (level 3, deterministic); none (default): .csv")
+                 "of the same bytes (level 1, deterministic); none (default): .csv")
       ->type_name("zstd|none");
 }
 

@@ -14,8 +14,10 @@ namespace vpf::sim {
 
 /// The compression level every writer uses. Fixed, like the rest of the parameters (one
 /// thread, a checksum, no dictionary, no pledged size), so that the frame depends only on the
-/// text and the libzstd version: byte-identical output whatever --jobs.
-inline constexpr int kZstdLevel = 3;
+/// text and the libzstd version: byte-identical output whatever --jobs. 1 rather than zstd's
+/// default 3: on trajectory CSV (17-digit doubles) it is both smaller and twice as fast
+/// (warehouse_1000, 300 ticks, 42.6 MB: 16.0 MB in 0.4 s against 17.7 MB in 0.8 s, zstd 1.5.4).
+inline constexpr int kZstdLevel = 1;
 
 /// A standard zstd frame (readable by `zstd -d`, pandas compression="zstd"), written in pieces.
 /// Input is gathered into blocks of a fixed size before it is compressed, so the output does
