@@ -12,7 +12,8 @@ from pathlib import Path
 
 
 def load(directory):
-    """name -> (items_per_second, real_time_ns, cpu_time_ns); the median when aggregated."""
+    """name -> (items_per_second, real_time_ns, cpu_time_ns, rss_bytes counter or None); the
+    median when aggregated."""
     out = {}
     for path in sorted(Path(directory).glob("*.json")):
         # python_overhead.json is not Google Benchmark's (see python_overhead below)
@@ -21,7 +22,8 @@ def load(directory):
                 continue
             scale = {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
             out[b.get("run_name", b["name"])] = (b.get("items_per_second"),
-                                                 b["real_time"] * scale, b["cpu_time"] * scale)
+                                                 b["real_time"] * scale, b["cpu_time"] * scale,
+                                                 b.get("rss_bytes"))
     return out
 
 
@@ -35,6 +37,11 @@ def main():
             sys.exit(f"bench_ratios: {name} is missing in {sys.argv[1]}")
         return r[name][0]
 
+    def rss(name):
+        if name not in r or r[name][3] is None:
+            sys.exit(f"bench_ratios: {name} (counter rss_bytes) is missing in {sys.argv[1]}")
+        return r[name][3]
+
     rows = [
         ("rays/s of BM_ScanFast/360 / BM_ScanBox2D/360", ips("BM_ScanFast/360") /
          ips("BM_ScanBox2D/360"), ">= 10", lambda x: x >= 10),
@@ -47,6 +54,18 @@ def main():
         # issue #22: a traced floor plan keeps the fast scanner fast and loads in seconds
         ("rays/s of BM_ScanFast/360 / BM_ScanFastMap/360", ips("BM_ScanFast/360") /
          ips("BM_ScanFastMap/360"), "<= 3", lambda x: x <= 3),
+        # issue #21: threads inside a seed, and what one more robot costs a worker
+        ("robot-steps/s (wall) of BM_WorldStepThreads/2 / BM_WorldStepThreads/1",
+         ips("BM_WorldStepThreads/2") / ips("BM_WorldStepThreads/1"), ">= 1.7",
+         lambda x: x >= 1.7),
+        ("cost per robot-step of BM_WorldStep/1000 / one BM_ScanFast/360 scan",
+         (1e9 / ips("BM_WorldStep/1000")) / r["BM_ScanFast/360"][2], "<= 2.5",
+         lambda x: x <= 2.5),
+        ("time of BM_ControllerStep/360 / one BM_ScanFast/360 scan",
+         r["BM_ControllerStep/360"][2] / r["BM_ScanFast/360"][2], "<= 0.5", lambda x: x <= 0.5),
+        ("kB per robot of BM_SeedMemory: (RSS(4,000) - RSS(1,000)) / 3,000",
+         (rss("BM_SeedMemory/4000") - rss("BM_SeedMemory/1000")) / 3000 / 1024, "<= 32",
+         lambda x: x <= 32),
         ("seconds of BM_MapLoad/4000 (wall)", r["BM_MapLoad/4000"][1] / 1e9
          if "BM_MapLoad/4000" in r else ips("BM_MapLoad/4000"), "<= 5", lambda x: x <= 5),
     ]
@@ -64,7 +83,7 @@ def main():
     print()
     print("| benchmark | items/s | CPU time per iteration |")
     print("|---|---|---|")
-    for name, (items, _, cpu) in sorted(r.items()):
+    for name, (items, _, cpu, _rss) in sorted(r.items()):
         items_s = f"{items:.4g}" if items is not None else "-"
         print(f"| {name} | {items_s} | {cpu / 1e3:.4g} us |")
 

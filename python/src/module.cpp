@@ -104,7 +104,7 @@ SeedRows rows_of(const vpf::sim::SeedResult& r, double control_period, bool traj
 /// Runs `seeds` on `jobs` threads without the GIL; results in the order of `seeds`. Ctrl-C (a
 /// signal Python handles) stops it after the seeds in flight and raises KeyboardInterrupt.
 std::vector<SeedRows> run_seeds(const PyScenario& s, const std::vector<std::uint64_t>& seeds,
-                                int jobs, bool trajectories) {
+                                int jobs, bool trajectories, int seed_threads) {
   if (jobs < 1) {
     throw py::value_error("jobs must be >= 1, got " + std::to_string(jobs));
   }
@@ -123,6 +123,7 @@ std::vector<SeedRows> run_seeds(const PyScenario& s, const std::vector<std::uint
       try {
         vpf::sim::RunOptions options;
         options.record_trajectory = trajectories;
+        options.threads = seed_threads;
         const vpf::sim::SeedResult r = vpf::sim::run_seed(*scenario, seeds[k], options);
         out[k] = rows_of(r, scenario->control_period, trajectories);
       } catch (...) {
@@ -300,10 +301,11 @@ struct PyObservation {
 
 class PySimulation {
  public:
-  PySimulation(const PyScenario& s, std::uint64_t seed, bool record_trajectory)
+  PySimulation(const PyScenario& s, std::uint64_t seed, bool record_trajectory, int threads)
       : scenario_(s.scenario), record_(record_trajectory) {
     vpf::sim::RunOptions options;
     options.record_trajectory = record_trajectory;
+    options.threads = threads;
     sim_ = std::make_unique<vpf::sim::Simulation>(*scenario_, seed, options);
     seed_ = seed;
   }
@@ -674,7 +676,7 @@ PYBIND11_MODULE(_vpf, m) {
       .def_readonly("robots", &SeedRows::robots)
       .def_readonly("trajectory", &SeedRows::trajectory);
   m.def("_run_seeds", &run_seeds, py::arg("scenario"), py::arg("seeds"), py::arg("jobs"),
-        py::arg("trajectories"));
+        py::arg("trajectories"), py::arg("threads") = 1);
 
   // ---- step API
   py::class_<PyObservation>(m, "Observation",
@@ -763,8 +765,8 @@ PYBIND11_MODULE(_vpf, m) {
       });
 
   py::class_<PySimulation>(m, "_Simulation")
-      .def(py::init<const PyScenario&, std::uint64_t, bool>(), py::arg("scenario"), py::arg("seed"),
-           py::arg("record_trajectory") = true)
+      .def(py::init<const PyScenario&, std::uint64_t, bool, int>(), py::arg("scenario"),
+           py::arg("seed"), py::arg("record_trajectory") = true, py::arg("threads") = 1)
       .def("observe", &PySimulation::observe)
       .def("step", &PySimulation::step, py::arg("commands") = py::none())
       .def_property_readonly("done", &PySimulation::done)

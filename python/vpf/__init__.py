@@ -235,16 +235,24 @@ def _seed_list(seeds: Union[None, int, Iterable[int]], scenario: Scenario) -> Li
     return sorted(dict.fromkeys(out))
 
 
+def _threads(threads: int) -> int:
+    if isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= 256:
+        raise ValueError(f"threads: expected an int in 1..256, got {threads!r}")
+    return threads
+
+
 def run(scenario: Union[Scenario, str, os.PathLike], seeds: Union[None, int, Iterable[int]] = None,
         jobs: Optional[int] = None, controller: Optional[str] = None,
-        set: Optional[Mapping[str, Any]] = None, trajectories: bool = True) -> RunResult:
+        set: Optional[Mapping[str, Any]] = None, trajectories: bool = True,
+        threads: int = 1) -> RunResult:
     """Runs seeds of a scenario, like ``vpfsim --scenario ... --seeds ... --jobs ...``.
 
     ``scenario`` is a Scenario or a name/path (then ``set`` and ``controller`` are applied as by
     load_scenario; with a Scenario they are added to its own). ``seeds`` defaults to the
     scenario's own range; duplicates are dropped and the rows are in seed order, as in
     summary.csv. ``jobs`` threads run seeds in parallel (default: the usable cores); the numbers
-    depend only on the seed. ``trajectories=False`` keeps only the tables.
+    depend only on the seed. ``trajectories=False`` keeps only the tables. ``threads`` run the
+    sensing, control and radio of each seed (``vpfsim --threads``; the numbers do not change).
     """
     sc = _scenario(scenario, set, controller)
     seed_list = _seed_list(seeds, sc)
@@ -252,7 +260,7 @@ def run(scenario: Union[Scenario, str, os.PathLike], seeds: Union[None, int, Ite
         jobs = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ValueError(f"jobs: expected an int >= 1, got {jobs!r}")
-    rows = _vpf._run_seeds(sc, seed_list, jobs, bool(trajectories))
+    rows = _vpf._run_seeds(sc, seed_list, jobs, bool(trajectories), _threads(threads))
     return _result_of(rows, sc)
 
 
@@ -306,11 +314,12 @@ class Simulation:
 
     def __init__(self, scenario: Union[Scenario, str, os.PathLike], seed: int = 0,
                  record_trajectory: bool = True, set: Optional[Mapping[str, Any]] = None,
-                 controller: Optional[str] = None):
+                 controller: Optional[str] = None, threads: int = 1):
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise ValueError(f"seed: expected an int >= 0, got {seed!r}")
         self.scenario = _scenario(scenario, set, controller)
-        self._sim = _vpf._Simulation(self.scenario, seed, bool(record_trajectory))
+        self._sim = _vpf._Simulation(self.scenario, seed, bool(record_trajectory),
+                                     _threads(threads))
         self.names: List[str] = [r["name"] for r in self.scenario.robots]
 
     def observe(self) -> List[Observation]:

@@ -231,6 +231,7 @@ struct Simulation::Impl {
   std::vector<Vec2d> centres;
   std::vector<double> radii;
   RobotIndex robot_index;
+  std::vector<std::pair<double, double>> clearances;  ///< check_clearance: (static, robot) [m]
   std::size_t next_event = 0;
   std::vector<const WorldEvent*> pending;
   /// run_seed(): the robot being sensed and controlled, one per worker
@@ -492,10 +493,24 @@ struct Simulation::Impl {
       centres[i] = world->robot_pose(static_cast<int>(i)).position();
     }
     robot_index.build(centres, radii);
+    // the exact distances (read-only queries: on the workers when there are some), then the
+    // outcomes in robot order
+    clearances.resize(n);
+    const auto measure = [&](int /*worker*/, std::size_t i) {
+      clearances[i] = {world->nearest_static(centres[i], radii[i]).clearance,
+                       robot_index.nearest(static_cast<int>(i)).clearance};
+    };
+    if (workers) {
+      workers->for_each(n, measure);
+    } else {
+      for (std::size_t i = 0; i < n; ++i) {
+        measure(0, i);
+      }
+    }
     for (std::size_t i = 0; i < n; ++i) {
       Bot& b = bots[i];
-      const double cs = world->nearest_static(centres[i], radii[i]).clearance;
-      const double cr = robot_index.nearest(static_cast<int>(i)).clearance;
+      const double cs = clearances[i].first;
+      const double cr = clearances[i].second;
       b.min_cs = std::min(b.min_cs, cs);
       b.min_cr = std::min(b.min_cr, cr);
       b.last_clearance = std::min(cs, cr);

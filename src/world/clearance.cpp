@@ -148,8 +148,7 @@ double signed_distance(const StaticGeom& g, const Vec2d& p) noexcept {
 void StaticIndex::build(const std::vector<StaticGeom>& geoms, double cell) {
   all_.clear();
   cells_.clear();
-  stamp_.assign(geoms.size(), 0);
-  epoch_ = 0;
+  built_size_ = geoms.size();
   Vec2d lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
   Vec2d hi = -lo;
   for (std::size_t i = 0; i < geoms.size(); ++i) {
@@ -205,16 +204,12 @@ Nearest StaticIndex::nearest(const std::vector<StaticGeom>& geoms, const Vec2d& 
   };
   const int ix = static_cast<int>(std::floor((c.x() - origin_.x()) / cell_));
   const int iy = static_cast<int>(std::floor((c.y() - origin_.y()) / cell_));
-  if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_ || stamp_.size() != geoms.size()) {
+  if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_ || built_size_ != geoms.size()) {
     for (int i : all_) {
       consider(i);
     }
     best.clearance = best_sd - r;
     return best;
-  }
-  if (++epoch_ == 0) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
-    epoch_ = 1;
   }
   auto visit = [&](int x, int y) {
     if (x < 0 || y < 0 || x >= nx_ || y >= ny_) {
@@ -222,11 +217,10 @@ Nearest StaticIndex::nearest(const std::vector<StaticGeom>& geoms, const Vec2d& 
     }
     for (int i : cells_[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
                         static_cast<std::size_t>(x)]) {
-      auto& s = stamp_[static_cast<std::size_t>(i)];
-      if (s != epoch_) {
-        s = epoch_;
-        consider(i);
-      }
+      // a shape listed in several cells is considered again: the minimum and the first
+      // index reaching it (strict <) stay the same, and no per-query scratch is written, so
+      // the seed's workers can query at once
+      consider(i);
     }
   };
   const int kmax = std::max(nx_, ny_);

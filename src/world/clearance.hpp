@@ -76,6 +76,7 @@ class StaticIndex {
   void build(const std::vector<StaticGeom>& geoms, double cell = 1.0);
 
   /// The nearest active shape to the disc (c, r); exact (ring search with a distance bound).
+  /// Writes nothing: safe from several threads at once.
   Nearest nearest(const std::vector<StaticGeom>& geoms, const Vec2d& c, double r) const;
 
  private:
@@ -83,9 +84,8 @@ class StaticIndex {
   Vec2d origin_{0, 0};
   int nx_ = 0, ny_ = 0;
   std::vector<std::vector<int>> cells_;
-  std::vector<int> all_;  ///< every active shape (fallback for queries outside the grid)
-  mutable std::vector<std::uint32_t> stamp_;
-  mutable std::uint32_t epoch_ = 0;
+  std::vector<int> all_;        ///< every active shape (fallback for queries outside the grid)
+  std::size_t built_size_ = 0;  ///< geoms.size() at build(): a query on another set scans all_
 };
 
 /// Uniform-grid broad phase over robot discs, rebuilt every sub-step.

@@ -4,6 +4,7 @@
 // hall with that many robots in crossing traffic at a fixed density; items = robot-steps, so
 // the cost per robot-step at 1,000 robots can be compared with that at 10.
 // BM_WorldStepThreads/<threads>: the same at 1,000 robots on that many threads inside the seed.
+// BM_SeedMemory/<robots>: peak resident memory of a process holding such a hall.
 // BM_BatchSeeds/<jobs>: seeds per second of `vpfsim --scenario narrow_passage` with 1 or 2
 // worker processes (wall-clock time: the work happens in the workers).
 #include <cmath>
@@ -20,6 +21,10 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "run/mission.hpp"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -104,6 +109,38 @@ void BM_WorldStepThreads(benchmark::State& state) {
   world_step(state, 1000, static_cast<int>(state.range(0)));
 }
 
+// BM_SeedMemory/<robots>: the peak resident memory [bytes] of a process that sets up that
+// crossing hall and steps it for 3 ticks (counter rss_bytes); the growth from 1,000 to 4,000
+// robots, over 3,000, is what one more robot costs a worker (issue #21: goal <= 32 kB).
+void BM_SeedMemory(benchmark::State& state) {
+  const int robots = static_cast<int>(state.range(0));
+  const vpf::sim::Scenario s = crossing_hall(robots);  // before the fork: in both processes
+  double rss = 0;
+  for (auto _ : state) {
+    const pid_t child = ::fork();
+    if (child == 0) {
+      vpf::sim::RunOptions o;
+      o.record_trajectory = false;
+      auto sim = std::make_unique<vpf::sim::Simulation>(s, 1, o);
+      for (int tick = 0; tick < 3; ++tick) {
+        (void)sim->step();
+      }
+      std::_Exit(0);
+    }
+    int status = 0;
+
+    struct rusage usage {};
+
+    if (child < 0 || ::wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) ||
+        WEXITSTATUS(status) != 0) {
+      state.SkipWithError("the measuring process failed");
+      return;
+    }
+    rss = static_cast<double>(usage.ru_maxrss) * 1024.0;  // Linux: kilobytes
+  }
+  state.counters["rss_bytes"] = rss;
+}
+
 void BM_BatchSeeds(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
   const int seeds = 40;  // enough work per iteration that process start-up is noise
@@ -128,6 +165,7 @@ void BM_BatchSeeds(benchmark::State& state) {
 
 BENCHMARK(BM_WorldStep)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WorldStepThreads)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SeedMemory)->Arg(1000)->Arg(4000)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BatchSeeds)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 namespace {

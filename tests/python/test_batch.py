@@ -125,7 +125,24 @@ def test_jobs_do_not_change_the_numbers():
     assert list(a.summary["seed"]) == [1, 3, 5]
 
 
+def test_threads_inside_a_seed_do_not_change_the_numbers():
+    a = vpf.run("narrow_passage", seeds=[2], jobs=1, threads=1)
+    b = vpf.run("narrow_passage", seeds=[2], jobs=1, threads=2)
+    assert a.summary_csv == b.summary_csv
+    assert a.trajectory(2).equals(b.trajectory(2))
+    s1 = vpf.Simulation("narrow_passage", seed=2, threads=1)
+    s2 = vpf.Simulation("narrow_passage", seed=2, threads=3)
+    while s1.step():
+        assert s2.step()
+    assert not s2.step()
+    assert s1.result().summary_csv == s2.result().summary_csv == a.summary_csv
+
+
 def test_bad_run_arguments_raise():
+    with pytest.raises(ValueError, match="threads"):
+        vpf.run("narrow_passage", seeds=[0], threads=0)
+    with pytest.raises(ValueError, match="threads"):
+        vpf.Simulation("narrow_passage", threads=True)
     with pytest.raises(ValueError, match="jobs"):
         vpf.run("narrow_passage", seeds=[0], jobs=0)
     with pytest.raises(ValueError, match="seed"):
