@@ -21,6 +21,7 @@
 #include "vpfsim_process.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/resource.h>
@@ -94,6 +95,15 @@ TEST_F(VpfsimE2E, DeterministicAcrossThreadsInsideASeed) {
       run(cat(args, {"--jobs", "1", "--threads", "1", "--out", "t2", "--resume"}), dir_);
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(same_outputs(dir_ / "t1", dir_ / "t2"));
+  // without --jobs, jobs x threads fills the cores and no more
+  const Result d = run(cat(args, {"--threads", "2", "--out", "t4"}), dir_);
+  ASSERT_EQ(d.status, 0) << d.err;
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int jobs = std::min(2, std::max(1, CPU_COUNT(&set) / 2));
+  EXPECT_NE(slurp(dir_ / "t4" / "manifest.json").find("\"jobs\": " + std::to_string(jobs)),
+            std::string::npos);
   const Result bad = run(cat(args, {"--threads", "-1", "--out", "bad"}), dir_);
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--threads"), std::string::npos) << bad.err;
