@@ -252,7 +252,8 @@ class NeighbourTable {
       RayRanges ranges;
       bearing_ranges(scan, count, sorted, bearing[ju], half_width[ju], ranges);
       for (int q = 0; q < ranges.n; ++q) {
-        for (int k = ranges.k0[q]; k < ranges.k1[q]; ++k) {
+        const auto qu = static_cast<std::size_t>(q);
+        for (int k = ranges.k0[qu]; k < ranges.k1[qu]; ++k) {
           T excess;
           if (!excess_over_reach(self, scan, k, centre[ju], reach[ju], excess)) {
             continue;
