@@ -111,11 +111,9 @@ void Radio::tick(double t, const std::vector<RadioState>& robots, Workers* worke
     first_[j + 1] += first_[j];
   }
   by_receiver_.resize(deliveries_.size());
-  {
-    std::vector<std::uint32_t> fill(first_.begin(), first_.end() - 1);
-    for (const auto& d : deliveries_) {
-      by_receiver_[fill[d.first]++] = d.second;
-    }
+  fill_.assign(first_.begin(), first_.end() - 1);
+  for (const auto& d : deliveries_) {
+    by_receiver_[fill_[d.first]++] = d.second;
   }
   const auto receive = [&](int /*worker*/, std::size_t j) {
     const Vec2d at = robots[j].pose.position();
@@ -124,13 +122,7 @@ void Radio::tick(double t, const std::vector<RadioState>& robots, Workers* worke
       (void)tables_[j].receive(due_[by_receiver_[k]].msg, at);
     }
   };
-  if (workers != nullptr) {
-    workers->for_each(n, receive);
-  } else {
-    for (std::size_t j = 0; j < n; ++j) {
-      receive(0, j);
-    }
-  }
+  for_each_index(workers, n, receive);
 }
 
 void Radio::deliver(const Broadcast& b, std::uint32_t q, const std::vector<RadioState>& robots) {

@@ -88,7 +88,7 @@ class Radio {
   // heard, then grouped by receiver (counting sort: each receiver's stay in that order)
   std::vector<Broadcast> due_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> deliveries_;
-  std::vector<std::uint32_t> by_receiver_, first_;
+  std::vector<std::uint32_t> by_receiver_, first_, fill_;
 };
 
 /// The labels of `spec` applied to a scan taken at `pose` at time t: kOracle keeps the world's,

@@ -500,13 +500,7 @@ struct Simulation::Impl {
       clearances[i] = {world->nearest_static(centres[i], radii[i]).clearance,
                        robot_index.nearest(static_cast<int>(i)).clearance};
     };
-    if (workers) {
-      workers->for_each(n, measure);
-    } else {
-      for (std::size_t i = 0; i < n; ++i) {
-        measure(0, i);
-      }
-    }
+    for_each_index(workers.get(), n, measure);
     for (std::size_t i = 0; i < n; ++i) {
       Bot& b = bots[i];
       const double cs = clearances[i].first;
@@ -970,13 +964,9 @@ struct Simulation::Impl {
   /// only followers reach and only outside this phase (a goal seeker has no group).
   void for_each_robot(const std::function<void(int, std::size_t)>& fn) {
     if (workers) {
-      world->prepare_scans();
-      workers->for_each(n, fn);
-      return;
+      world->prepare_scans();  // the workers' scanners see this tick's robots
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      fn(0, i);
-    }
+    for_each_index(workers.get(), n, fn);
   }
 
   /// One tick of run_seed(): each robot senses and is controlled in turn over one scan.

@@ -139,4 +139,17 @@ class Workers {
   std::exception_ptr error_;
 };
 
+/// fn(worker, i) for every i in [0, count): on `workers` when there are some, else in turn on
+/// this thread (worker 0). The one switch between a seed with and without threads.
+inline void for_each_index(Workers* workers, std::size_t count,
+                           const std::function<void(int, std::size_t)>& fn) {
+  if (workers != nullptr) {
+    workers->for_each(count, fn);
+    return;
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    fn(0, i);
+  }
+}
+
 }  // namespace vpf::sim
