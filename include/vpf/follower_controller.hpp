@@ -73,6 +73,7 @@ class FollowerController {
     current_ = 0;
     clock_ = T(0);
     seeking_ = false;
+    seek_delivered_ = false;
     leader_still_time_ = T(0);
   }
 
@@ -122,6 +123,9 @@ class FollowerController {
       return finish(Status::kLeaderUnknown, Mode::kStopped);
     }
     const Params<T>& p = params_;
+    if (is_local_planner(p.method)) {
+      return to_slot_point(pose_W, e, slot, scan, dt, out);
+    }
     if (slot_seek(pose_W, e, slot, scan, dt, out)) {
       return finish(info_.status, info_.mode);
     }
@@ -184,9 +188,7 @@ class FollowerController {
     // a leader held after dead reckoning is taken to stand, as the l-psi law below takes it
     const bool held = e.occluded_time > p.dead_reckon_time;
     leader_still_time_ = held || e.speed < p.est_v_threshold ? leader_still_time_ + dt : T(0);
-    // the robot centre's place when the controlled point sits on the slot, heading as the leader
-    const Vec2<T> target =
-        e.position + slot.range * unit(e.heading + slot.bearing) - p.offset_d * unit(e.heading);
+    const Vec2<T> target = slot_point(e, slot);
     const T distance = (target - pose.position()).norm();
     const bool was = seeking_;
     if (leader_still_time_ < p.slot_seek_time || distance < p.slot_seek_near) {
@@ -200,18 +202,50 @@ class FollowerController {
     if (!was) {
       seek_.set_params(p);  // fresh latches and trap history for this approach
     }
+    seek_step(pose, e, slot, target, scan, dt, out);
+    return true;
+  }
+
+  // the robot centre's place when the controlled point sits on the slot, heading as the leader
+  Vec2<T> slot_point(const LeaderEstimate<T>& e, const FormationSlot<T>& slot) const noexcept {
+    return e.position + slot.range * unit(e.heading + slot.bearing) -
+           params_.offset_d * unit(e.heading);
+  }
+
+  // one step of the goal controller toward `target`; a delivery is no status of a follower
+  void seek_step(const Pose2<T>& pose, const LeaderEstimate<T>& e, const FormationSlot<T>& slot,
+                 const Vec2<T>& target, const RayScan<T, MaxRays>& scan, T dt,
+                 Command<T>& out) noexcept {
     const Status st = seek_.step(pose, target, scan, dt, out);
+    seek_delivered_ = st == Status::kDelivered;
     info_ = seek_.info();
-    info_.status = st == Status::kDelivered ? Status::kOk : st;
+    info_.status = seek_delivered_ ? Status::kOk : st;
     info_.formation_error_l = T(0);
     info_.formation_error_psi = T(0);
-    const Vec2<T> rel = pose.position() + p.offset_d * unit(pose.theta) - e.position;
+    const Vec2<T> rel = pose.position() + params_.offset_d * unit(pose.theta) - e.position;
     if (rel.norm() > T(1e-9)) {
       info_.formation_error_l = rel.norm() - slot.range;
       info_.formation_error_psi =
           wrap(slot.bearing - wrap(std::atan2(rel.y(), rel.x()) - e.heading));
     }
-    return true;
+  }
+
+  // The local planners (issue #23) have no formation law: the slot point is their goal, one
+  // that moves with the leader. Standing on it is no delivery: the goal controller's latch is
+  // let go once the slot has moved on by 2 eps_goal.
+  Status to_slot_point(const Pose2<T>& pose, const LeaderEstimate<T>& e,
+                       const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan, T dt,
+                       Command<T>& out) noexcept {
+    if (!seeking_) {
+      seek_.set_params(params_);
+      seeking_ = true;
+    }
+    const Vec2<T> target = slot_point(e, slot);
+    if (seek_delivered_ && (target - pose.position()).norm() > T(2) * params_.eps_goal) {
+      seek_.reset();
+    }
+    seek_step(pose, e, slot, target, scan, dt, out);
+    return finish(info_.status, info_.mode);
   }
 
   // the estimator of the observed robot: found, or the least recently used one taken over;
@@ -253,6 +287,7 @@ class FollowerController {
   // slot seeking toward a stopped leader's slot
   GoalController<T, MaxRays, MaxClusters> seek_{};
   bool seeking_ = false;
+  bool seek_delivered_ = false;  ///< seek_ has latched its delivery (to_slot_point)
   T leader_still_time_ = T(0);
 };
 

@@ -4,20 +4,23 @@
 /// @file
 /// GoalController: the goal-seeking controller of a leader or a robot travelling alone. The VP
 /// goal law (method.md §2.1-§2.6: attraction, spiral-vortex obstacle terms, robot term, GNRON
-/// fade, heading law) with the optional trap escape (§2.7, detail/escape.hpp), or the APF
-/// baseline (§6.1, detail/apf.hpp); both end in the safety layer (§2.6, detail/safety.hpp).
+/// fade, heading law) with the optional trap escape (§2.7, detail/escape.hpp), or a baseline:
+/// the APF (§6.1, detail/apf.hpp), DWA (detail/dwa.hpp) or VFH+ (detail/vfh.hpp). All of them
+/// end in the safety layer (§2.6, detail/safety.hpp).
 
 #include <algorithm>
 #include <cmath>
 
 #include <vpf/config.hpp>
 #include <vpf/detail/apf.hpp>
+#include <vpf/detail/dwa.hpp>
 #include <vpf/detail/escape.hpp>
 #include <vpf/detail/heading.hpp>
 #include <vpf/detail/obstacles.hpp>
 #include <vpf/detail/rays.hpp>
 #include <vpf/detail/robots.hpp>
 #include <vpf/detail/safety.hpp>
+#include <vpf/detail/vfh.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>
@@ -28,9 +31,9 @@ namespace vpf {
 
 /// Goal-seeking controller for a leader or a robot travelling alone.
 ///
-/// Params::method selects the velocity-potential law (default) or the APF baseline; the VP
+/// Params::method selects the velocity-potential law (default) or a baseline; the VP
 /// ablations are parameters (k_t = 0: no vortex; escape = false: the paper's reactive law;
-/// omega_mode = kPaperSum: the paper's literal heading law). The APF never circulates.
+/// omega_mode = kPaperSum: the paper's literal heading law). The baselines never circulate.
 /// @tparam MaxRays scan capacity; @tparam MaxClusters obstacle clusters kept per tick.
 template <class T, int MaxRays = 360, int MaxClusters = 32>
 class GoalController {
@@ -70,7 +73,9 @@ class GoalController {
     delivered_ = false;
     final_line_ = false;
     last_omega_ = T(0);
+    last_v_ = T(0);
     escape_.reset();
+    vfh_.reset();
   }
 
   /// Parameters in use.
@@ -89,8 +94,10 @@ class GoalController {
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                             const RayScan<T, MaxRays>& scan_in, T dt, Command<T>& out) noexcept {
     out = Command<T>{};
+    const Command<T> in_flight{last_v_, last_omega_};
     const T omega_in_flight = last_omega_;
     last_omega_ = T(0);  // whatever this step returns is what will be in flight next
+    last_v_ = T(0);
     const int episodes = info_.circulation_episodes;
     const bool failed = info_.circulation_failed;
     info_ = StepInfo<T>{};
@@ -120,6 +127,12 @@ class GoalController {
     bool overflow = false;
     if (p.method == Method::kApf) {
       cmd = detail::apf_command(pose_W, goal_W, scan, robot, p, mode);
+    } else if (p.method == Method::kDwa) {
+      // the step's points live on the stack: no controller carries them between ticks
+      detail::ScanPoints<T, MaxRays> points;
+      cmd = detail::dwa_command(pose_W, goal_W, scan, in_flight, p, points, mode);
+    } else if (p.method == Method::kVfh) {
+      cmd = vfh_.command(pose_W, goal_W, scan, in_flight.v, p, mode);
     } else {
       cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow);
     }
@@ -129,6 +142,7 @@ class GoalController {
     cmd.v = detail::safety_limit(scan, p, cmd.v);
     out = detail::bounded(cmd, p);
     last_omega_ = out.omega;
+    last_v_ = out.v;
     return finish(overflow ? Status::kClusterOverflow : Status::kOk, mode);
   }
 
@@ -241,8 +255,10 @@ class GoalController {
   detail::StationaryRobots<T, MaxRays> stationary_{};
   T standing_wait_ = T(0);  // how long a standing robot has been the traffic ahead [s]
   bool delivered_ = false;
-  bool final_line_ = false;  ///< driving straight at the goal (on_final_line)
-  T last_omega_ = T(0);      ///< the turn rate commanded last (still in flight: vp_command)
+  bool final_line_ = false;   ///< driving straight at the goal (on_final_line)
+  T last_omega_ = T(0);       ///< the turn rate commanded last (still in flight: vp_command)
+  T last_v_ = T(0);           ///< the speed commanded last (DWA's window, VFH+'s turn circle)
+  detail::VfhPlus<T> vfh_{};  ///< VFH+'s hysteresis and last direction (method kVfh)
   // trap detection and circulation (§2.7)
   detail::TrapEscape<T, MaxRays, MaxClusters, kMaxHistory> escape_{};
 };

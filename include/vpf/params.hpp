@@ -40,7 +40,15 @@ enum class VortexSign : std::uint8_t {
 enum class Method : std::uint8_t {
   kVelocityPotential = 0,  ///< uniform flow + spiral vortices (the paper)
   kApf = 1,                ///< Khatib-style artificial potential field baseline (§6.1)
+  kDwa = 2,                ///< dynamic window approach baseline (Fox et al. 1997; issue #23)
+  kVfh = 3,                ///< VFH+ baseline (Ulrich & Borenstein 1998; issue #23)
 };
+
+/// The local planners of the head-to-head (issue #23): a follower drives to its slot point
+/// with them as its goal, where the VP and APF laws have the l-psi law.
+constexpr bool is_local_planner(Method m) noexcept {
+  return m == Method::kDwa || m == Method::kVfh;
+}
 
 /// Every gain and threshold of the core. Lengths [m], times [s], speeds [m/s], VP gains [m^2/s].
 /// Get one from default_params() and edit it; validate() before use (step() does too).
@@ -86,6 +94,8 @@ struct Params {
   // datasheet (the simulator takes them from [actuators]). The defaults are an ideal drive.
   T a_brake = T(0);          ///< deceleration the drive is sure to give [m/s^2], >= 0 (0 = at once)
   T command_latency = T(0);  ///< from the scan to the wheels taking a command [s], >= 0
+  T turn_accel = T(0);  ///< angular acceleration the drive gives [rad/s^2], >= 0 (0 = at once);
+                        ///< with a_brake, the dynamic window of kDwa
   // inter-robot term (§3)
   T rho_rr = T(0.5);         ///< inter-robot window on clearance [m], > 0
   T k_nr = T(0.20);          ///< inter-robot normal gain [m^2/s], >= 0
@@ -121,6 +131,20 @@ struct Params {
   T apf_d_star = T(1.0);  ///< conic/quadratic switch distance [m], > 0
   T apf_rho0 = T(0.8);    ///< repulsion range [m], > 0
   T apf_eta = T(0.009);   ///< repulsion gain [m^3/s], >= 0
+  // DWA baseline (issue #23, detail/dwa.hpp; weights: Fox et al. 1997's alpha, beta, gamma)
+  T dwa_horizon = T(2);          ///< arcs are followed, and must be free, this long [s], > 0
+  T dwa_w_heading = T(2);        ///< weight of the goal heading at the arc's end, >= 0
+  T dwa_w_clearance = T(0.2);    ///< weight of the free arc length, >= 0
+  T dwa_w_speed = T(0.2);        ///< weight of the speed, >= 0
+  T dwa_clearance_cap = T(1.0);  ///< free arc length that scores full clearance [m], > 0
+  // VFH+ baseline (issue #23, detail/vfh.hpp; weights: Ulrich & Borenstein 1998's mu1..mu3)
+  T vfh_window = T(2.0);     ///< active window: returns closer than this count [m], > 0
+  T vfh_tau_low = T(0.15);   ///< a sector's density below this frees it, >= 0
+  T vfh_tau_high = T(0.3);   ///< ... above this blocks it (hysteresis), >= vfh_tau_low
+  T vfh_h_m = T(2.0);        ///< density of the chosen sector that stops the robot, > 0
+  T vfh_mu_goal = T(5);      ///< cost weight of the angle to the goal, >= 0
+  T vfh_mu_heading = T(2);   ///< ... to the robot's heading, >= 0
+  T vfh_mu_previous = T(2);  ///< ... to the direction chosen last, >= 0
   // leader-follower (§4)
   T offset_d = T(0.2);          ///< controlled point ahead of the axle d [m], > 0
   T a1 = T(0.8);                ///< separation gain [1/s], > 0
@@ -185,8 +209,13 @@ template <class T>
       positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
       non_negative(p.traffic_clearance) && non_negative(p.traffic_patience) &&
       non_negative(p.stationary_time) && non_negative(p.stall_time) && positive(p.apf_d_star) &&
-      positive(p.apf_rho0) && non_negative(p.apf_eta) && positive(p.offset_d) && positive(p.a1) &&
-      positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
+      positive(p.apf_rho0) && non_negative(p.apf_eta) && non_negative(p.turn_accel) &&
+      positive(p.dwa_horizon) && non_negative(p.dwa_w_heading) && non_negative(p.dwa_w_clearance) &&
+      non_negative(p.dwa_w_speed) && positive(p.dwa_clearance_cap) && positive(p.vfh_window) &&
+      non_negative(p.vfh_tau_low) && non_negative(p.vfh_tau_high) &&
+      p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) && non_negative(p.vfh_mu_goal) &&
+      non_negative(p.vfh_mu_heading) && non_negative(p.vfh_mu_previous) && positive(p.offset_d) &&
+      positive(p.a1) && positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
       non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
       positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&

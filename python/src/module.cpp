@@ -453,7 +453,9 @@ PYBIND11_MODULE(_vpf, m) {
   // ---- enums and parameters
   py::enum_<vpf::Method>(m, "Method", "Which law drives a goal-seeking robot")
       .value("VELOCITY_POTENTIAL", vpf::Method::kVelocityPotential)
-      .value("APF", vpf::Method::kApf);
+      .value("APF", vpf::Method::kApf)
+      .value("DWA", vpf::Method::kDwa)
+      .value("VFH", vpf::Method::kVfh);
   py::enum_<vpf::ObstacleMode>(m, "ObstacleMode", "Which obstacle clusters contribute")
       .value("ALL_CLUSTERS", vpf::ObstacleMode::kAllClusters)
       .value("CLOSEST", vpf::ObstacleMode::kClosest);
@@ -567,6 +569,26 @@ PYBIND11_MODULE(_vpf, m) {
       .def_readwrite("apf_d_star", &P::apf_d_star, "conic/quadratic switch distance [m], > 0")
       .def_readwrite("apf_rho0", &P::apf_rho0, "repulsion range [m], > 0")
       .def_readwrite("apf_eta", &P::apf_eta, "repulsion gain [m^3/s], >= 0")
+      .def_readwrite("turn_accel", &P::turn_accel,
+                     "angular acceleration the drive gives [rad/s^2], >= 0 (0 = at once)")
+      .def_readwrite("dwa_horizon", &P::dwa_horizon,
+                     "DWA: arcs are followed, and must be free, this long [s], > 0")
+      .def_readwrite("dwa_w_heading", &P::dwa_w_heading, "DWA: weight of the goal heading, >= 0")
+      .def_readwrite("dwa_w_clearance", &P::dwa_w_clearance,
+                     "DWA: weight of the free arc length, >= 0")
+      .def_readwrite("dwa_w_speed", &P::dwa_w_speed, "DWA: weight of the speed, >= 0")
+      .def_readwrite("dwa_clearance_cap", &P::dwa_clearance_cap,
+                     "DWA: free arc length that scores full clearance [m], > 0")
+      .def_readwrite("vfh_window", &P::vfh_window, "VFH+: returns closer than this count [m], > 0")
+      .def_readwrite("vfh_tau_low", &P::vfh_tau_low, "VFH+: density that frees a sector, >= 0")
+      .def_readwrite("vfh_tau_high", &P::vfh_tau_high,
+                     "VFH+: density that blocks a sector, >= vfh_tau_low")
+      .def_readwrite("vfh_h_m", &P::vfh_h_m, "VFH+: density that stops the robot, > 0")
+      .def_readwrite("vfh_mu_goal", &P::vfh_mu_goal, "VFH+: cost weight of the goal angle, >= 0")
+      .def_readwrite("vfh_mu_heading", &P::vfh_mu_heading,
+                     "VFH+: cost weight of the heading angle, >= 0")
+      .def_readwrite("vfh_mu_previous", &P::vfh_mu_previous,
+                     "VFH+: cost weight of the angle to the last direction, >= 0")
       .def_readwrite("offset_d", &P::offset_d, "controlled point ahead of the axle d [m], > 0")
       .def_readwrite("a1", &P::a1, "separation gain [1/s], > 0")
       .def_readwrite("a2", &P::a2, "bearing gain [1/s], > 0")

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "common/rng.hpp"
+#include "scenario/params.hpp"
 
 namespace vpf::sim {
 
@@ -20,27 +21,9 @@ vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period)
   // drive's datasheet (an ideal drive, a_max = 0, stops at once)
   p.a_brake = spec.actuators.a_max;
   p.command_latency = spec.actuators.latency;
-  const std::string& c = spec.controller;
-  if (c != "vpf" && !c.empty()) {
-    p.stationary_time = 0;  // the paper's laws and the APF: every robot keeps right (§3)
-  }
-  if (c == "vpf") {
-    p.method = vpf::Method::kVelocityPotential;
-    p.escape = true;
-  } else if (c == "vpf-reactive") {
-    p.method = vpf::Method::kVelocityPotential;
-    p.escape = false;
-  } else if (c == "vpf-paper") {
-    p.method = vpf::Method::kVelocityPotential;
-    p.omega_mode = vpf::OmegaMode::kPaperSum;
-    p.escape = false;
-  } else if (c == "vpf-kt0") {
-    p.method = vpf::Method::kVelocityPotential;
-    p.k_t = 0;
-    p.escape = false;
-  } else if (c == "apf") {
-    p.method = vpf::Method::kApf;
-    p.escape = false;
+  p.turn_accel = spec.actuators.alpha_max;
+  if (!spec.controller.empty()) {
+    loader::apply_controller_name(spec.controller, p);  // followers too: the loader skips them
   }
   return p;
 }

@@ -23,10 +23,9 @@
 
 namespace vpf::sim {
 
-/// The controller parameters of `spec` with the switches its controller name implies:
-/// "vpf" escape on; "vpf-reactive" escape off; "vpf-paper" paper_sum omega, escape off;
-/// "vpf-kt0" k_t = 0, escape off; "apf" the APF law, escape off. Unknown names keep the
-/// parameters as given. control_period is set to the scenario's T_c.
+/// The controller parameters of `spec` with the switches its controller name implies
+/// (loader::apply_controller_name, for followers too), the drive's figures (a_brake,
+/// turn_accel, command_latency) from its [actuators], and control_period the scenario's T_c.
 vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period);
 
 /// Start poses of this seed: start +/- start_xy (uniform) and +/- start_theta, or y uniform in

@@ -114,7 +114,9 @@ void emit_shape(Emitter& e, const Shape& s) {
 }
 
 void emit_params(Emitter& e, const vpf::Params<double>& p) {
-  e.str("method", p.method == vpf::Method::kApf ? "apf" : "vp");
+  constexpr std::array<const char*, 4> kMethods{"vp", "apf", "dwa", "vfh"};
+  const auto m = static_cast<std::size_t>(p.method);
+  e.str("method", m < kMethods.size() ? kMethods[m] : "vp");
   for (const ParamField& f : param_fields()) {
     std::string k = f.key;
     if (f.range == Range::kAngle) {

@@ -58,6 +58,18 @@ const std::vector<ParamField>& param_fields() {
       {"apf_d_star", &P::apf_d_star, Range::kPositive},
       {"apf_rho0", &P::apf_rho0, Range::kPositive},
       {"apf_eta", &P::apf_eta, Range::kNonNegative},
+      {"dwa_horizon", &P::dwa_horizon, Range::kPositive},
+      {"dwa_w_heading", &P::dwa_w_heading, Range::kNonNegative},
+      {"dwa_w_clearance", &P::dwa_w_clearance, Range::kNonNegative},
+      {"dwa_w_speed", &P::dwa_w_speed, Range::kNonNegative},
+      {"dwa_clearance_cap", &P::dwa_clearance_cap, Range::kPositive},
+      {"vfh_window", &P::vfh_window, Range::kPositive},
+      {"vfh_tau_low", &P::vfh_tau_low, Range::kNonNegative},
+      {"vfh_tau_high", &P::vfh_tau_high, Range::kNonNegative},
+      {"vfh_h_m", &P::vfh_h_m, Range::kPositive},
+      {"vfh_mu_goal", &P::vfh_mu_goal, Range::kNonNegative},
+      {"vfh_mu_heading", &P::vfh_mu_heading, Range::kNonNegative},
+      {"vfh_mu_previous", &P::vfh_mu_previous, Range::kNonNegative},
       {"offset_d", &P::offset_d, Range::kPositive},
       {"a1", &P::a1, Range::kPositive},
       {"a2", &P::a2, Range::kPositive},
@@ -137,12 +149,14 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
     if (name == nullptr) {
       it->fail(name_forbidden_why);
     }
-    const std::size_t k = it->choice({"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv"});
-    *name = controller_names()[k];
+    const std::vector<std::string> names = controller_names();
+    *name = names[it->choice(names)];
   }
-  const std::string by_name =
-      "is set by the controller name (name = \"vpf\" | \"vpf-reactive\" | "
-      "\"vpf-paper\" | \"vpf-kt0\" | \"apf\" | \"agv\"), not directly";
+  std::string by_name = "is set by the controller name (name = ";
+  for (const std::string& n : controller_names()) {
+    by_name += (n == "vpf" ? "\"" : " | \"") + n + "\"";
+  }
+  by_name += "), not directly";
   tab.finish({{"method", by_name},
               {"escape", by_name},
               {"control_period", "is run.control_period (one period for every robot)"},
@@ -153,7 +167,7 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
 void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
   p.method = vpf::Method::kVelocityPotential;
   if (name != "vpf") {
-    p.stationary_time = 0;  // the paper's laws and the APF: every robot keeps right (§3)
+    p.stationary_time = 0;  // the paper's laws and the baselines: every robot keeps right (§3)
   }
   if (name == "vpf") {
     p.escape = true;
@@ -167,6 +181,12 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
     p.escape = false;
   } else if (name == "apf") {
     p.method = vpf::Method::kApf;
+    p.escape = false;
+  } else if (name == "dwa") {
+    p.method = vpf::Method::kDwa;
+    p.escape = false;
+  } else if (name == "vfh") {
+    p.method = vpf::Method::kVfh;
     p.escape = false;
   }
   // "agv": the route follower (vpf/agv.hpp) reads only its own fields; nothing to switch

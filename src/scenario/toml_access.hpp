@@ -170,20 +170,20 @@ struct Item {
 
   /// One of `choices`; returns its index.
   std::size_t choice(std::initializer_list<const char*> choices) const {
+    return choice(std::vector<std::string>(choices.begin(), choices.end()));
+  }
+
+  std::size_t choice(const std::vector<std::string>& choices) const {
     const std::string s = string();
-    std::size_t i = 0;
     std::string list;
-    std::vector<std::string> names;
-    for (const char* c : choices) {
-      if (s == c) {
+    for (std::size_t i = 0; i < choices.size(); ++i) {
+      if (s == choices[i]) {
         return i;
       }
-      list += (i == 0 ? "" : ", ") + std::string("\"") + c + "\"";
-      names.emplace_back(c);
-      ++i;
+      list += (i == 0 ? "" : ", ") + std::string("\"") + choices[i] + "\"";
     }
     fail("unknown value \"" + s + "\" (expected one of " + list + ")" +
-         did_you_mean(s, names, "\""));
+         did_you_mean(s, choices, "\""));
   }
 };
 

@@ -1,7 +1,9 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 // BM_ControllerStep/<rays> (double) and BM_ControllerStepFloat/<rays>: one VP controller
-// step with a wall, a corner and a robot in view. Items = controller steps.
+// step with a wall, a corner and a robot in view. BM_ControllerStepDwa/<rays> and
+// BM_ControllerStepVfh/<rays>: the same step of the DWA and VFH+ baselines (issue #23), to be
+// read next to BM_ControllerStep/360. Items = controller steps.
 #include <benchmark/benchmark.h>
 
 #include <vpf/controller.hpp>
@@ -11,13 +13,16 @@
 namespace {
 
 template <class T, int N>
-void controller_step(benchmark::State& state) {
+void controller_step(benchmark::State& state,
+                     vpf::Method method = vpf::Method::kVelocityPotential) {
   const int rays = static_cast<int>(state.range(0));
   const auto walls = vpf::testing::trap("U3");
   const vpf::Pose2<T> pose{T(4.6), T(0.4), T(0.3)};
   vpf::RayScan<T, N> scan;
   vpf::testing::scan_at(pose, walls, {vpf::testing::Disc{5.2, 0.9, 0.25, 1}}, scan, rays);
-  vpf::GoalController<T, N> ctl;
+  vpf::Params<T> params = vpf::default_params<T>();
+  params.method = method;
+  vpf::GoalController<T, N> ctl(params);
   const vpf::Vec2<T> goal(T(9), T(0));
   vpf::Command<T> cmd;
   for (auto _ : state) {
@@ -35,8 +40,18 @@ void BM_ControllerStepFloat(benchmark::State& state) {
   controller_step<float, 360>(state);
 }
 
+void BM_ControllerStepDwa(benchmark::State& state) {
+  controller_step<double, 360>(state, vpf::Method::kDwa);
+}
+
+void BM_ControllerStepVfh(benchmark::State& state) {
+  controller_step<double, 360>(state, vpf::Method::kVfh);
+}
+
 }  // namespace
 
 BENCHMARK(BM_ControllerStep)->Arg(64)->Arg(360);
+BENCHMARK(BM_ControllerStepDwa)->Arg(360);
+BENCHMARK(BM_ControllerStepVfh)->Arg(360);
 BENCHMARK(BM_ControllerStepFloat)->Arg(64)->Arg(360);
 BENCHMARK_MAIN();

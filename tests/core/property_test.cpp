@@ -91,7 +91,7 @@ void fill_random_scan(Gen& g, RayScan<T, N>& s) {
 template <class T>
 Params<T> random_params(Gen& g) {
   Params<T> p = default_params<T>();
-  p.method = g.below(3) == 0 ? Method::kApf : Method::kVelocityPotential;
+  p.method = static_cast<Method>(g.below(5));  // 4: not an enumerator, the VP law
   p.escape = g.below(2) == 0;
   p.omega_mode = g.below(3) == 0 ? OmegaMode::kPaperSum : OmegaMode::kResultant;
   p.speed_mode = g.below(3) == 0 ? SpeedMode::kMagnitude : SpeedMode::kProjection;

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   vpf::fuzz::Input in(data, size);
   vpf::Params<double> p = vpf::default_params<double>();
   const std::uint8_t flags = in.byte();
-  p.method = (flags & 1) ? vpf::Method::kApf : vpf::Method::kVelocityPotential;
+  // bits 0, 6, 7: the law (VP, APF, DWA, VFH+; 4..7 are no enumerator: the VP law)
+  p.method = static_cast<vpf::Method>((flags & 1) | ((flags >> 5) & 6));
   p.escape = (flags & 2) != 0;
   p.omega_mode = (flags & 4) ? vpf::OmegaMode::kPaperSum : vpf::OmegaMode::kResultant;
   p.gap_close = (flags & 8) != 0;
