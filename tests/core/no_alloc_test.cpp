@@ -24,6 +24,12 @@ void* operator new(std::size_t n) {
   throw std::bad_alloc();
 }
 
+// GCC 12 inlines these into the test body and then takes the replaced operator new's malloc
+// for the library's: -Wmismatched-new-delete is a false positive here
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
 void operator delete(void* p) noexcept {
   std::free(p);
 }
@@ -31,6 +37,9 @@ void operator delete(void* p) noexcept {
 void operator delete(void* p, std::size_t) noexcept {
   std::free(p);
 }
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 
 // NOLINTEND(cppcoreguidelines-no-malloc)
 
@@ -42,6 +51,13 @@ TEST(NoAlloc, StepsAllocateNothing) {
   RayScan<double, 360> scan;
   testing::scan_at(Pose2<double>{4.5, 0.3, 0.2}, walls, {testing::Disc{5, 1, 0.25, 3}}, scan);
   GoalController<double, 360> goal;
+  Params<double> dwa = default_params<double>(), vfh = dwa;
+  dwa.method = Method::kDwa;
+  vfh.method = Method::kVfh;
+  GoalController<double, 360> goal_dwa(dwa), goal_vfh(vfh);
+  Params<float> dwa_follower = default_follower_params<float>();
+  dwa_follower.method = Method::kDwa;
+  FollowerController<float, 360> follower_dwa(dwa_follower);
   FollowerController<float, 360> follower;
   RayScan<float, 360> scan_f;
   testing::scan_at(Pose2<float>{4.5f, 0.3f, 0.2f}, walls, {}, scan_f);
@@ -53,9 +69,13 @@ TEST(NoAlloc, StepsAllocateNothing) {
   for (int i = 0; i < 200; ++i) {
     Command<double> c;
     (void)goal.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
+    (void)goal_dwa.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
+    (void)goal_vfh.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
     Command<float> cf;
     (void)follower.step(Pose2<float>{4.5f, 0.3f, 0.2f}, z, FormationSlot<float>{}, scan_f, 0.1f,
                         cf);
+    (void)follower_dwa.step(Pose2<float>{4.5f, 0.3f, 0.2f}, z, FormationSlot<float>{}, scan_f, 0.1f,
+                            cf);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
   // the counter works: a vector allocates
