@@ -13,6 +13,7 @@
 
 #include <vpf/controller.hpp>
 #include <vpf/detail/rays.hpp>
+#include <vpf/detail/route.hpp>
 #include <vpf/detail/safety.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
@@ -92,7 +93,7 @@ class AgvController {
       delivered_ = true;
       return finish(Status::kDelivered, Mode::kDelivered);
     }
-    advance(pos);
+    segment_ = detail::advance_segment(route_.data(), count_, segment_, pos);
     // safety: anything (static or robot) within the safety distance ahead stops the vehicle
     for (int k = 0; k < scan.count; ++k) {
       T r;
@@ -107,7 +108,8 @@ class AgvController {
       }
     }
     // pure pursuit toward the look-ahead point on the route
-    const Vec2<T> target = lookahead(pos);
+    const Vec2<T> target =
+        detail::route_lookahead(route_.data(), count_, segment_, pos, p.agv_lookahead);
     const Vec2<T> d = target - pos;
     const T dth = d.norm() > T(1e-9) ? wrap(std::atan2(d.y(), d.x()) - pose_W.theta) : T(0);
     const T to_end = (end - pos).norm();
@@ -124,41 +126,6 @@ class AgvController {
     info_.status = s;
     info_.mode = m;
     return s;
-  }
-
-  // move to the next segment once the projection passes the end of the current one
-  void advance(const Vec2<T>& pos) noexcept {
-    while (segment_ < count_ - 2) {
-      const Vec2<T>& a = route_[static_cast<std::size_t>(segment_)];
-      const Vec2<T>& b = route_[static_cast<std::size_t>(segment_ + 1)];
-      const Vec2<T> ab = b - a;
-      const T l2 = ab.squaredNorm();
-      if (l2 > T(0) && (pos - a).dot(ab) / l2 < T(1)) {
-        break;
-      }
-      ++segment_;
-    }
-  }
-
-  // the point agv_lookahead further along the route from the projection on the segment
-  Vec2<T> lookahead(const Vec2<T>& pos) const noexcept {
-    const Vec2<T>& a0 = route_[static_cast<std::size_t>(segment_)];
-    const Vec2<T>& b0 = route_[static_cast<std::size_t>(segment_ + 1)];
-    const Vec2<T> ab = b0 - a0;
-    const T l2 = ab.squaredNorm();
-    const T u = l2 > T(0) ? clamp((pos - a0).dot(ab) / l2, T(0), T(1)) : T(1);
-    Vec2<T> at = a0 + u * ab;
-    T left = params_.agv_lookahead;
-    for (int s = segment_; s < count_ - 1; ++s) {
-      const Vec2<T>& b = route_[static_cast<std::size_t>(s + 1)];
-      const T len = (b - at).norm();
-      if (len >= left) {
-        return at + (b - at) * (left / len);
-      }
-      left -= len;
-      at = b;
-    }
-    return route_[static_cast<std::size_t>(count_ - 1)];
   }
 
   Params<T> params_{};

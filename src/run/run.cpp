@@ -91,6 +91,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "common/rng.hpp"
+#include "run/amr.hpp"
 #include "run/mission.hpp"
 #include "run/radio.hpp"
 #include "run/robot_model.hpp"
@@ -145,7 +146,8 @@ struct Bot {
   vpf::Params<double> params;
   std::unique_ptr<GoalCtl> goal_ctl;
   std::unique_ptr<FollowCtl> follow_ctl;
-  std::unique_ptr<AgvCtl> agv_ctl;  ///< controller "agv": the route follower (issue #8)
+  std::unique_ptr<AgvCtl> agv_ctl;    ///< controller "agv": the route follower (issue #8)
+  std::unique_ptr<AmrNavigator> amr;  ///< controller "amr": its path on the map (issue #23)
   Rng laser_rng{0, 0, Purpose::kLaser};
   Rng leader_rng{0, 0, Purpose::kLeader};
   Rng chain_rng{0, 0, Purpose::kChain};
@@ -226,6 +228,7 @@ struct Simulation::Impl {
   long max_ticks = 0;
   std::vector<Pose2d> starts;
   std::unique_ptr<World> world;
+  std::unique_ptr<AmrMaps> amr_maps;  ///< the plant's map for controller "amr" (issue #23)
   std::vector<Bot> bots;
   std::vector<std::unique_ptr<Manager>> managers;
   std::vector<Vec2d> centres;
@@ -367,6 +370,16 @@ struct Simulation::Impl {
         b.follow_ctl = std::make_unique<FollowCtl>(b.params);
       } else {
         b.goal_ctl = std::make_unique<GoalCtl>(b.params);
+        if (b.spec->controller == "amr" && b.spec->has_goal) {
+          if (!amr_maps) {
+            amr_maps =
+                std::make_unique<AmrMaps>(world->geoms(), scenario.world_min, scenario.world_max);
+          }
+          const double r = b.params.radius, stop = b.params.c_stop;
+          b.amr = std::make_unique<AmrNavigator>(
+              *amr_maps, std::vector<double>{r + stop + kAmrMargin, r + stop, r},
+              starts[i].position(), b.spec->goal);
+        }
       }
       b.target = b.leader;
       b.stuck_anchor.reset(starts[i].position(), 0);
@@ -546,9 +559,10 @@ struct Simulation::Impl {
                                   " is not a robot of the scenario");
     }
     const Bot& b = bots[static_cast<std::size_t>(r)];
-    if (b.agv_ctl) {
-      throw std::invalid_argument("run_seed: robot " + b.spec->name +
-                                  ": controller agv cannot be tapped (goal seekers and followers)");
+    if (b.agv_ctl || b.amr) {
+      throw std::invalid_argument("run_seed: robot " + b.spec->name + ": controller " +
+                                  b.spec->controller +
+                                  " cannot be tapped (goal seekers and followers)");
     }
     if (options.controller_tap->replaces() && b.follow_ctl) {
       throw std::invalid_argument("run_seed: robot " + b.spec->name +
@@ -563,7 +577,8 @@ struct Simulation::Impl {
       st = b.agv_ctl->step(pose, scan, tc, b.cmd);
       b.mode = b.agv_ctl->info().mode;
     } else {
-      st = b.goal_ctl->step(pose, b.spec->goal, scan, tc, b.cmd);
+      const Vec2d goal = b.amr ? b.amr->waypoint(pose, t, scan) : b.spec->goal;
+      st = b.goal_ctl->step(pose, goal, scan, tc, b.cmd);
       const auto& info = b.goal_ctl->info();
       if (info.mode == vpf::Mode::kCirculate && b.mode != vpf::Mode::kCirculate) {
         ++b.circ_episodes;
@@ -1225,6 +1240,13 @@ std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
                                                     : sizeof(GoalCtl);
   }
   bytes += kPerShape * (scenario.obstacles.size() + scenario.stations.size());
+  // controller "amr": up to three maps of a byte per cell, and a copy while it replans
+  if (std::any_of(scenario.robots.begin(), scenario.robots.end(), [](const auto& r) {
+        return r.controller == "amr";
+      })) {
+    bytes += static_cast<std::uint64_t>(
+        4 * route_grid_cells(scenario.world_min, scenario.world_max, kAmrCell));
+  }
   return bytes;
 }
 

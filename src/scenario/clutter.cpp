@@ -12,6 +12,7 @@
 #include <string>
 
 #include "common/rng.hpp"
+#include "world/occupancy.hpp"
 
 namespace vpf::sim {
 
@@ -40,15 +41,6 @@ double shape_area(const Shape& s) {
       return 0;
   }
   return 0;
-}
-
-/// The route grid's cell: `cell`, doubled until the grid has at most 4e6 cells.
-double route_cell(const Vec2d& span, double cell) {
-  double h = cell > 0 ? cell : 0.05;
-  while ((span.x() / h + 1) * (span.y() / h + 1) > 4e6) {
-    h *= 2;
-  }
-  return h;
 }
 
 /// The start-target pairs the clutter route check joins.
@@ -91,7 +83,7 @@ std::vector<StaticGeom> scenario_geoms(const Scenario& s) {
 
 double route_grid_cells(const Vec2d& lo, const Vec2d& hi, double cell) {
   const Vec2d span = hi - lo;
-  const double h = route_cell(span, cell);
+  const double h = grid_cell(span, cell);
   return std::max(1.0, std::ceil(span.x() / h)) * std::max(1.0, std::ceil(span.y() / h));
 }
 
@@ -136,24 +128,17 @@ bool route_exists(const std::vector<StaticGeom>& geoms, const Vec2d& lo, const V
   if (pairs.empty()) {
     return true;
   }
-  const Vec2d span = hi - lo;
-  const double h = route_cell(span, cell);
-  const int nx = std::max(1, static_cast<int>(std::ceil(span.x() / h)));
-  const int ny = std::max(1, static_cast<int>(std::ceil(span.y() / h)));
-  StaticIndex index;
-  index.build(geoms, 1.0);
+  const OccupancyGrid grid(geoms, lo, hi, inflation, cell);
+  const int nx = grid.nx(), ny = grid.ny();
+  const double h = grid.cell();
   const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   std::vector<int> label(n, -1);  // -2 blocked, -1 unvisited, >= 0 component
   auto centre = [&](int x, int y) {
-    return Vec2d(lo.x() + (x + 0.5) * h, lo.y() + (y + 0.5) * h);
+    return grid.centre(x, y);
   };
-  for (int y = 0; y < ny; ++y) {
-    for (int x = 0; x < nx; ++x) {
-      const Nearest q = index.nearest(geoms, centre(x, y), 0.0);
-      if (q.clearance < inflation) {
-        label[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) +
-              static_cast<std::size_t>(x)] = -2;
-      }
+  for (std::size_t k = 0; k < n; ++k) {
+    if (grid.blocked(k)) {
+      label[k] = -2;
     }
   }
   // connected components (4-neighbour flood fill)

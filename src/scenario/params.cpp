@@ -182,7 +182,7 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
   } else if (name == "apf") {
     p.method = vpf::Method::kApf;
     p.escape = false;
-  } else if (name == "dwa") {
+  } else if (name == "dwa" || name == "amr") {  // amr: the DWA on the map's path (run/amr.hpp)
     p.method = vpf::Method::kDwa;
     p.escape = false;
   } else if (name == "vfh") {

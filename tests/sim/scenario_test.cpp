@@ -303,7 +303,7 @@ TEST(ScenarioTest, ClutterAndDynamicObstacleAndWarehouse) {
 TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
   EXPECT_EQ(sim::controller_names(),
             (std::vector<std::string>{"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv",
-                                      "dwa", "vfh"}));
+                                      "dwa", "vfh", "amr"}));
   for (const auto& name : sim::controller_names()) {
     if (name == "agv") {
       continue;  // AgvControllerAppliesToFollowersToo
@@ -314,7 +314,7 @@ TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
     EXPECT_EQ(s.robots[0].controller, name);
     EXPECT_EQ(p.escape, name == "vpf");
     EXPECT_EQ(p.method == Method::kApf, name == "apf");
-    EXPECT_EQ(p.method == Method::kDwa, name == "dwa");
+    EXPECT_EQ(p.method == Method::kDwa, name == "dwa" || name == "amr");
     EXPECT_EQ(p.method == Method::kVfh, name == "vfh");
     EXPECT_EQ(p.omega_mode == OmegaMode::kPaperSum, name == "vpf-paper");
     EXPECT_EQ(p.k_t == 0.0, name == "vpf-kt0");

@@ -44,7 +44,8 @@ struct ScenarioInfo {
 
 /// Controllers selectable with --controller (method.md §2, §6.1; issue #6).
 /// "vpf" (escape on), "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv" (the route follower
-/// of vpf/agv.hpp; issue #8), "dwa" and "vfh" (the local planners of issue #23).
+/// of vpf/agv.hpp; issue #8), "dwa" and "vfh" (the local planners of issue #23), "amr" (a path
+/// planned on the plant's map, followed by the DWA; src/run/amr.hpp).
 std::vector<std::string> controller_names();
 
 /// Built-in scenarios, sorted by name.
