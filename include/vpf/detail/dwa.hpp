@@ -85,11 +85,17 @@ T free_arc_length(T v, T omega, const Vec2<T>& q, T r_safe) noexcept {
   const T rho = v / omega;
   const T radius = std::abs(rho);
   const Vec2<T> d = q - Vec2<T>(T(0), rho);
-  const T dist = d.norm();
+  // |dist - radius| >= r_safe: the circle never comes within r_safe (no root needed)
+  const T dist2 = d.squaredNorm();
+  const T outer = radius + r_safe, inner = radius - r_safe;
+  if (!(dist2 < outer * outer) || (inner > T(0) && !(dist2 > inner * inner))) {
+    return inf;
+  }
+  const T dist = std::sqrt(dist2);
   if (!(dist > T(0))) {
     return inf;
   }
-  const T cos_delta = (radius * radius + dist * dist - r2) / (T(2) * radius * dist);
+  const T cos_delta = (radius * radius + dist2 - r2) / (T(2) * radius * dist);
   if (!(cos_delta < T(1))) {
     return inf;
   }
