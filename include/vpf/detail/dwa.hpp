@@ -9,7 +9,8 @@
 /// from the command it gave last (a_brake, turn_accel; an ideal drive reaches every command),
 /// follows each one's circular arc over dwa_horizon and drops every arc on which the robot's
 /// disc (radius + c_stop) would touch a return of the scan, static or robot alike: DWA knows
-/// no classes. Among the arcs left it takes the best
+/// no classes (a return already within c_stop may not come closer: point_margin). A turn on
+/// the spot is admissible unless a return touches the body. Among the arcs left it takes the best
 ///   G(v, omega) = dwa_w_heading * heading + dwa_w_clearance * clearance + dwa_w_speed * speed,
 ///   heading   = 1 - |bearing of the goal seen from the arc's end - heading there| / pi,
 ///   clearance = min(free arc length, dwa_clearance_cap) / dwa_clearance_cap,
@@ -18,7 +19,7 @@
 /// Standing is no arc: a robot that faces the goal would score best by standing in front of
 /// whatever is in the way, so the commands with v = 0 are taken only when no moving arc is
 /// free, and then the one that turns the robot toward the goal best (the rotate-in-place
-/// recovery of common implementations).
+/// recovery of common implementations), or away from a return inside the margin ahead.
 /// The top speed is slowed near the goal by the same 1 - exp(-rho_G / rho_GR) as the VP
 /// attraction. The free arc length is exact (disc against point, no time stepping).
 
@@ -106,6 +107,36 @@ T free_arc_length(T v, T omega, const Vec2<T>& q, T r_safe) noexcept {
   return to_edge <= T(0) ? T(0) : radius * to_edge;
 }
 
+/// The distance the robot's centre must keep from the return q (robot frame): r_safe, or for a
+/// return already inside it (the laser's noise puts one there beside a wall) a little less than
+/// it is now, not below the body radius: an arc may not take the robot closer to it, but may
+/// take it away. Without this no arc, not even a turn on the spot, was admissible beside a
+/// wall within c_stop, and the robot stood there for good (transfer_2, issue #23).
+template <class T>
+T point_margin(const Vec2<T>& q, T radius, T r_safe) noexcept {
+  const T d2 = q.squaredNorm();
+  if (!(d2 < r_safe * r_safe)) {
+    return r_safe;
+  }
+  return std::max(radius, std::sqrt(d2) - T(1e-3));
+}
+
+/// The nearest of the points ahead (x > 0) within r_safe of the centre, or -1.
+template <class T, int N>
+int nearest_ahead(const ScanPoints<T, N>& points, T r_safe) noexcept {
+  int k_best = -1;
+  T best = r_safe * r_safe;
+  for (int k = 0; k < points.count; ++k) {
+    const Vec2<T>& q = points.p[static_cast<std::size_t>(k)];
+    const T d2 = q.squaredNorm();
+    if (q.x() > T(0) && d2 < best) {
+      best = d2;
+      k_best = k;
+    }
+  }
+  return k_best;
+}
+
 /// Pose reached from the origin (heading +x) after time t at (v, omega).
 template <class T>
 Pose2<T> arc_pose(T v, T omega, T t) noexcept {
@@ -162,8 +193,9 @@ Command<T> dwa_command(const Pose2<T>& pose, const Vec2<T>& goal, const RayScan<
       bool admissible = true;
       for (int k = 0; k < points.count && admissible; ++k) {
         const Vec2<T>& q = points.p[static_cast<std::size_t>(k)];
-        const T l = v > T(0) ? free_arc_length(v, w, q, r_safe)
-                             : (q.squaredNorm() < r_safe * r_safe ? T(0) : free_len);
+        const T r_q = point_margin(q, p.radius, r_safe);
+        const T l = v > T(0) ? free_arc_length(v, w, q, r_q)
+                             : (q.squaredNorm() < p.radius * p.radius ? T(0) : free_len);
         free_len = std::min(free_len, l);
         admissible = v > T(0) ? free_len >= need : free_len > T(0);
       }
@@ -193,6 +225,13 @@ Command<T> dwa_command(const Pose2<T>& pose, const Vec2<T>& goal, const RayScan<
   if (!(best > -std::numeric_limits<T>::infinity()) &&
       best_standing > -std::numeric_limits<T>::infinity()) {
     cmd = standing;
+    // a return inside the margin ahead blocks every arc: turning toward the goal keeps facing
+    // it, so the turn goes away from it until an arc opens (two robots that started side by
+    // side within c_stop stood there for good otherwise: transfer_2, issue #23)
+    const int k = nearest_ahead(points, r_safe);
+    if (k >= 0) {
+      cmd.omega = points.p[static_cast<std::size_t>(k)].y() > T(0) ? w_lo : w_hi;
+    }
   }
   for (int k = 0; k < points.count; ++k) {
     if (points.p[static_cast<std::size_t>(k)].norm() - p.radius < p.rho_or) {
