@@ -29,7 +29,7 @@ namespace vpf::fw {
 
 inline constexpr char kMagic[8] = {'v', 'p', 'f', 'c', 't', 'l', '\0', '\0'};
 inline constexpr std::uint32_t kVersion =
-    3;  ///< 2: a_brake, command_latency (issue #19); 3: DWA, VFH+
+    4;  ///< 2: a_brake, command_latency (issue #19); 3: DWA, VFH+; 4: ORCA
 inline constexpr std::uint32_t kTickMarker = 0x4B434954u;   ///< "TICK"
 inline constexpr std::uint32_t kEndMarker = 0x20444E45u;    ///< "END "
 inline constexpr std::uint32_t kReplyMarker = 0x20444D43u;  ///< "CMD "
@@ -57,11 +57,12 @@ void for_each_param(P& p, F&& f) {
   f(p.turn_accel), f(p.dwa_horizon), f(p.dwa_w_heading), f(p.dwa_w_clearance), f(p.dwa_w_speed);
   f(p.dwa_clearance_cap), f(p.vfh_window), f(p.vfh_tau_low), f(p.vfh_tau_high), f(p.vfh_h_m);
   f(p.vfh_mu_goal), f(p.vfh_mu_heading), f(p.vfh_mu_previous);
+  f(p.orca_horizon), f(p.orca_horizon_static), f(p.orca_margin);
 }
 
-inline constexpr std::uint32_t kParamCount = 75;
-// 75 fields with their padding: a new one changes the size (and the count: kParamCount)
-static_assert(sizeof(Params<float>) == 288, "vpf::Params changed: update for_each_param");
+inline constexpr std::uint32_t kParamCount = 78;
+// 78 fields with their padding: a new one changes the size (and the count: kParamCount)
+static_assert(sizeof(Params<float>) == 300, "vpf::Params changed: update for_each_param");
 
 /// A parameter as the f32 the stream carries.
 template <class X>

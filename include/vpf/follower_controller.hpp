@@ -20,6 +20,7 @@
 #include <vpf/detail/safety.hpp>
 #include <vpf/goal_controller.hpp>
 #include <vpf/leader_estimator.hpp>
+#include <vpf/neighbour_state.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>
@@ -102,6 +103,14 @@ class FollowerController {
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const LeaderObservation<T>& leader,
                             const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan, T dt,
                             Command<T>& out) noexcept {
+    return step(pose_W, leader, slot, scan, Neighbours<T>{}, dt, out);
+  }
+
+  /// One control step told of the robots around (their states in the frame of `pose_W`); only
+  /// kOrca reads them (GoalController::step).
+  [[nodiscard]] Status step(const Pose2<T>& pose_W, const LeaderObservation<T>& leader,
+                            const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan,
+                            const Neighbours<T>& neighbours, T dt, Command<T>& out) noexcept {
     out = Command<T>{};
     info_ = StepInfo<T>{};
     Status s = params_status_;
@@ -124,9 +133,9 @@ class FollowerController {
     }
     const Params<T>& p = params_;
     if (is_local_planner(p.method)) {
-      return to_slot_point(pose_W, e, slot, scan, dt, out);
+      return to_slot_point(pose_W, e, slot, scan, neighbours, dt, out);
     }
-    if (slot_seek(pose_W, e, slot, scan, dt, out)) {
+    if (slot_seek(pose_W, e, slot, scan, neighbours, dt, out)) {
       return finish(info_.status, info_.mode);
     }
     // §4.1-4.2: geometry of the offset point and the linearizing law in point-velocity form
@@ -180,7 +189,8 @@ class FollowerController {
   // behind a wall", no follower escape in the paper) does not hold it; near it, the l-psi
   // law does the final alignment. Returns true when the goal controller produced `out`.
   bool slot_seek(const Pose2<T>& pose, const LeaderEstimate<T>& e, const FormationSlot<T>& slot,
-                 const RayScan<T, MaxRays>& scan, T dt, Command<T>& out) noexcept {
+                 const RayScan<T, MaxRays>& scan, const Neighbours<T>& neighbours, T dt,
+                 Command<T>& out) noexcept {
     const Params<T>& p = params_;
     if (!(p.slot_seek_time > T(0))) {
       return false;
@@ -202,7 +212,7 @@ class FollowerController {
     if (!was) {
       seek_.set_params(p);  // fresh latches and trap history for this approach
     }
-    seek_step(pose, e, slot, target, scan, dt, out);
+    seek_step(pose, e, slot, target, scan, neighbours, dt, out);
     return true;
   }
 
@@ -214,9 +224,9 @@ class FollowerController {
 
   // one step of the goal controller toward `target`; a delivery is no status of a follower
   void seek_step(const Pose2<T>& pose, const LeaderEstimate<T>& e, const FormationSlot<T>& slot,
-                 const Vec2<T>& target, const RayScan<T, MaxRays>& scan, T dt,
-                 Command<T>& out) noexcept {
-    const Status st = seek_.step(pose, target, scan, dt, out);
+                 const Vec2<T>& target, const RayScan<T, MaxRays>& scan,
+                 const Neighbours<T>& neighbours, T dt, Command<T>& out) noexcept {
+    const Status st = seek_.step(pose, target, scan, neighbours, dt, out);
     seek_delivered_ = st == Status::kDelivered;
     info_ = seek_.info();
     info_.status = seek_delivered_ ? Status::kOk : st;
@@ -234,8 +244,8 @@ class FollowerController {
   // that moves with the leader. Standing on it is no delivery: the goal controller's latch is
   // let go once the slot has moved on by 2 eps_goal.
   Status to_slot_point(const Pose2<T>& pose, const LeaderEstimate<T>& e,
-                       const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan, T dt,
-                       Command<T>& out) noexcept {
+                       const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan,
+                       const Neighbours<T>& neighbours, T dt, Command<T>& out) noexcept {
     if (!seeking_) {
       seek_.set_params(params_);
       seeking_ = true;
@@ -244,7 +254,7 @@ class FollowerController {
     if (seek_delivered_ && (target - pose.position()).norm() > T(2) * params_.eps_goal) {
       seek_.reset();
     }
-    seek_step(pose, e, slot, target, scan, dt, out);
+    seek_step(pose, e, slot, target, scan, neighbours, dt, out);
     return finish(info_.status, info_.mode);
   }
 

@@ -5,8 +5,8 @@
 /// GoalController: the goal-seeking controller of a leader or a robot travelling alone. The VP
 /// goal law (method.md §2.1-§2.6: attraction, spiral-vortex obstacle terms, robot term, GNRON
 /// fade, heading law) with the optional trap escape (§2.7, detail/escape.hpp), or a baseline:
-/// the APF (§6.1, detail/apf.hpp), DWA (detail/dwa.hpp) or VFH+ (detail/vfh.hpp). All of them
-/// end in the safety layer (§2.6, detail/safety.hpp).
+/// the APF (§6.1, detail/apf.hpp), DWA (detail/dwa.hpp), VFH+ (detail/vfh.hpp) or ORCA
+/// (detail/orca.hpp). All of them end in the safety layer (§2.6, detail/safety.hpp).
 
 #include <algorithm>
 #include <cmath>
@@ -17,10 +17,12 @@
 #include <vpf/detail/escape.hpp>
 #include <vpf/detail/heading.hpp>
 #include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/orca.hpp>
 #include <vpf/detail/rays.hpp>
 #include <vpf/detail/robots.hpp>
 #include <vpf/detail/safety.hpp>
 #include <vpf/detail/vfh.hpp>
+#include <vpf/neighbour_state.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>
@@ -93,6 +95,15 @@ class GoalController {
   /// @return kOk, kDelivered (latched until reset()), or why the robot stopped.
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                             const RayScan<T, MaxRays>& scan_in, T dt, Command<T>& out) noexcept {
+    return step(pose_W, goal_W, scan_in, Neighbours<T>{}, dt, out);
+  }
+
+  /// One control step told of the robots around (their states in the frame of `pose_W`, e.g.
+  /// from NeighbourTable::states()). Only kOrca reads them; the other laws see the robots in
+  /// the scan alone. Invalid entries (not finite) are skipped.
+  [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
+                            const RayScan<T, MaxRays>& scan_in, const Neighbours<T>& neighbours,
+                            T dt, Command<T>& out) noexcept {
     out = Command<T>{};
     const Command<T> in_flight{last_v_, last_omega_};
     const T omega_in_flight = last_omega_;
@@ -133,6 +144,9 @@ class GoalController {
       cmd = detail::dwa_command(pose_W, goal_W, scan, in_flight, p, points, mode);
     } else if (p.method == Method::kVfh) {
       cmd = vfh_.command(pose_W, goal_W, scan, in_flight.v, p, mode);
+    } else if (p.method == Method::kOrca) {
+      // the raw labels: a return of a listed neighbour is that neighbour's, standing or not
+      cmd = detail::orca_command(pose_W, goal_W, scan_in, neighbours, in_flight, p, mode);
     } else {
       cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow);
     }

@@ -17,6 +17,7 @@
 
 #include <vpf/config.hpp>
 #include <vpf/kinematics.hpp>
+#include <vpf/neighbour_state.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>
 #include <vpf/types.hpp>
@@ -185,6 +186,29 @@ class NeighbourTable {
       }
     }
     return false;
+  }
+
+  /// The fresh neighbours predicted at time `now` [s], at most `max` of them, into `out` (in
+  /// entry order): position, velocity (the sent speed along the predicted heading) and radius
+  /// (NeighbourParams::radius where the message gave none). Returns how many; 0 when `now` is
+  /// not finite, the parameters are invalid or `out` is null. What ORCA (kOrca) is told.
+  int states(T now, NeighbourState<T>* out, int max) const noexcept {
+    if (out == nullptr || validate(params_) != Status::kOk) {
+      return 0;
+    }
+    int n = 0;
+    for (const Entry& e : entries_) {
+      Pose2<T> p;
+      if (n >= max || !e.used || !predict(e, now, p)) {
+        continue;
+      }
+      NeighbourState<T>& s = out[n++];
+      s.id = e.msg.id;
+      s.position = p.position();
+      s.velocity = e.msg.v * unit(p.theta);
+      s.radius = e.msg.radius > T(0) ? e.msg.radius : params_.radius;
+    }
+    return n;
   }
 
   /// Labels the returns of `scan`, taken at pose `self` (world) at time `now` [s]: a return

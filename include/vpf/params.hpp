@@ -42,12 +42,13 @@ enum class Method : std::uint8_t {
   kApf = 1,                ///< Khatib-style artificial potential field baseline (§6.1)
   kDwa = 2,                ///< dynamic window approach baseline (Fox et al. 1997; issue #23)
   kVfh = 3,                ///< VFH+ baseline (Ulrich & Borenstein 1998; issue #23)
+  kOrca = 4,  ///< ORCA baseline (van den Berg et al. 2011; issue #23): needs the neighbours
 };
 
 /// The local planners of the head-to-head (issue #23): a follower drives to its slot point
 /// with them as its goal, where the VP and APF laws have the l-psi law.
 constexpr bool is_local_planner(Method m) noexcept {
-  return m == Method::kDwa || m == Method::kVfh;
+  return m == Method::kDwa || m == Method::kVfh || m == Method::kOrca;
 }
 
 /// Every gain and threshold of the core. Lengths [m], times [s], speeds [m/s], VP gains [m^2/s].
@@ -145,6 +146,10 @@ struct Params {
   T vfh_mu_goal = T(5);      ///< cost weight of the angle to the goal, >= 0
   T vfh_mu_heading = T(2);   ///< ... to the robot's heading, >= 0
   T vfh_mu_previous = T(2);  ///< ... to the direction chosen last, >= 0
+  // ORCA baseline (issue #23, detail/orca.hpp)
+  T orca_horizon = T(2);         ///< velocity obstacles of neighbours are truncated here [s], > 0
+  T orca_horizon_static = T(1);  ///< ... of the scan's point obstacles [s], > 0
+  T orca_margin = T(0.05);       ///< added to each radius: the drive's tracking error [m], >= 0
   // leader-follower (§4)
   T offset_d = T(0.2);          ///< controlled point ahead of the axle d [m], > 0
   T a1 = T(0.8);                ///< separation gain [1/s], > 0
@@ -214,10 +219,12 @@ template <class T>
       non_negative(p.dwa_w_speed) && positive(p.dwa_clearance_cap) && positive(p.vfh_window) &&
       non_negative(p.vfh_tau_low) && non_negative(p.vfh_tau_high) &&
       p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) && non_negative(p.vfh_mu_goal) &&
-      non_negative(p.vfh_mu_heading) && non_negative(p.vfh_mu_previous) && positive(p.offset_d) &&
-      positive(p.a1) && positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
-      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
-      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.vfh_mu_heading) && non_negative(p.vfh_mu_previous) &&
+      positive(p.orca_horizon) && positive(p.orca_horizon_static) && non_negative(p.orca_margin) &&
+      positive(p.offset_d) && positive(p.a1) && positive(p.a2) && positive(p.est_alpha) &&
+      p.est_alpha <= T(1) && non_negative(p.est_v_threshold) && positive(p.est_window) &&
+      non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
+      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;

@@ -442,6 +442,29 @@ double dt_or_period(const py::object& dt, const vpf::Params<double>& p) {
   return dt.is_none() ? p.control_period : dt.cast<double>();
 }
 
+// neighbours=[(id, x, y, vx, vy, radius), ...] -> the states Method.ORCA reads (None: none)
+std::vector<vpf::NeighbourState<double>> neighbour_states(const py::object& o) {
+  std::vector<vpf::NeighbourState<double>> out;
+  if (o.is_none()) {
+    return out;
+  }
+  for (const py::handle& item : o) {
+    const auto n = numbers(py::reinterpret_borrow<py::object>(item), 6,
+                           "neighbour (id, x, y, vx, vy, radius)");
+    vpf::NeighbourState<double> s;
+    s.id = static_cast<std::int32_t>(n[0]);
+    s.position = vpf::Vec2<double>(n[1], n[2]);
+    s.velocity = vpf::Vec2<double>(n[3], n[4]);
+    s.radius = n[5];
+    out.push_back(s);
+  }
+  return out;
+}
+
+vpf::Neighbours<double> view_of(const std::vector<vpf::NeighbourState<double>>& v) {
+  return {v.data(), static_cast<int>(v.size())};
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_vpf, m) {
@@ -455,7 +478,8 @@ PYBIND11_MODULE(_vpf, m) {
       .value("VELOCITY_POTENTIAL", vpf::Method::kVelocityPotential)
       .value("APF", vpf::Method::kApf)
       .value("DWA", vpf::Method::kDwa)
-      .value("VFH", vpf::Method::kVfh);
+      .value("VFH", vpf::Method::kVfh)
+      .value("ORCA", vpf::Method::kOrca);
   py::enum_<vpf::ObstacleMode>(m, "ObstacleMode", "Which obstacle clusters contribute")
       .value("ALL_CLUSTERS", vpf::ObstacleMode::kAllClusters)
       .value("CLOSEST", vpf::ObstacleMode::kClosest);
@@ -589,6 +613,12 @@ PYBIND11_MODULE(_vpf, m) {
                      "VFH+: cost weight of the heading angle, >= 0")
       .def_readwrite("vfh_mu_previous", &P::vfh_mu_previous,
                      "VFH+: cost weight of the angle to the last direction, >= 0")
+      .def_readwrite("orca_horizon", &P::orca_horizon,
+                     "ORCA: neighbours' velocity obstacles are truncated here [s], > 0")
+      .def_readwrite("orca_horizon_static", &P::orca_horizon_static,
+                     "ORCA: the scan's point obstacles' are truncated here [s], > 0")
+      .def_readwrite("orca_margin", &P::orca_margin,
+                     "ORCA: added to each radius, the drive's tracking error [m], >= 0")
       .def_readwrite("offset_d", &P::offset_d, "controlled point ahead of the axle d [m], > 0")
       .def_readwrite("a1", &P::a1, "separation gain [1/s], > 0")
       .def_readwrite("a2", &P::a2, "bearing gain [1/s], > 0")
@@ -815,20 +845,25 @@ PYBIND11_MODULE(_vpf, m) {
           "step",
           [](GoalCtl& c, const py::object& pose, const py::object& goal, const py::object& ranges,
              const py::object& angles, const py::object& hit, const py::object& robot_id,
-             double range_max, bool full_circle, const py::object& dt) {
+             double range_max, bool full_circle, const py::object& dt,
+             const py::object& neighbours) {
             const auto p = pose_of(pose);
             const auto g = numbers(goal, 2, "goal (x, y)");
             const Scan s = make_scan(ranges, angles, hit, robot_id, range_max, full_circle);
+            const auto near = neighbour_states(neighbours);
             vpf::Command<double> out;
-            const vpf::Status st =
-                c.step(p, vpf::Vec2<double>(g[0], g[1]), s, dt_or_period(dt, c.params()), out);
+            const vpf::Status st = c.step(p, vpf::Vec2<double>(g[0], g[1]), s, view_of(near),
+                                          dt_or_period(dt, c.params()), out);
             return py::make_tuple(out.v, out.omega, vpf::to_string(st));
           },
           py::arg("pose"), py::arg("goal"), py::arg("ranges"), py::arg("angles"),
           py::arg("hit") = py::none(), py::arg("robot_id") = py::none(), py::arg("range_max") = 5.0,
           py::arg("full_circle") = true, py::arg("dt") = py::none(),
+          py::arg("neighbours") = py::none(),
           "One control step: returns (v, omega, status). hit defaults to static for finite "
-          "ranges within range_max, none otherwise; dt defaults to params.control_period.");
+          "ranges within range_max, none otherwise; dt defaults to params.control_period; "
+          "neighbours: [(id, x, y, vx, vy, radius), ...] in the frame of pose (Method.ORCA "
+          "reads them).");
 
   py::class_<FollowCtl>(m, "FollowerController",
                         "The firmware follower (vpf/follower_controller.hpp) on given scans")
@@ -843,7 +878,8 @@ PYBIND11_MODULE(_vpf, m) {
           "step",
           [](FollowCtl& c, const py::object& pose, const py::object& leader, const py::object& slot,
              const py::object& ranges, const py::object& angles, const py::object& hit,
-             const py::object& robot_id, double range_max, bool full_circle, const py::object& dt) {
+             const py::object& robot_id, double range_max, bool full_circle, const py::object& dt,
+             const py::object& neighbours) {
             const auto p = pose_of(pose);
             const auto z = leader_of(leader);
             const auto sl = numbers(slot, 2, "slot (range, bearing)");
@@ -852,12 +888,15 @@ PYBIND11_MODULE(_vpf, m) {
             fs.bearing = sl[1];
             const Scan s = make_scan(ranges, angles, hit, robot_id, range_max, full_circle);
             vpf::Command<double> out;
-            const vpf::Status st = c.step(p, z, fs, s, dt_or_period(dt, c.params()), out);
+            const auto near = neighbour_states(neighbours);
+            const vpf::Status st =
+                c.step(p, z, fs, s, view_of(near), dt_or_period(dt, c.params()), out);
             return py::make_tuple(out.v, out.omega, vpf::to_string(st));
           },
           py::arg("pose"), py::arg("leader"), py::arg("slot"), py::arg("ranges"), py::arg("angles"),
           py::arg("hit") = py::none(), py::arg("robot_id") = py::none(), py::arg("range_max") = 5.0,
           py::arg("full_circle") = true, py::arg("dt") = py::none(),
+          py::arg("neighbours") = py::none(),
           "One control step: returns (v, omega, status). leader: dict(visible, range, bearing"
           "[, relative_heading, robot_id]) or None (not seen); slot: (l_d, psi_d).");
 }

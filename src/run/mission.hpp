@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <vpf/neighbour_state.hpp>
 #include <vpf/params.hpp>
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
@@ -43,6 +44,8 @@ struct Observation {
   Scan scan;                                ///< robot frame, REP-117 ranges
   vpf::LeaderObservation<double> leader{};  ///< followers only
   int target = -1;                          ///< followers: the robot followed (else -1)
+  /// what its radio's table says of the robots around, in the frame of `pose` (kOrca only)
+  std::vector<vpf::NeighbourState<double>> neighbours;
 };
 
 /// One seed of a scenario stepped tick by tick; run_seed() is `while (sim.step()) {}` and

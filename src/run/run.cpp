@@ -74,6 +74,7 @@
 ///   one farther from the leader then falls in 1 m behind the other, which frees the way.
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -448,7 +449,9 @@ struct Simulation::Impl {
   void build_radio() {
     std::vector<bool> listens(n);
     for (std::size_t i = 0; i < n; ++i) {
-      listens[i] = scenario.robots[i].sensor.labels == SensorSpec::Labels::kNeighbours;
+      // ORCA is told of its neighbours by radio whatever its scan labels are
+      listens[i] = scenario.robots[i].sensor.labels == SensorSpec::Labels::kNeighbours ||
+                   scenario.robots[i].params.method == vpf::Method::kOrca;
     }
     if (std::find(listens.begin(), listens.end(), true) != listens.end()) {
       radio = std::make_unique<Radio>(scenario, seed, listens);
@@ -564,6 +567,11 @@ struct Simulation::Impl {
                                   b.spec->controller +
                                   " cannot be tapped (goal seekers and followers)");
     }
+    if (b.params.method == vpf::Method::kOrca) {
+      throw std::invalid_argument("run_seed: robot " + b.spec->name +
+                                  ": controller orca cannot be tapped (the tap stream carries no "
+                                  "neighbour table)");
+    }
     if (options.controller_tap->replaces() && b.follow_ctl) {
       throw std::invalid_argument("run_seed: robot " + b.spec->name +
                                   " is a follower: only a goal seeker's commands can come from "
@@ -571,14 +579,15 @@ struct Simulation::Impl {
     }
   }
 
-  void control_goal_seeker(Bot& b, const Pose2d& pose, const Scan& scan) {
+  void control_goal_seeker(Bot& b, const Pose2d& pose, const Scan& scan,
+                           const vpf::Neighbours<double>& neighbours) {
     vpf::Status st = vpf::Status::kOk;
     if (b.agv_ctl) {
       st = b.agv_ctl->step(pose, scan, tc, b.cmd);
       b.mode = b.agv_ctl->info().mode;
     } else {
       const Vec2d goal = b.amr ? b.amr->waypoint(pose, t, scan) : b.spec->goal;
-      st = b.goal_ctl->step(pose, goal, scan, tc, b.cmd);
+      st = b.goal_ctl->step(pose, goal, scan, neighbours, tc, b.cmd);
       const auto& info = b.goal_ctl->info();
       if (info.mode == vpf::Mode::kCirculate && b.mode != vpf::Mode::kCirculate) {
         ++b.circ_episodes;
@@ -709,7 +718,7 @@ struct Simulation::Impl {
   void control_follower(Bot& b, const Observation& o) {
     const vpf::FormationSlot<double> slot =
         b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
-    b.status = b.follow_ctl->step(o.pose, o.leader, slot, o.scan, tc, b.cmd);
+    b.status = b.follow_ctl->step(o.pose, o.leader, slot, o.scan, neighbours_of(o), tc, b.cmd);
     b.mode = b.follow_ctl->info().mode;
     // held still (safety layer, a jam at a passage) while away from its slot
     const bool still_away = std::abs(b.cmd.v) < kBlockSpeed &&
@@ -736,6 +745,29 @@ struct Simulation::Impl {
     if (b.follow_ctl) {
       sense_follower(b, ii, o);
     }
+    sense_neighbours(i, map_pose, o);
+  }
+
+  /// An ORCA robot's neighbours: what its table predicts for now, moved from the map frame
+  /// (the radio sends localised poses) into the frame of o.pose (a follower's odometry frame).
+  void sense_neighbours(std::size_t i, const Pose2d& map_pose, Observation& o) {
+    o.neighbours.clear();
+    if (!radio || bots[i].params.method != vpf::Method::kOrca) {
+      return;
+    }
+    std::array<vpf::NeighbourState<double>, kNeighbourCapacity> heard;
+    const int count = radio->table(i).states(t, heard.data(), kNeighbourCapacity);
+    const double turn = vpf::wrap(o.pose.theta - map_pose.theta);
+    for (int k = 0; k < count; ++k) {
+      vpf::NeighbourState<double> s = heard[static_cast<std::size_t>(k)];
+      s.position = o.pose.position() + vpf::rotate(Vec2d(s.position - map_pose.position()), turn);
+      s.velocity = vpf::rotate(s.velocity, turn);
+      o.neighbours.push_back(s);
+    }
+  }
+
+  static vpf::Neighbours<double> neighbours_of(const Observation& o) {
+    return {o.neighbours.data(), static_cast<int>(o.neighbours.size())};
   }
 
   /// Control of robot i (not done) from what it sensed: its own controller, or `external` (a
@@ -750,7 +782,7 @@ struct Simulation::Impl {
     } else if (b.follow_ctl) {
       control_follower(b, o);
     } else {
-      control_goal_seeker(b, o.pose, o.scan);
+      control_goal_seeker(b, o.pose, o.scan, neighbours_of(o));
     }
     if (!vpf::is_usable(b.status) || !std::isfinite(b.cmd.v) || !std::isfinite(b.cmd.omega)) {
       b.cmd = {};
@@ -790,7 +822,7 @@ struct Simulation::Impl {
       if (in.follower) {
         control_follower(b, o);
       } else {
-        control_goal_seeker(b, o.pose, o.scan);
+        control_goal_seeker(b, o.pose, o.scan, neighbours_of(o));
       }
       const vpf::StepInfo<double>& info = in.follower ? b.follow_ctl->info() : b.goal_ctl->info();
       out.cmd = b.cmd;

@@ -114,7 +114,7 @@ void emit_shape(Emitter& e, const Shape& s) {
 }
 
 void emit_params(Emitter& e, const vpf::Params<double>& p) {
-  constexpr std::array<const char*, 4> kMethods{"vp", "apf", "dwa", "vfh"};
+  constexpr std::array<const char*, 5> kMethods{"vp", "apf", "dwa", "vfh", "orca"};
   const auto m = static_cast<std::size_t>(p.method);
   e.str("method", m < kMethods.size() ? kMethods[m] : "vp");
   for (const ParamField& f : param_fields()) {

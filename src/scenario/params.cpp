@@ -70,6 +70,9 @@ const std::vector<ParamField>& param_fields() {
       {"vfh_mu_goal", &P::vfh_mu_goal, Range::kNonNegative},
       {"vfh_mu_heading", &P::vfh_mu_heading, Range::kNonNegative},
       {"vfh_mu_previous", &P::vfh_mu_previous, Range::kNonNegative},
+      {"orca_horizon", &P::orca_horizon, Range::kPositive},
+      {"orca_horizon_static", &P::orca_horizon_static, Range::kPositive},
+      {"orca_margin", &P::orca_margin, Range::kNonNegative},
       {"offset_d", &P::offset_d, Range::kPositive},
       {"a1", &P::a1, Range::kPositive},
       {"a2", &P::a2, Range::kPositive},
@@ -187,6 +190,9 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
     p.escape = false;
   } else if (name == "vfh") {
     p.method = vpf::Method::kVfh;
+    p.escape = false;
+  } else if (name == "orca") {
+    p.method = vpf::Method::kOrca;
     p.escape = false;
   }
   // "agv": the route follower (vpf/agv.hpp) reads only its own fields; nothing to switch

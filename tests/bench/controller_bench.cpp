@@ -2,8 +2,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // BM_ControllerStep/<rays> (double) and BM_ControllerStepFloat/<rays>: one VP controller
 // step with a wall, a corner and a robot in view. BM_ControllerStepDwa/<rays> and
-// BM_ControllerStepVfh/<rays>: the same step of the DWA and VFH+ baselines (issue #23), to be
-// read next to BM_ControllerStep/360. Items = controller steps.
+// BM_ControllerStepVfh/<rays>: the same step of the DWA and VFH+ baselines (issue #23), and
+// BM_ControllerStepOrca/<rays> of ORCA, told of the robot in view and of four more farther off
+// by radio, to be read next to BM_ControllerStep/360. Items = controller steps.
+#include <array>
+
 #include <benchmark/benchmark.h>
 
 #include <vpf/controller.hpp>
@@ -25,8 +28,17 @@ void controller_step(benchmark::State& state,
   vpf::GoalController<T, N> ctl(params);
   const vpf::Vec2<T> goal(T(9), T(0));
   vpf::Command<T> cmd;
+  // the robot in the scan (id 1) and four more within ORCA's reach; only kOrca reads them
+  const std::array<vpf::NeighbourState<T>, 5> near = {
+      vpf::NeighbourState<T>{1, vpf::Vec2<T>(T(5.2), T(0.9)), vpf::Vec2<T>(T(-0.2), T(0)), T(0.25)},
+      vpf::NeighbourState<T>{2, vpf::Vec2<T>(T(6.5), T(1.5)), vpf::Vec2<T>(T(0), T(-0.3)), T(0.25)},
+      vpf::NeighbourState<T>{3, vpf::Vec2<T>(T(3.0), T(-1.0)), vpf::Vec2<T>(T(0.3), T(0)), T(0.25)},
+      vpf::NeighbourState<T>{4, vpf::Vec2<T>(T(6.0), T(-0.5)), vpf::Vec2<T>(T(0), T(0)), T(0.25)},
+      vpf::NeighbourState<T>{5, vpf::Vec2<T>(T(4.0), T(1.8)), vpf::Vec2<T>(T(0.2), T(0.2)),
+                             T(0.25)}};
+  const vpf::Neighbours<T> neighbours{near.data(), static_cast<int>(near.size())};
   for (auto _ : state) {
-    benchmark::DoNotOptimize(ctl.step(pose, goal, scan, T(0.1), cmd));
+    benchmark::DoNotOptimize(ctl.step(pose, goal, scan, neighbours, T(0.1), cmd));
     benchmark::DoNotOptimize(cmd);
   }
   state.SetItemsProcessed(state.iterations());
@@ -48,10 +60,15 @@ void BM_ControllerStepVfh(benchmark::State& state) {
   controller_step<double, 360>(state, vpf::Method::kVfh);
 }
 
+void BM_ControllerStepOrca(benchmark::State& state) {
+  controller_step<double, 360>(state, vpf::Method::kOrca);
+}
+
 }  // namespace
 
 BENCHMARK(BM_ControllerStep)->Arg(64)->Arg(360);
 BENCHMARK(BM_ControllerStepDwa)->Arg(360);
 BENCHMARK(BM_ControllerStepVfh)->Arg(360);
+BENCHMARK(BM_ControllerStepOrca)->Arg(360);
 BENCHMARK(BM_ControllerStepFloat)->Arg(64)->Arg(360);
 BENCHMARK_MAIN();

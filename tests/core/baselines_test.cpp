@@ -3,7 +3,9 @@
 // The local-planner baselines of the head-to-head (issue #23), each by its defining behaviour:
 // DWA never picks an arc that touches a scan point within its horizon and stays inside its
 // dynamic window; VFH+ takes the valley nearest the goal, the goal itself in a wide one, and
-// keeps a sector between its thresholds as it was; a follower drives to its slot point.
+// keeps a sector between its thresholds as it was; ORCA's program finds the best velocity its
+// half-planes allow and keeps two robots on a head-on course apart; a follower drives to its
+// slot point.
 
 #include <cmath>
 #include <cstdint>
@@ -253,9 +255,27 @@ TYPED_TEST(BaselinesTyped, EveryBaselineReachesAGoalPastAWall) {
   }
 }
 
+// ORCA avoids collisions; it does not plan: its best velocity against a wall across the way is
+// to stop in front of it (the README's wall row)
+TYPED_TEST(BaselinesTyped, OrcaStopsInFrontOfAWallAcrossItsWay) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.method = Method::kOrca;
+  p.escape = false;
+  GoalController<T, 360> ctl(p);
+  const std::vector<Segment> walls = {{3, -1, 3, 1}};
+  const testing::RunResult r =
+      testing::run_goal(ctl, Pose2<double>{0, 0.1, 0}, Vec2<double>(6, 0), walls, 60);
+  EXPECT_FALSE(r.delivered);
+  EXPECT_LT(r.final_pose.x, 3.0 - 0.25);
+  EXPECT_GT(r.final_pose.x, 2.0);  // it drove up to it
+  EXPECT_GT(r.min_clearance, double(p.c_stop));
+  EXPECT_LT(r.moved_last_10s, 0.01);
+}
+
 TYPED_TEST(BaselinesTyped, ALocalPlannerFollowerDrivesToItsSlotPoint) {
   using T = TypeParam;
-  for (const Method m : {Method::kDwa, Method::kVfh}) {
+  for (const Method m : {Method::kDwa, Method::kVfh, Method::kOrca}) {
     SCOPED_TRACE(static_cast<int>(m));
     Params<T> p = default_follower_params<T>();
     p.method = m;
@@ -288,6 +308,121 @@ TYPED_TEST(BaselinesTyped, ALocalPlannerFollowerDrivesToItsSlotPoint) {
     }
     EXPECT_LT(slot_error, 0.25);  // standing at its slot behind the stopped leader
   }
+}
+
+TYPED_TEST(BaselinesTyped, OrcaProgramFindsTheNearestVelocityItsHalfPlanesAllow) {
+  using T = TypeParam;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double radius = 0.4;
+  int moved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // half-planes that all hold at 0: the program is feasible
+    detail::OrcaLines<T> lines;
+    lines.count = 1 + trial % 6;
+    for (int i = 0; i < lines.count; ++i) {
+      const double a = kPi<double> * u(rng), off = 0.3 * std::abs(u(rng));
+      auto& l = lines.line[static_cast<std::size_t>(i)];
+      l.direction = Vec2<T>(T(std::cos(a)), T(std::sin(a)));
+      // the point `off` to the right of the line's normal side: 0 lies on the left
+      l.point = T(off) * Vec2<T>(l.direction.y(), -l.direction.x());
+    }
+    const Vec2<T> pref(T(0.6 * u(rng)), T(0.6 * u(rng)));
+    const Vec2<T> x = detail::orca_velocity(lines, T(radius), pref);
+    const double tol = std::is_same_v<T, float> ? 1e-4 : 1e-9;
+    ASSERT_LE(double(x.norm()), radius + tol);
+    for (int i = 0; i < lines.count; ++i) {
+      ASSERT_LE(double(detail::orca_violation(lines.line[static_cast<std::size_t>(i)], x)), tol);
+    }
+    // no allowed velocity on a 4 mm grid is nearer the preferred one
+    const double got = double((x - pref).norm());
+    moved += got > 1e-3 ? 1 : 0;
+    for (double vx = -radius; vx <= radius; vx += 0.004) {
+      for (double vy = -radius; vy <= radius; vy += 0.004) {
+        const Vec2<T> c{T(vx), T(vy)};
+        bool ok = std::hypot(vx, vy) <= radius;
+        for (int i = 0; i < lines.count && ok; ++i) {
+          ok = detail::orca_violation(lines.line[static_cast<std::size_t>(i)], c) <= T(0);
+        }
+        if (ok) {
+          ASSERT_GE(double((c - pref).norm()), got - 1e-3) << "trial " << trial;
+        }
+      }
+    }
+  }
+  EXPECT_GT(moved, 50);  // most trials had to leave the preferred velocity
+}
+
+TYPED_TEST(BaselinesTyped, OrcaKeepsTwoRobotsOnAHeadOnCourseApart) {
+  using T = TypeParam;
+  for (const bool labelled : {true, false}) {
+    SCOPED_TRACE(labelled ? "labelled scan" : "unlabelled scan");
+    Params<T> p = default_params<T>();
+    p.method = Method::kOrca;
+    p.escape = false;
+    GoalController<T, 360> a(p), b(p);
+    Pose2<double> pa{0, 0, 0}, pb{6, 0, kPi<double>};
+    Command<double> ca, cb;
+    const Vec2<T> goal_a(T(6), T(0)), goal_b(T(0), T(0));
+    bool done_a = false, done_b = false;
+    double closest = std::numeric_limits<double>::infinity();
+    RayScan<T, 360> scan;
+    for (int tick = 0; tick < 600 && !(done_a && done_b); ++tick) {
+      // each is told of the other as it is now (its radio), and sees it in its scan
+      const auto state = [](int id, const Pose2<double>& q, const Command<double>& c) {
+        NeighbourState<T> s;
+        s.id = id;
+        s.position = Vec2<T>(T(q.x), T(q.y));
+        s.velocity = T(c.v) * unit(T(q.theta));
+        s.radius = T(0.25);
+        return s;
+      };
+      const NeighbourState<T> sa = state(1, pa, ca), sb = state(2, pb, cb);
+      const auto step = [&](GoalController<T, 360>& ctl, const Pose2<double>& q,
+                            const Pose2<double>& other, int other_id, const NeighbourState<T>& s,
+                            const Vec2<T>& goal, bool& done, Command<double>& c) {
+        const Pose2<T> qt{T(q.x), T(q.y), T(q.theta)};
+        scan_at(qt, {}, {Disc{other.x, other.y, 0.25, other_id}}, scan, 360);
+        if (!labelled) {
+          for (int k = 0; k < scan.count; ++k) {
+            if (scan.hit[static_cast<std::size_t>(k)] == HitClass::kRobot) {
+              scan.hit[static_cast<std::size_t>(k)] = HitClass::kStatic;
+              scan.robot_id[static_cast<std::size_t>(k)] = -1;
+            }
+          }
+        }
+        Command<T> cmd;
+        const Status st = ctl.step(qt, goal, scan, Neighbours<T>{&s, 1}, T(0.1), cmd);
+        done = done || st == Status::kDelivered;
+        c = Command<double>{double(cmd.v), double(cmd.omega)};
+      };
+      step(a, pa, pb, 2, sb, goal_a, done_a, ca);
+      step(b, pb, pa, 1, sa, goal_b, done_b, cb);
+      pa = integrate_unicycle(pa, ca, 0.1);
+      pb = integrate_unicycle(pb, cb, 0.1);
+      closest = std::min(closest, std::hypot(pa.x - pb.x, pa.y - pb.y));
+    }
+    EXPECT_TRUE(done_a && done_b) << pa.x << " " << pa.y << " / " << pb.x << " " << pb.y;
+    EXPECT_GT(closest, 0.5);  // never touched: two radii of 0.25 m
+    EXPECT_LT(closest, 1.0);  // and it did not just keep far away
+  }
+}
+
+TYPED_TEST(BaselinesTyped, OrcaGoesStraightWithNothingAround) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.method = Method::kOrca;
+  Mode mode = Mode::kFree;
+  RayScan<T, 360> scan;
+  scan_at(Pose2<T>{}, {}, {}, scan, 360);
+  Vec2<T> chosen;
+  const Command<T> cmd =
+      detail::orca_command(Pose2<T>{}, Vec2<T>(T(5), T(0)), scan, Neighbours<T>{},
+                           Command<T>{T(0.4), T(0)}, p, mode, &chosen);
+  EXPECT_NEAR(double(chosen.x()), double(p.v_max) * (1 - std::exp(-5 / double(p.rho_gr))), 1e-5);
+  EXPECT_NEAR(double(chosen.y()), 0.0, 1e-6);
+  EXPECT_NEAR(double(cmd.omega), 0.0, 1e-6);
+  EXPECT_EQ(mode, Mode::kFree);
 }
 
 }  // namespace

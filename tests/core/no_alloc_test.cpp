@@ -1,6 +1,7 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 // Zero heap allocations per step: a replaced global operator new counts every allocation.
+#include <array>
 #include <atomic>
 #include <cstdlib>
 #include <new>
@@ -51,10 +52,14 @@ TEST(NoAlloc, StepsAllocateNothing) {
   RayScan<double, 360> scan;
   testing::scan_at(Pose2<double>{4.5, 0.3, 0.2}, walls, {testing::Disc{5, 1, 0.25, 3}}, scan);
   GoalController<double, 360> goal;
-  Params<double> dwa = default_params<double>(), vfh = dwa;
+  Params<double> dwa = default_params<double>(), vfh = dwa, orca = dwa;
   dwa.method = Method::kDwa;
   vfh.method = Method::kVfh;
-  GoalController<double, 360> goal_dwa(dwa), goal_vfh(vfh);
+  orca.method = Method::kOrca;
+  GoalController<double, 360> goal_dwa(dwa), goal_vfh(vfh), goal_orca(orca);
+  const std::array<NeighbourState<double>, 2> near = {
+      NeighbourState<double>{3, Vec2<double>(5, 1), Vec2<double>(-0.2, 0), 0.25},
+      NeighbourState<double>{4, Vec2<double>(6, -1), Vec2<double>(0, 0.3), 0.25}};
   Params<float> dwa_follower = default_follower_params<float>();
   dwa_follower.method = Method::kDwa;
   FollowerController<float, 360> follower_dwa(dwa_follower);
@@ -71,6 +76,8 @@ TEST(NoAlloc, StepsAllocateNothing) {
     (void)goal.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
     (void)goal_dwa.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
     (void)goal_vfh.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan, 0.1, c);
+    (void)goal_orca.step(Pose2<double>{4.5, 0.3, 0.2}, Vec2<double>(9, 0), scan,
+                         Neighbours<double>{near.data(), 2}, 0.1, c);
     Command<float> cf;
     (void)follower.step(Pose2<float>{4.5f, 0.3f, 0.2f}, z, FormationSlot<float>{}, scan_f, 0.1f,
                         cf);

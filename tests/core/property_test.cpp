@@ -3,6 +3,7 @@
 // Property: any input gives a finite, bounded command, or a stop with a status saying why.
 // Our own generator (reproducible everywhere); VPF_PROPERTY_ITERATIONS sets the count
 // (the `full` CI mode runs millions), VPF_PROPERTY_SEED the seed.
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -91,7 +92,7 @@ void fill_random_scan(Gen& g, RayScan<T, N>& s) {
 template <class T>
 Params<T> random_params(Gen& g) {
   Params<T> p = default_params<T>();
-  p.method = static_cast<Method>(g.below(5));  // 4: not an enumerator, the VP law
+  p.method = static_cast<Method>(g.below(6));  // 5: not an enumerator, the VP law
   p.escape = g.below(2) == 0;
   p.omega_mode = g.below(3) == 0 ? OmegaMode::kPaperSum : OmegaMode::kResultant;
   p.speed_mode = g.below(3) == 0 ? SpeedMode::kMagnitude : SpeedMode::kProjection;
@@ -121,6 +122,20 @@ void check_command(const Command<T>& c, Status s, const Params<T>& p, long i) {
   ASSERT_LE(std::abs(c.omega), p.omega_max) << "iteration " << i;
 }
 
+// up to 5 neighbours anywhere, moving anyhow, some of them not finite (kOrca reads them)
+template <class T>
+Neighbours<T> random_neighbours(Gen& g, std::array<NeighbourState<T>, 5>& buf) {
+  const int n = static_cast<int>(g.below(6));
+  for (int k = 0; k < n; ++k) {
+    auto& s = buf[static_cast<std::size_t>(k)];
+    s.id = static_cast<std::int32_t>(g.below(8)) - 1;
+    s.position = Vec2<T>(T(g.adversarial(-20, 20)), T(g.adversarial(-20, 20)));
+    s.velocity = Vec2<T>(T(g.adversarial(-2, 2)), T(g.adversarial(-2, 2)));
+    s.radius = T(g.adversarial(0, 1));
+  }
+  return Neighbours<T>{g.below(20) == 0 ? nullptr : buf.data(), n};
+}
+
 template <class T>
 class PropertyTyped : public ::testing::Test {};
 
@@ -142,7 +157,8 @@ TYPED_TEST(PropertyTyped, GoalControllerAlwaysFiniteAndBounded) {
     const Vec2<T> goal(T(g.adversarial(-20, 20)), T(g.adversarial(-20, 20)));
     const T dt = T(g.below(10) == 0 ? g.adversarial(0, 1) : 0.1);
     Command<T> cmd{T(123), T(456)};
-    const Status s = ctl.step(pose, goal, scan, dt, cmd);
+    std::array<NeighbourState<T>, 5> buf{};
+    const Status s = ctl.step(pose, goal, scan, random_neighbours(g, buf), dt, cmd);
     check_command(cmd, s, ctl.params(), i);
     if (::testing::Test::HasFatalFailure()) {
       return;
@@ -175,7 +191,8 @@ TYPED_TEST(PropertyTyped, FollowerAlwaysFiniteAndBounded) {
     const FormationSlot<T> slot{T(g.adversarial(0.5, 2)), T(g.adversarial(-4, 4))};
     const T dt = T(g.below(10) == 0 ? g.adversarial(0, 1) : 0.1);
     Command<T> cmd{T(123), T(456)};
-    const Status s = ctl.step(pose, z, slot, scan, dt, cmd);
+    std::array<NeighbourState<T>, 5> buf{};
+    const Status s = ctl.step(pose, z, slot, scan, random_neighbours(g, buf), dt, cmd);
     check_command(cmd, s, ctl.params(), i);
     if (::testing::Test::HasFatalFailure()) {
       return;

@@ -1,6 +1,8 @@
 // SPDX-FileCopyrightText: 2026 The vpf authors
 // SPDX-License-Identifier: Apache-2.0
 // libFuzzer target: bytes -> params, pose, goal, scan, dt -> several goal-controller steps.
+#include <array>
+
 #include <vpf/agv.hpp>
 #include <vpf/controller.hpp>
 
@@ -10,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   vpf::fuzz::Input in(data, size);
   vpf::Params<double> p = vpf::default_params<double>();
   const std::uint8_t flags = in.byte();
-  // bits 0, 6, 7: the law (VP, APF, DWA, VFH+; 4..7 are no enumerator: the VP law)
+  // bits 0, 6, 7: the law (VP, APF, DWA, VFH+, ORCA; 5..7 are no enumerator: the VP law)
   p.method = static_cast<vpf::Method>((flags & 1) | ((flags >> 5) & 6));
   p.escape = (flags & 2) != 0;
   p.omega_mode = (flags & 4) ? vpf::OmegaMode::kPaperSum : vpf::OmegaMode::kResultant;
@@ -35,8 +37,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const vpf::Pose2<double> pose{in.take<double>(), in.take<double>(), in.take<double>()};
     const vpf::Vec2<double> goal(in.take<double>(), in.take<double>());
     const double dt = (flags & 32) ? in.take<double>() : 0.1;
+    // up to 3 neighbours, any bytes (kOrca reads them)
+    std::array<vpf::NeighbourState<double>, 3> near{};
+    const int n_near = in.byte() % 4;
+    for (int k = 0; k < n_near; ++k) {
+      auto& s = near[static_cast<std::size_t>(k)];
+      s.id = in.byte();
+      s.position = vpf::Vec2<double>(in.take<double>(), in.take<double>());
+      s.velocity = vpf::Vec2<double>(in.take<float>(), in.take<float>());
+      s.radius = in.take<float>();
+    }
     vpf::Command<double> cmd{7, 7};
-    const vpf::Status s = ctl.step(pose, goal, scan, dt, cmd);
+    const vpf::Status s =
+        ctl.step(pose, goal, scan, vpf::Neighbours<double>{near.data(), n_near}, dt, cmd);
     vpf::fuzz::check(cmd, vpf::is_usable(s), ctl.params());
   }
   return 0;

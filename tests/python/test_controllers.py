@@ -59,6 +59,24 @@ def test_goal_controller_slows_for_an_obstacle_ahead():
     assert status == "ok" and v < free_v
 
 
+def test_orca_goal_controller_gives_way_to_a_neighbour_it_is_told_of():
+    p = vpf.Params()
+    p.method = vpf.Method.ORCA
+    p.escape = False
+    ranges, angles = ring()
+    ctl = vpf.GoalController(p)
+    v_free, w_free, status = ctl.step((0, 0, 0), (4, 0), ranges, angles)
+    assert status == "ok" and v_free > 0 and abs(w_free) < 1e-9
+    # a robot 1.2 m ahead, coming straight at it: it turns off the line (the scan is left
+    # empty: only the radio tells of it)
+    ctl.reset()
+    v, w, status = ctl.step((0, 0, 0), (4, 0), ranges, angles,
+                            neighbours=[(7, 1.2, 0.0, -0.4, 0.0, 0.25)])
+    assert status == "ok" and abs(w) > 0.1
+    with pytest.raises((TypeError, ValueError)):
+        ctl.step((0, 0, 0), (4, 0), ranges, angles, neighbours=[(7, 1.2)])
+
+
 def test_firmware_statuses_come_back_as_data():
     ctl = vpf.GoalController()
     ranges, angles = ring()

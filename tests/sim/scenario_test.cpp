@@ -303,7 +303,7 @@ TEST(ScenarioTest, ClutterAndDynamicObstacleAndWarehouse) {
 TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
   EXPECT_EQ(sim::controller_names(),
             (std::vector<std::string>{"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv",
-                                      "dwa", "vfh", "amr"}));
+                                      "dwa", "vfh", "amr", "orca"}));
   for (const auto& name : sim::controller_names()) {
     if (name == "agv") {
       continue;  // AgvControllerAppliesToFollowersToo
@@ -316,6 +316,7 @@ TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
     EXPECT_EQ(p.method == Method::kApf, name == "apf");
     EXPECT_EQ(p.method == Method::kDwa, name == "dwa" || name == "amr");
     EXPECT_EQ(p.method == Method::kVfh, name == "vfh");
+    EXPECT_EQ(p.method == Method::kOrca, name == "orca");
     EXPECT_EQ(p.omega_mode == OmegaMode::kPaperSum, name == "vpf-paper");
     EXPECT_EQ(p.k_t == 0.0, name == "vpf-kt0");
     // followers keep the follower law and its parameters
@@ -383,12 +384,29 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size. a_brake, turn_accel and command_latency
   // are the robot's drive: they come from [actuators] (resolve_params), not from keys of their own
-  EXPECT_EQ(sizeof(Params<double>), 576u) << "vpf::Params changed: map the new field";
+  EXPECT_EQ(sizeof(Params<double>), 600u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
-  for (const char* k : {"radius", "v_max", "k_t", "safety_sector", "est_window", "slot_seek_time",
-                        "slot_seek_near", "dead_reckon_time", "agv_lookahead", "agv_safety_sector",
-                        "traffic_patience", "escape", "omega_mode", "vortex_sign", "control_period",
-                        "dwa_horizon", "dwa_w_speed", "vfh_window", "vfh_mu_previous"}) {
+  for (const char* k : {"radius",
+                        "v_max",
+                        "k_t",
+                        "safety_sector",
+                        "est_window",
+                        "slot_seek_time",
+                        "slot_seek_near",
+                        "dead_reckon_time",
+                        "agv_lookahead",
+                        "agv_safety_sector",
+                        "traffic_patience",
+                        "escape",
+                        "omega_mode",
+                        "vortex_sign",
+                        "control_period",
+                        "dwa_horizon",
+                        "dwa_w_speed",
+                        "vfh_window",
+                        "vfh_mu_previous",
+                        "orca_horizon",
+                        "orca_margin"}) {
     EXPECT_NE(canon.find(std::string("\n") + k + " = "), std::string::npos) << k;
   }
 }

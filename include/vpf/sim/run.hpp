@@ -45,7 +45,8 @@ struct ScenarioInfo {
 /// Controllers selectable with --controller (method.md §2, §6.1; issue #6).
 /// "vpf" (escape on), "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv" (the route follower
 /// of vpf/agv.hpp; issue #8), "dwa" and "vfh" (the local planners of issue #23), "amr" (a path
-/// planned on the plant's map, followed by the DWA; src/run/amr.hpp).
+/// planned on the plant's map, followed by the DWA; src/run/amr.hpp), "orca" (reciprocal
+/// avoidance of the neighbours in the robot's radio table).
 std::vector<std::string> controller_names();
 
 /// Built-in scenarios, sorted by name.
