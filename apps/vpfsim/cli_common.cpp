@@ -50,9 +50,11 @@ void add_run_args(CLI::App& app, RunArgs& a) {
       ->type_name("SPEC");
   app.add_option("--controller", a.controller,
                  "Controller of every robot: vpf (the method, with escape mode), vpf-reactive, "
-                 "vpf-paper, vpf-kt0, apf, or agv (every robot, followers too, drives its own "
-                 "route and stops while anything is close ahead) (default: each robot's from the "
-                 "scenario, normally vpf)")
+                 "vpf-paper, vpf-kt0, apf, agv (every robot, followers too, drives its own "
+                 "route and stops while anything is close ahead), dwa (dynamic window), vfh "
+                 "(VFH+), amr (an A* path on the scenario's map, followed by dwa), or orca "
+                 "(reciprocal avoidance of the neighbours its radio heard) (default: "
+                 "each robot's from the scenario, normally vpf)")
       ->type_name("C");
   app.add_option("--set", a.sets,
                  "Override a scenario key, validated like the file: --set controller.k_t=0.3 "

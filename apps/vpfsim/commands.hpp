@@ -81,7 +81,7 @@ struct CompareArgs {
   std::string scenarios =
       "wall,dish,u_trap,clutter,narrow_passage,transfer_1,transfer_2,"
       "transfer_3,dynamic_obstacle";
-  std::string controllers = "vpf,vpf-reactive,vpf-paper,vpf-kt0,apf,agv";
+  std::string controllers = "vpf,vpf-reactive,vpf-paper,vpf-kt0,apf,agv,dwa,vfh,amr,orca";
   std::string seeds = "0:100";
   std::vector<std::string> sets;
   std::vector<std::string> sweeps;  ///< --sweep KEY=a,b,c (at most two: a grid)

@@ -304,10 +304,11 @@ inline double text_width(std::string_view text, double font_px) {
 namespace detail {
 
 inline const char* chart_colour(std::size_t i) {
-  // Okabe-Ito, colour-blind safe
+  // Okabe-Ito (colour-blind safe), then four of Tol's muted set: the default list has ten
   static const char* kColours[] = {"#0072B2", "#E69F00", "#009E73", "#CC79A7",
-                                   "#D55E00", "#56B4E9", "#F0E442", "#000000"};
-  return kColours[i % 8];
+                                   "#D55E00", "#56B4E9", "#F0E442", "#000000",
+                                   "#882255", "#44AA99", "#999933", "#888888"};
+  return kColours[i % 12];
 }
 
 /// Where each legend entry goes: (x, row), entries of `swatch_px` + text flowing into rows

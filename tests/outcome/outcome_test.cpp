@@ -6,11 +6,12 @@
 // controller. A run depends only on (scenario, seed, binary), so the claim also says what the
 // first seeds must give: a cell of S/100 means that seeds 0, 1, 2 hold between S - 97 and S
 // successes (3/3 for 100, 0/3 for 0, at least 2/3 for 99). The default suite checks that for
-// every cell over seeds 0:3 (`Outcome.*`: 14 s of CPU for the 54 cells, measured on 2 shared
-// cores; the 120 s warehouse run below adds about 100 s on one core), plus zero collisions and
-// the clearance floor below, and the ways the baselines fail that the README names.
-// `OutcomeBars*` (ctest label `full`: full.outcome_bars, 24 min on 2 cores shared with builds)
-// checks the 100-seed counts themselves.
+// every cell over seeds 0:3 (`Outcome.*`: 19 s of CPU for the 90 cells of vpf, its ablations
+// and the six baselines, 10 s on 2 cores; the 120 s warehouse run below adds about 100 s on one
+// core), plus zero collisions and the clearance floor below, and the ways the baselines fail
+// that the README names. `OutcomeBars*` (ctest label `full`: full.outcome_bars) checks the
+// 100-seed counts themselves; `vpfsim compare` over 0:100 of the whole table takes 5 to 6.5
+// minutes on 2 cores.
 //
 // Tolerances:
 // - success counts over 0:100: exact for the cells of 0 and of 100 (the striking claims), and
@@ -82,60 +83,96 @@ std::string name_of(const Cell& c) {
 // The table, row by row (README.md, "Does it work?"; docs/compare.md has the details).
 const std::vector<Cell>& readme_table() {
   static const std::vector<Cell> cells = {
-      {"wall", "vpf", 100},
+      {"wall", "vpf", 100, 33.8},
       {"wall", "vpf-reactive", 100},
       {"wall", "vpf-paper", 0},
       {"wall", "vpf-kt0", 0},
       {"wall", "apf", 0},
       {"wall", "agv", 0},
-      {"dish", "vpf", 100},
+      {"wall", "dwa", 1},
+      {"wall", "vfh", 100, 30.6},
+      {"wall", "amr", 100, 43.7},
+      {"wall", "orca", 0},
+      {"dish", "vpf", 100, 38.4},
       {"dish", "vpf-reactive", 100},
       {"dish", "vpf-paper", 0},
       {"dish", "vpf-kt0", 0},
       {"dish", "apf", 0},
       {"dish", "agv", 0},
-      {"u_trap", "vpf", 100},
+      {"dish", "dwa", 0},
+      {"dish", "vfh", 100, 31.7},
+      {"dish", "amr", 100},
+      {"dish", "orca", 0},
+      {"u_trap", "vpf", 100, 53.7},
       {"u_trap", "vpf-reactive", 0},
       {"u_trap", "vpf-paper", 0},
       {"u_trap", "vpf-kt0", 0},
       {"u_trap", "apf", 0},
       {"u_trap", "agv", 0},
-      {"clutter", "vpf", 98, kNan, kNan, 96},
+      {"u_trap", "dwa", 0},
+      {"u_trap", "vfh", 0},
+      {"u_trap", "amr", 100, 44.6},
+      {"u_trap", "orca", 0},
+      {"clutter", "vpf", 98, 29.0, kNan, 96},
       {"clutter", "vpf-reactive", 90},
       {"clutter", "vpf-paper", 74},
       {"clutter", "vpf-kt0", 59},
       {"clutter", "apf", 53},
       {"clutter", "agv", 6},
+      {"clutter", "dwa", 65},
+      {"clutter", "vfh", 91},
+      {"clutter", "amr", 100, 42.2},
+      {"clutter", "orca", 39},
       {"narrow_passage", "vpf", 100, 27.4, kNan, 91},
       {"narrow_passage", "vpf-reactive", 96},
       {"narrow_passage", "vpf-paper", 93},
       {"narrow_passage", "vpf-kt0", 99},
       {"narrow_passage", "apf", 98},
       {"narrow_passage", "agv", 0},
+      {"narrow_passage", "dwa", 98},
+      {"narrow_passage", "vfh", 4},
+      {"narrow_passage", "amr", 98},
+      {"narrow_passage", "orca", 100, 27.1},
       {"transfer_1", "vpf", 100, 21.4},
       {"transfer_1", "vpf-reactive", 100},
       {"transfer_1", "vpf-paper", 86},
       {"transfer_1", "vpf-kt0", 100},
       {"transfer_1", "apf", 51},
       {"transfer_1", "agv", 99, 21.6},
+      {"transfer_1", "dwa", 99, 80.4},
+      {"transfer_1", "vfh", 96},
+      {"transfer_1", "amr", 99},
+      {"transfer_1", "orca", 99},
       {"transfer_2", "vpf", 99, 17.8},
       {"transfer_2", "vpf-reactive", 100},
       {"transfer_2", "vpf-paper", 95},
       {"transfer_2", "vpf-kt0", 100},
       {"transfer_2", "apf", 22},
       {"transfer_2", "agv", 95, 17.6},
+      {"transfer_2", "dwa", 97},
+      {"transfer_2", "vfh", 74},
+      {"transfer_2", "amr", 97},
+      {"transfer_2", "orca", 100},
       {"transfer_3", "vpf", 100, 36.6, kNan, 76},
       {"transfer_3", "vpf-reactive", 100},
       {"transfer_3", "vpf-paper", 96},
       {"transfer_3", "vpf-kt0", 100},
       {"transfer_3", "apf", 65},
       {"transfer_3", "agv", 97, 16.9},
+      {"transfer_3", "dwa", 100},
+      {"transfer_3", "vfh", 52},
+      {"transfer_3", "amr", 75},
+      {"transfer_3", "orca", 99, 23.2},
       {"dynamic_obstacle", "vpf", 100, 17.7, 0.1},
       {"dynamic_obstacle", "vpf-reactive", 100},
       {"dynamic_obstacle", "vpf-paper", 98},
       {"dynamic_obstacle", "vpf-kt0", 100},
       {"dynamic_obstacle", "apf", 19},
       {"dynamic_obstacle", "agv", 97, 103.6, 45.9, 0},
+      {"dynamic_obstacle", "dwa", 100, 67.6},
+      {"dynamic_obstacle", "vfh", 99, 49.2},
+      {"dynamic_obstacle", "amr", 100, 39},
+      {"dynamic_obstacle", "orca", 100, 25.8},
   };
   return cells;
 }
@@ -384,14 +421,31 @@ TEST(OutcomeHow, WithoutTheVortexTheRobotStallsInFrontOfTheWall) {
   }
 }
 
-// u_trap: the reactive law keeps moving inside the U (x in [3, 6], |y| < 1.5) until t_max
+// u_trap: the reactive law keeps moving inside the U (x in [3, 6], |y| < 1.5) until t_max, and
+// so does VFH+, which has no trap escape either (seed 0: within x 4.41..4.82, |y| < 0.22 from
+// 30 s on, 0.35 m of movement in the last 10 s)
 TEST(OutcomeHow, ReactiveLawLoopsInsideTheDeepU) {
-  const End e = run_single("u_trap", "vpf-reactive", 0);
+  for (const char* c : {"vpf-reactive", "vfh"}) {
+    const End e = run_single("u_trap", c, 0);
+    EXPECT_EQ(e.outcome, "timeout") << c;
+    EXPECT_GT(e.x_m, 3.0) << c;
+    EXPECT_LT(e.x_m, 6.0) << c;
+    EXPECT_LT(std::abs(e.y_m), 1.5) << c;
+    EXPECT_GT(e.span_last_10s_m, 0.1) << c << ": a limit cycle moves; a stall would be stuck";
+  }
+}
+
+// wall: DWA (the paper's weights, heading first) drives up to the wall and along it a little
+// way, turns away when a return comes within its margin ahead (the recovery of
+// detail/dwa.hpp), and its heading term turns it back: it wanders in front of the wall until
+// t_max and never gets round an end (seed 0: x within 4.89..5.67 and y within -1.35..0.65 from
+// 60 s on; the wall spans |y| <= 2 at x = 6)
+TEST(OutcomeHow, DwaWandersInFrontOfTheWall) {
+  const End e = run_single("wall", "dwa", 0);
   EXPECT_EQ(e.outcome, "timeout");
-  EXPECT_GT(e.x_m, 3.0);
-  EXPECT_LT(e.x_m, 6.0);
-  EXPECT_LT(std::abs(e.y_m), 1.5);
-  EXPECT_GT(e.span_last_10s_m, 0.1) << "a limit cycle moves; a stall would be stuck";
+  EXPECT_LT(e.x_m, 5.75) << "never past the wall";
+  EXPECT_LT(std::abs(e.y_m), 2.0) << "never round an end";
+  EXPECT_GT(e.span_last_10s_m, 0.05) << "it moves";
 }
 
 // dynamic_obstacle: vpf drives round the station that appears on the trace (17 s median);
