@@ -25,8 +25,8 @@ std::shared_ptr<const OccupancyGrid> AmrMaps::map(double inflation) {
 }
 
 AmrNavigator::AmrNavigator(AmrMaps& maps, const std::vector<double>& inflations, const Vec2d& start,
-                           const Vec2d& goal)
-    : goal_(goal) {
+                           const Vec2d& goal, const AmrSpec& spec)
+    : spec_(spec), goal_(goal) {
   for (const double infl : inflations) {
     auto m = maps.map(infl);
     std::vector<Vec2d> p = shortest_path(*m, start, goal, kAmrSnap);
@@ -79,16 +79,16 @@ Vec2d AmrNavigator::waypoint(const Pose2d& pose, double t, const Scan& scan) {
   const int count = static_cast<int>(path_.size());
   segment_ = vpf::detail::advance_segment(path_.data(), count, segment_, pos);
   const double left = remaining(pos);
-  if (left < best_remaining_ - kAmrProgress) {
+  if (left < best_remaining_ - spec_.progress) {
     best_remaining_ = left;
     best_time_ = t;
-  } else if (map_ && t - best_time_ >= kAmrReplanTime) {
+  } else if (map_ && t - best_time_ >= spec_.replan_time) {
     replan(pose, scan);
     best_remaining_ = remaining(pos);
     best_time_ = t;
   }
   return vpf::detail::route_lookahead(path_.data(), static_cast<int>(path_.size()), segment_, pos,
-                                      kAmrLookahead);
+                                      spec_.lookahead);
 }
 
 }  // namespace vpf::sim

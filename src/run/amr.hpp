@@ -5,11 +5,11 @@
 /// Controller "amr" (issue #23): what a mapped mobile robot does. Before the run it plans a
 /// path on the plant's map (the static geometry present at the start, the robot's size
 /// inflated into it: OccupancyGrid) from its start to its goal; each tick the core's DWA
-/// (Method::kDwa) drives it to the point kAmrLookahead further along that path. When it has
-/// not come kAmrProgress closer along the path for kAmrReplanTime it replans from its believed
-/// pose on the map plus what its laser returns now (every return, inflated): a world event's
-/// new obstacle is not in the map until it is seen. Its followers have no map: they drive to
-/// their slot point with the DWA (FollowerController).
+/// (Method::kDwa) drives it to the point AmrSpec::lookahead further along that path. When it has
+/// not come AmrSpec::progress closer along the path for AmrSpec::replan_time it replans from its
+/// believed pose on the map plus what its laser returns now (every return, inflated): a world
+/// event's new obstacle is not in the map until it is seen. Its followers have no map: they drive
+/// to their slot point with the DWA (FollowerController).
 
 #include <cstddef>
 #include <memory>
@@ -22,12 +22,8 @@
 
 namespace vpf::sim {
 
-inline constexpr double kAmrCell = 0.05;       ///< map resolution [m]
-inline constexpr double kAmrMargin = 0.10;     ///< map inflation beyond radius + c_stop [m]
-inline constexpr double kAmrLookahead = 0.6;   ///< the DWA's goal this far along the path [m]
-inline constexpr double kAmrReplanTime = 5.0;  ///< no progress this long: replan [s]
-inline constexpr double kAmrProgress = 0.2;    ///< progress that counts [m]
-inline constexpr double kAmrSnap = 0.5;        ///< start or goal this close to a free cell [m]
+inline constexpr double kAmrCell = 0.05;  ///< map resolution [m]
+inline constexpr double kAmrSnap = 0.5;   ///< start or goal this close to a free cell [m]
 
 /// The maps of one seed, one per inflation (robots of one size share one), built on demand.
 class AmrMaps {
@@ -49,9 +45,10 @@ class AmrNavigator {
  public:
   /// Plans from `start` to `goal` on the first map of `inflations` [m] (the widest first) that
   /// has a path, and keeps that map for replanning; without any the path is the straight
-  /// line and never replanned (the DWA alone). Builds maps: call before the run's threads.
+  /// line and never replanned (the DWA alone). `spec`: look-ahead and replanning. Builds maps:
+  /// call before the run's threads.
   AmrNavigator(AmrMaps& maps, const std::vector<double>& inflations, const Vec2d& start,
-               const Vec2d& goal);
+               const Vec2d& goal, const AmrSpec& spec = {});
 
   /// The point the local planner drives to at time t [s] from the believed pose, replanning
   /// first when the robot has not progressed (with `scan`, taken at `pose`). Thread-safe
@@ -66,6 +63,7 @@ class AmrNavigator {
   void replan(const Pose2d& pose, const Scan& scan);
   double remaining(const Vec2d& pos) const;
 
+  AmrSpec spec_;
   std::shared_ptr<const OccupancyGrid> map_;  ///< nullptr: no path on any map
   double inflation_ = 0;                      ///< of map_ [m]
   Vec2d goal_;

@@ -378,8 +378,8 @@ struct Simulation::Impl {
           }
           const double r = b.params.radius, stop = b.params.c_stop;
           b.amr = std::make_unique<AmrNavigator>(
-              *amr_maps, std::vector<double>{r + stop + kAmrMargin, r + stop, r},
-              starts[i].position(), b.spec->goal);
+              *amr_maps, std::vector<double>{r + stop + b.spec->amr.margin, r + stop, r},
+              starts[i].position(), b.spec->goal, b.spec->amr);
         }
       }
       b.target = b.leader;

@@ -130,7 +130,7 @@ struct Builder {
 
   // defaults for all robots, read once
   std::optional<Item> def_controller, def_follower_controller, def_sensor, def_leader_sensor;
-  std::optional<Item> def_localisation, def_actuators;
+  std::optional<Item> def_localisation, def_actuators, def_amr;
 
   void read_robots(Tab& top);
 

@@ -262,6 +262,13 @@ std::string render(const Scenario& sc) {
     e.num("a_max", r.actuators.a_max);
     e.num("alpha_max", r.actuators.alpha_max);
     e.num("latency", r.actuators.latency);
+    if (r.controller == "amr") {  // the others plan nothing: no keys to write
+      e.section("[robots.amr]");
+      e.num("margin", r.amr.margin);
+      e.num("lookahead", r.amr.lookahead);
+      e.num("replan_time", r.amr.replan_time);
+      e.num("progress", r.amr.progress);
+    }
   }
   for (const WorldEvent& ev : sc.events) {
     e.section("[[events]]");

@@ -31,8 +31,9 @@ void Builder::read_robots(Tab& top) {
   def_leader_sensor = top.get("leader_sensor");
   def_localisation = top.get("localisation");
   def_actuators = top.get("actuators");
+  def_amr = top.get("amr");
   for (auto* d : {&def_controller, &def_follower_controller, &def_sensor, &def_leader_sensor,
-                  &def_localisation, &def_actuators}) {
+                  &def_localisation, &def_actuators, &def_amr}) {
     if (*d) {
       (void)(*d)->table();
     }
@@ -171,6 +172,12 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
   }
   if (auto it = t.get("actuators")) {
     read_actuators(ctx, it->table(), it->path, sc.control_period, s.actuators);
+  }
+  if (def_amr) {
+    read_amr(ctx, def_amr->table(), "amr", s.amr);
+  }
+  if (auto it = t.get("amr")) {
+    read_amr(ctx, it->table(), it->path, s.amr);
   }
 
   // pose, goal, formation slot

@@ -274,4 +274,21 @@ void read_actuators(const Ctx& ctx, const toml::table& t, const std::string& pat
   tab.finish();
 }
 
+void read_amr(const Ctx& ctx, const toml::table& t, const std::string& path, AmrSpec& s) {
+  Tab tab(ctx, t, path);
+  if (auto it = tab.get("margin")) {
+    s.margin = non_negative(*it);
+  }
+  if (auto it = tab.get("lookahead")) {
+    s.lookahead = positive(*it);
+  }
+  if (auto it = tab.get("replan_time")) {
+    s.replan_time = positive(*it);
+  }
+  if (auto it = tab.get("progress")) {
+    s.progress = positive(*it);
+  }
+  tab.finish();
+}
+
 }  // namespace vpf::sim::loader

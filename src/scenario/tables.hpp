@@ -48,6 +48,9 @@ void read_leader_sensor(const Ctx& ctx, const toml::table& t, const std::string&
 /// [localisation] and [actuators] (issue #19); `control_period` checks the latency.
 void read_localisation(const Ctx& ctx, const toml::table& t, const std::string& path,
                        LocalisationSpec& s);
+/// [amr] (top level, or a robot's own): AmrSpec.
+void read_amr(const Ctx& ctx, const toml::table& t, const std::string& path, AmrSpec& s);
+
 void read_actuators(const Ctx& ctx, const toml::table& t, const std::string& path,
                     double control_period, ActuatorSpec& s);
 

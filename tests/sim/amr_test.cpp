@@ -102,16 +102,45 @@ TEST(AmrTest, TheNavigatorReplansAroundWhatItSeesWhenItMakesNoProgress) {
   const Pose2d pose{2, 0, 0};
   Vec2d w = nav.waypoint(pose, 0.0, scan);
   EXPECT_NEAR(w.y(), 0.0, 1e-12);  // along the straight line
-  for (double t = 0.1; t < kAmrReplanTime - 0.05; t += 0.1) {
+  for (double t = 0.1; t < AmrSpec{}.replan_time - 0.05; t += 0.1) {
     w = nav.waypoint(pose, t, scan);
   }
   EXPECT_EQ(nav.replans(), 0);
-  w = nav.waypoint(pose, kAmrReplanTime + 0.01, scan);
+  w = nav.waypoint(pose, AmrSpec{}.replan_time + 0.01, scan);
   EXPECT_EQ(nav.replans(), 1);
   ASSERT_GE(nav.path().size(), 3u);  // around the crate now
   EXPECT_GT(std::abs(w.y()), 0.05);
   const StaticGeom crate = make_geom(test::segment(Vec2d(2.6, -0.26), Vec2d(2.6, 0.26)));
   EXPECT_GE(path_clearance(nav.path(), crate), 0.35 - 0.05);
+}
+
+TEST(AmrTest, ItsKeysAreReadPerRobotAndChangeWhenItReplans) {
+  // [amr] at the top level for every robot; canonical only for the robots it plans for
+  const Scenario s =
+      load_scenario("wall", {{"amr.replan_time", "2.5"}, {"amr.lookahead", "0.8"}}, "amr");
+  EXPECT_EQ(s.robots.at(0).amr.replan_time, 2.5);
+  EXPECT_EQ(s.robots.at(0).amr.lookahead, 0.8);
+  EXPECT_EQ(s.robots.at(0).amr.margin, AmrSpec{}.margin);
+  EXPECT_NE(
+      canonical_text(s).find("[robots.amr]\nmargin = 0.1\nlookahead = 0.8\nreplan_time = 2.5\n"),
+      std::string::npos);
+  EXPECT_EQ(canonical_text(load_scenario("wall")).find("[robots.amr]"), std::string::npos);
+  // the navigator replans after replan_time without progress, not after the default
+  AmrMaps maps({}, Vec2d(-1, -3), Vec2d(9, 3));
+  AmrSpec spec;
+  spec.replan_time = 2.0;
+  AmrNavigator nav(maps, {0.35}, Vec2d(0, 0), Vec2d(8, 0), spec);
+  Scan scan;
+  scan.full_circle = true;
+  scan.range_max = 5;
+  (void)scan.push_back(0.0, 0.6, vpf::HitClass::kStatic);
+  const Pose2d pose{2, 0, 0};
+  for (double t = 0; t < 1.95; t += 0.1) {
+    (void)nav.waypoint(pose, t, scan);
+  }
+  EXPECT_EQ(nav.replans(), 0);
+  (void)nav.waypoint(pose, 2.01, scan);
+  EXPECT_EQ(nav.replans(), 1);
 }
 
 TEST(AmrTest, TheMappedAmrPassesTheTrapWallsThatStopTheDwaAlone) {

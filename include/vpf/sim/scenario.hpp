@@ -143,6 +143,15 @@ struct ActuatorSpec {
   double latency = 0.1;  ///< [s], >= 0, a whole number of control periods, at most 10
 };
 
+/// How controller "amr" plans and replans (src/run/amr.hpp; issue #23). The map itself is the
+/// static geometry at the start in 5 cm cells (kAmrCell).
+struct AmrSpec {
+  double margin = 0.10;      ///< map inflation beyond radius + c_stop [m], >= 0
+  double lookahead = 0.6;    ///< the DWA drives to the point this far along the path [m], > 0
+  double replan_time = 5.0;  ///< no progress along the path this long: replan [s], > 0
+  double progress = 0.2;     ///< the progress that counts [m], > 0
+};
+
 /// One robot. Invariants: unique name; start pose finite and not overlapping any static shape
 /// or other robot; radius > 0; v_max * control_period < 2 m; goal (if any) not inside an
 /// obstacle; a follower's leader exists and the leader graph has no cycle.
@@ -166,6 +175,7 @@ struct RobotSpec {
   LeaderSensorSpec leader_sensor;
   LocalisationSpec localisation;
   ActuatorSpec actuators;
+  AmrSpec amr;               ///< controller "amr" only
   std::vector<Vec2d> route;  ///< AGV floor trace (controller "agv"), >= 2 points
 };
 
