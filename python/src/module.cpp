@@ -451,6 +451,10 @@ std::vector<vpf::NeighbourState<double>> neighbour_states(const py::object& o) {
   for (const py::handle& item : o) {
     const auto n = numbers(py::reinterpret_borrow<py::object>(item), 6,
                            "neighbour (id, x, y, vx, vy, radius)");
+    if (!(n[0] >= -1 && n[0] <= 2147483647.0) || n[0] != std::floor(n[0])) {
+      throw py::value_error("neighbour id must be a whole number in [-1, 2^31), got " +
+                            std::to_string(n[0]));
+    }
     vpf::NeighbourState<double> s;
     s.id = static_cast<std::int32_t>(n[0]);
     s.position = vpf::Vec2<double>(n[1], n[2]);

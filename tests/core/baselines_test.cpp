@@ -408,6 +408,31 @@ TYPED_TEST(BaselinesTyped, OrcaKeepsTwoRobotsOnAHeadOnCourseApart) {
   }
 }
 
+// A pillar beside the robot already within the margin (its face 0.31 m from the centre, less
+// than r + c_stop + orca_margin = 0.35 m) must not make ORCA forget the robot coming head-on:
+// it steps aside to the other side (before, the pillar's infeasible half-plane made the program
+// drop the neighbour's, and it kept its way)
+TYPED_TEST(BaselinesTyped, OrcaGivesWayToARobotWithAPillarWithinItsMargin) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.method = Method::kOrca;
+  RayScan<T, 360> scan;
+  scan_at(Pose2<T>{}, {}, {Disc{0, 0.34, 0.03, 99}}, scan, 360);  // id 99: no neighbour's
+  const NeighbourState<T> oncoming{7, Vec2<T>(T(1.2), T(0)), Vec2<T>(T(-0.4), T(0)), T(0.25)};
+  const Vec2<T> goal(T(4), T(0));
+  const Command<T> last{T(0.4), T(0)};
+  Mode mode = Mode::kFree;
+  Vec2<T> alone, told;
+  (void)detail::orca_command(Pose2<T>{}, goal, scan, Neighbours<T>{}, last, p, mode, &alone);
+  (void)detail::orca_command(Pose2<T>{}, goal, scan, Neighbours<T>{&oncoming, 1}, last, p, mode,
+                             &told);
+  EXPECT_GT(double(alone.x()), 0.35) << "the pillar beside does not hold it back";
+  EXPECT_GT(double((told - alone).norm()), 0.1) << "it kept its way: " << told.transpose();
+  EXPECT_LT(double(told.y()), -0.05)
+      << "it steps aside, away from the pillar: " << told.transpose();
+  EXPECT_EQ(mode, Mode::kAvoid);
+}
+
 TYPED_TEST(BaselinesTyped, OrcaGoesStraightWithNothingAround) {
   using T = TypeParam;
   Params<T> p = default_params<T>();

@@ -75,6 +75,9 @@ def test_orca_goal_controller_gives_way_to_a_neighbour_it_is_told_of():
     assert status == "ok" and abs(w) > 0.1
     with pytest.raises((TypeError, ValueError)):
         ctl.step((0, 0, 0), (4, 0), ranges, angles, neighbours=[(7, 1.2)])
+    with pytest.raises(ValueError, match="neighbour id"):
+        ctl.step((0, 0, 0), (4, 0), ranges, angles,
+                 neighbours=[(float("nan"), 1.2, 0.0, -0.4, 0.0, 0.25)])
 
 
 def test_firmware_statuses_come_back_as_data():

@@ -19,7 +19,8 @@
 ///   return as a point obstacle: the robot then also avoids its neighbours alone.
 /// The linear program is the paper's (incremental, §5.2): when no velocity satisfies every
 /// half-plane, the one that violates the robots' half-planes least is taken while the static
-/// ones are kept.
+/// ones are kept. Standing still satisfies every static half-plane (a return already within
+/// the margin gives the half-plane of not coming closer), so they can always be kept.
 /// The differential drive tracks the holonomic velocity (the second of the two options,
 /// not Alonso-Mora et al.'s 2010 constrained set): v is its projection on the heading and omega
 /// turns the robot toward it with the VP heading law (map_resultant). The tracking error is
@@ -343,9 +344,16 @@ Command<T> orca_command(const Pose2<T>& pose, const Vec2<T>& goal, const RayScan
   for (int s = 0; s < kOrcaSectors; ++s) {
     const auto su = static_cast<std::size_t>(s);
     if (nearest[su] < reach) {
-      const Vec2<T> rel = nearest[su] * unit(pose.theta + bearing[su]);
+      const Vec2<T> e = unit(pose.theta + bearing[su]);
+      const Vec2<T> rel = nearest[su] * e;
+      // already within the margin: come no closer (the half-plane through 0 that faces away
+      // from it). The overlap rule of orca_line would ask for an escape of (r - d) / dt, more
+      // than the robot's speed, and that infeasible static line made the program drop every
+      // half-plane after it, the neighbours' too. This way 0 satisfies every static line.
       lines.line[static_cast<std::size_t>(lines.count++)] =
-          orca_line(rel, v_self, v_self, r_static, p.orca_horizon_static, dt, T(1));
+          nearest[su] <= r_static
+              ? OrcaLine<T>{Vec2<T>::Zero(), perp(e)}
+              : orca_line(rel, v_self, v_self, r_static, p.orca_horizon_static, dt, T(1));
     }
   }
   lines.static_count = lines.count;
