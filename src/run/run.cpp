@@ -74,7 +74,6 @@
 ///   one farther from the leader then falls in 1 m behind the other, which frees the way.
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -755,14 +754,13 @@ struct Simulation::Impl {
     if (!radio || bots[i].params.method != vpf::Method::kOrca) {
       return;
     }
-    std::array<vpf::NeighbourState<double>, kNeighbourCapacity> heard;
-    const int count = radio->table(i).states(t, heard.data(), kNeighbourCapacity);
+    o.neighbours.resize(kNeighbourCapacity);
+    const int count = radio->table(i).states(t, o.neighbours.data(), kNeighbourCapacity);
+    o.neighbours.resize(static_cast<std::size_t>(count));
     const double turn = vpf::wrap(o.pose.theta - map_pose.theta);
-    for (int k = 0; k < count; ++k) {
-      vpf::NeighbourState<double> s = heard[static_cast<std::size_t>(k)];
+    for (vpf::NeighbourState<double>& s : o.neighbours) {
       s.position = o.pose.position() + vpf::rotate(Vec2d(s.position - map_pose.position()), turn);
       s.velocity = vpf::rotate(s.velocity, turn);
-      o.neighbours.push_back(s);
     }
   }
 

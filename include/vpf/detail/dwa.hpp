@@ -30,6 +30,7 @@
 #include <limits>
 
 #include <vpf/config.hpp>
+#include <vpf/detail/heading.hpp>
 #include <vpf/detail/rays.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
@@ -157,7 +158,7 @@ Command<T> dwa_command(const Pose2<T>& pose, const Vec2<T>& goal, const RayScan<
   const T h = p.dwa_horizon;
   const Vec2<T> d = goal - pose.position();
   const T rho_g = d.norm();
-  const T v_cap = std::max(p.v_min, p.v_max * (T(1) - std::exp(-rho_g / p.rho_gr)));
+  const T v_cap = std::max(p.v_min, goal_speed(p, rho_g));
   // the window: what the drive reaches in one period (an ideal drive: everything)
   T v_lo = p.v_min, v_hi = v_cap;
   if (p.a_brake > T(0)) {

@@ -15,6 +15,13 @@
 
 namespace vpf::detail {
 
+/// The top speed toward a goal `rho_g` away [m]: the VP attraction's v_max (1 - exp(-rho_g /
+/// rho_GR)) (eqs 11, 12), which the local planners take as their speed limit near the goal.
+template <class T>
+T goal_speed(const Params<T>& p, T rho_g) noexcept {
+  return p.v_max * (T(1) - std::exp(-rho_g / p.rho_gr));
+}
+
 /// Maps a desired velocity of the robot centre to (v, omega) with the resultant law (§2.6).
 template <class T>
 Command<T> map_resultant(const Vec2<T>& v_r, T theta, const Params<T>& p) noexcept {

@@ -311,7 +311,7 @@ Command<T> orca_command(const Pose2<T>& pose, const Vec2<T>& goal, const RayScan
   const Vec2<T> self = pose.position();
   const Vec2<T> d = goal - self;
   const T rho_g = d.norm();
-  const T v_cap = p.v_max * (T(1) - std::exp(-rho_g / p.rho_gr));
+  const T v_cap = goal_speed(p, rho_g);
   const Vec2<T> preferred = rho_g > T(0) ? Vec2<T>(v_cap / rho_g * d) : Vec2<T>::Zero();
   const Vec2<T> v_self = last.v * unit(pose.theta);
   const T dt = p.control_period;
