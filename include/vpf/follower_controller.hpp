@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include <vpf/config.hpp>
 #include <vpf/detail/obstacles.hpp>
@@ -26,6 +27,7 @@
 #include <vpf/status.hpp>
 #include <vpf/step_info.hpp>
 #include <vpf/types.hpp>
+#include <vpf/workspace.hpp>
 
 namespace vpf {
 
@@ -44,12 +46,18 @@ struct FormationSlot {
 /// tracks (LeaderObservation::robot_id; two at a time: its own leader and a chain target),
 /// so switching to the robot in front while the leader is occluded and back again does not
 /// throw away what it knew about the leader.
-template <class T, int MaxRays = 360, int MaxClusters = 32>
+/// @tparam S where the step's scratch lives (vpf::Scratch, as GoalController's);
+/// @tparam MaxHistory the trap-detection history of its slot seeking (GoalController's).
+template <class T, int MaxRays = 360, int MaxClusters = 32, Scratch S = Scratch::kOwn,
+          int MaxHistory = 512>
 class FollowerController {
   static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
   static constexpr int kTracked = 2;
 
  public:
+  /// The scratch a step uses (vpf::Workspace), its slot seeking's too.
+  using Work = Workspace<T, MaxRays, MaxClusters>;
+
   explicit FollowerController(const Params<T>& params = default_follower_params<T>()) noexcept {
     set_params(params);
   }
@@ -100,6 +108,7 @@ class FollowerController {
   /// One control step toward `slot` of the observed leader. A non-finite measurement counts
   /// as "not visible" (dead reckoning); a follower that never saw its leader stops
   /// (kLeaderUnknown).
+  template <Scratch Own = S, std::enable_if_t<Own == Scratch::kOwn, int> = 0>
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const LeaderObservation<T>& leader,
                             const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan, T dt,
                             Command<T>& out) noexcept {
@@ -107,10 +116,19 @@ class FollowerController {
   }
 
   /// One control step told of the robots around (their states in the frame of `pose_W`); only
-  /// kOrca reads them (GoalController::step).
+  /// kOrca reads them (GoalController::step). The controller's own workspace.
+  template <Scratch Own = S, std::enable_if_t<Own == Scratch::kOwn, int> = 0>
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const LeaderObservation<T>& leader,
                             const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan,
                             const Neighbours<T>& neighbours, T dt, Command<T>& out) noexcept {
+    return step(pose_W, leader, slot, scan, neighbours, dt, out, own_work_);
+  }
+
+  /// The same step with `work` as its scratch (GoalController::step).
+  [[nodiscard]] Status step(const Pose2<T>& pose_W, const LeaderObservation<T>& leader,
+                            const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan,
+                            const Neighbours<T>& neighbours, T dt, Command<T>& out,
+                            Work& work) noexcept {
     out = Command<T>{};
     info_ = StepInfo<T>{};
     Status s = params_status_;
@@ -133,9 +151,9 @@ class FollowerController {
     }
     const Params<T>& p = params_;
     if (is_local_planner(p.method)) {
-      return to_slot_point(pose_W, e, slot, scan, neighbours, dt, out);
+      return to_slot_point(pose_W, e, slot, scan, neighbours, dt, out, work);
     }
-    if (slot_seek(pose_W, e, slot, scan, neighbours, dt, out)) {
+    if (slot_seek(pose_W, e, slot, scan, neighbours, dt, out, work)) {
       return finish(info_.status, info_.mode);
     }
     // §4.1-4.2: geometry of the offset point and the linearizing law in point-velocity form
@@ -159,7 +177,8 @@ class FollowerController {
     const Vec2<T> to_leader = e.position - pose_W.position();
     const T n_l = to_leader.norm();
     const Vec2<T> g_ref = n_l > T(1e-9) ? Vec2<T>(to_leader / n_l) : h;
-    const detail::ObstacleTerm<T> obs = field_.update(pose_W, scan, g_ref, p, p.k_n, p.k_t, dt);
+    const detail::ObstacleTerm<T> obs =
+        field_.update(pose_W, scan, g_ref, p, p.k_n, p.k_t, dt, work.field);
     const detail::RobotTerm<T> robot = detail::robot_term(pose_W, scan, p);
     const Vec2<T> u = u_f + obs.velocity + robot.velocity;
     Command<T> cmd;
@@ -190,7 +209,7 @@ class FollowerController {
   // law does the final alignment. Returns true when the goal controller produced `out`.
   bool slot_seek(const Pose2<T>& pose, const LeaderEstimate<T>& e, const FormationSlot<T>& slot,
                  const RayScan<T, MaxRays>& scan, const Neighbours<T>& neighbours, T dt,
-                 Command<T>& out) noexcept {
+                 Command<T>& out, Work& work) noexcept {
     const Params<T>& p = params_;
     if (!(p.slot_seek_time > T(0))) {
       return false;
@@ -212,7 +231,7 @@ class FollowerController {
     if (!was) {
       seek_.set_params(p);  // fresh latches and trap history for this approach
     }
-    seek_step(pose, e, slot, target, scan, neighbours, dt, out);
+    seek_step(pose, e, slot, target, scan, neighbours, dt, out, work);
     return true;
   }
 
@@ -225,8 +244,8 @@ class FollowerController {
   // one step of the goal controller toward `target`; a delivery is no status of a follower
   void seek_step(const Pose2<T>& pose, const LeaderEstimate<T>& e, const FormationSlot<T>& slot,
                  const Vec2<T>& target, const RayScan<T, MaxRays>& scan,
-                 const Neighbours<T>& neighbours, T dt, Command<T>& out) noexcept {
-    const Status st = seek_.step(pose, target, scan, neighbours, dt, out);
+                 const Neighbours<T>& neighbours, T dt, Command<T>& out, Work& work) noexcept {
+    const Status st = seek_.step(pose, target, scan, neighbours, dt, out, work);
     seek_delivered_ = st == Status::kDelivered;
     info_ = seek_.info();
     info_.status = seek_delivered_ ? Status::kOk : st;
@@ -245,7 +264,8 @@ class FollowerController {
   // let go once the slot has moved on by 2 eps_goal.
   Status to_slot_point(const Pose2<T>& pose, const LeaderEstimate<T>& e,
                        const FormationSlot<T>& slot, const RayScan<T, MaxRays>& scan,
-                       const Neighbours<T>& neighbours, T dt, Command<T>& out) noexcept {
+                       const Neighbours<T>& neighbours, T dt, Command<T>& out,
+                       Work& work) noexcept {
     if (!seeking_) {
       seek_.set_params(params_);
       seeking_ = true;
@@ -254,7 +274,7 @@ class FollowerController {
     if (seek_delivered_ && (target - pose.position()).norm() > T(2) * params_.eps_goal) {
       seek_.reset();
     }
-    seek_step(pose, e, slot, target, scan, neighbours, dt, out);
+    seek_step(pose, e, slot, target, scan, neighbours, dt, out, work);
     return finish(info_.status, info_.mode);
   }
 
@@ -294,11 +314,12 @@ class FollowerController {
   std::array<T, kTracked> last_used_{};
   int current_ = 0;
   T clock_ = T(0);
-  // slot seeking toward a stopped leader's slot
-  GoalController<T, MaxRays, MaxClusters> seek_{};
+  // slot seeking toward a stopped leader's slot (in this follower's workspace)
+  GoalController<T, MaxRays, MaxClusters, Scratch::kShared, MaxHistory> seek_{};
   bool seeking_ = false;
   bool seek_delivered_ = false;  ///< seek_ has latched its delivery (to_slot_point)
   T leader_still_time_ = T(0);
+  detail::OwnWorkspace<Work, S> own_work_{};  ///< the scratch of Scratch::kOwn
 };
 
 }  // namespace vpf

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <vpf/config.hpp>
 #include <vpf/detail/apf.hpp>
@@ -28,6 +29,7 @@
 #include <vpf/status.hpp>
 #include <vpf/step_info.hpp>
 #include <vpf/types.hpp>
+#include <vpf/workspace.hpp>
 
 namespace vpf {
 
@@ -36,14 +38,21 @@ namespace vpf {
 /// Params::method selects the velocity-potential law (default) or a baseline; the VP
 /// ablations are parameters (k_t = 0: no vortex; escape = false: the paper's reactive law;
 /// omega_mode = kPaperSum: the paper's literal heading law). The baselines never circulate.
-/// @tparam MaxRays scan capacity; @tparam MaxClusters obstacle clusters kept per tick.
-template <class T, int MaxRays = 360, int MaxClusters = 32>
+/// @tparam MaxRays scan capacity; @tparam MaxClusters obstacle clusters kept per tick;
+/// @tparam S where the step's scratch lives (vpf::Scratch; kShared: every step is handed a
+/// Workspace, and the controller is its state alone, a few kilobytes);
+/// @tparam MaxHistory the longest trap-detection history, in control periods.
+template <class T, int MaxRays = 360, int MaxClusters = 32, Scratch S = Scratch::kOwn,
+          int MaxHistory = 512>
 class GoalController {
   static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
 
  public:
+  /// The scratch a step uses (vpf::Workspace).
+  using Work = Workspace<T, MaxRays, MaxClusters>;
+
   /// Longest trap-detection history, in control periods (T_p / T_c must not exceed it).
-  static constexpr int kMaxHistory = 512;
+  static constexpr int kMaxHistory = MaxHistory;
 
   explicit GoalController(const Params<T>& params = default_params<T>()) noexcept {
     set_params(params);
@@ -93,6 +102,7 @@ class GoalController {
   /// @param dt time since the previous step [s], > 0 (normally Params::control_period)
   /// @param out the command; a stop unless the status is usable (kOk, kClusterOverflow)
   /// @return kOk, kDelivered (latched until reset()), or why the robot stopped.
+  template <Scratch Own = S, std::enable_if_t<Own == Scratch::kOwn, int> = 0>
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                             const RayScan<T, MaxRays>& scan_in, T dt, Command<T>& out) noexcept {
     return step(pose_W, goal_W, scan_in, Neighbours<T>{}, dt, out);
@@ -100,10 +110,19 @@ class GoalController {
 
   /// One control step told of the robots around (their states in the frame of `pose_W`, e.g.
   /// from NeighbourTable::states()). Only kOrca reads them; the other laws see the robots in
-  /// the scan alone. Invalid entries (not finite) are skipped.
+  /// the scan alone. Invalid entries (not finite) are skipped. The controller's own workspace.
+  template <Scratch Own = S, std::enable_if_t<Own == Scratch::kOwn, int> = 0>
   [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                             const RayScan<T, MaxRays>& scan_in, const Neighbours<T>& neighbours,
                             T dt, Command<T>& out) noexcept {
+    return step(pose_W, goal_W, scan_in, neighbours, dt, out, own_work_);
+  }
+
+  /// The same step with `work` as its scratch: any workspace that no other step uses at the
+  /// same time (its contents never change the result).
+  [[nodiscard]] Status step(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
+                            const RayScan<T, MaxRays>& scan_in, const Neighbours<T>& neighbours,
+                            T dt, Command<T>& out, Work& work) noexcept {
     out = Command<T>{};
     const Command<T> in_flight{last_v_, last_omega_};
     const T omega_in_flight = last_omega_;
@@ -121,7 +140,7 @@ class GoalController {
     detail::scan_clearances(scan_in, params_.radius, info_.clearance_static, info_.clearance_robot);
     const Params<T>& p = params_;
     // robots standing still count as static geometry from here on
-    const RayScan<T, MaxRays>& scan = stationary_.classify(pose_W, scan_in, p, dt);
+    const RayScan<T, MaxRays>& scan = stationary_.classify(pose_W, scan_in, p, dt, work.stationary);
     const Vec2<T> d = goal_W - pose_W.position();
     const T rho_g = d.norm();
     const bool was_on_line = final_line_;
@@ -139,16 +158,14 @@ class GoalController {
     if (p.method == Method::kApf) {
       cmd = detail::apf_command(pose_W, goal_W, scan, robot, p, mode);
     } else if (p.method == Method::kDwa) {
-      // the step's points live on the stack: no controller carries them between ticks
-      detail::ScanPoints<T, MaxRays> points;
-      cmd = detail::dwa_command(pose_W, goal_W, scan, in_flight, p, points, mode);
+      cmd = detail::dwa_command(pose_W, goal_W, scan, in_flight, p, work.points, mode);
     } else if (p.method == Method::kVfh) {
       cmd = vfh_.command(pose_W, goal_W, scan, in_flight.v, p, mode);
     } else if (p.method == Method::kOrca) {
       // the raw labels: a return of a listed neighbour is that neighbour's, standing or not
       cmd = detail::orca_command(pose_W, goal_W, scan_in, neighbours, in_flight, p, mode);
     } else {
-      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow);
+      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow, work);
     }
     if (final_line_) {
       cmd.omega = T(0);
@@ -205,12 +222,12 @@ class GoalController {
   // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
   Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
                         const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot, T dt,
-                        T omega_in_flight, Mode& mode, bool& overflow) noexcept {
+                        T omega_in_flight, Mode& mode, bool& overflow, Work& work) noexcept {
     const Params<T>& p = params_;
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
     Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g;
-    detail::ObstacleTerm<T> obs = field_.update(pose, scan, g, p, p.k_n, p.k_t, dt);
+    detail::ObstacleTerm<T> obs = field_.update(pose, scan, g, p, p.k_n, p.k_t, dt, work.field);
     overflow = obs.overflow;
     info_.clusters = obs.clusters;
     Vec2<T> o = obs.velocity;
@@ -222,8 +239,8 @@ class GoalController {
       w_o *= r * r;
     }
     const bool traffic = in_traffic(robot, dt);
-    if (p.escape &&
-        escape_.update(pose, g, rho_g, f_g, scan, field_, obs, traffic, dt, p, info_, a, o)) {
+    if (p.escape && escape_.update(pose, g, rho_g, f_g, scan, field_.clusters(work.field), obs,
+                                   traffic, dt, p, info_, a, o)) {
       mode = Mode::kCirculate;
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;
@@ -275,6 +292,7 @@ class GoalController {
   detail::VfhPlus<T> vfh_{};  ///< VFH+'s hysteresis and last direction (method kVfh)
   // trap detection and circulation (§2.7)
   detail::TrapEscape<T, MaxRays, MaxClusters, kMaxHistory> escape_{};
+  detail::OwnWorkspace<Work, S> own_work_{};  ///< the scratch of Scratch::kOwn
 };
 
 }  // namespace vpf

@@ -18,3 +18,4 @@
 #include <vpf/status.hpp>
 #include <vpf/step_info.hpp>
 #include <vpf/types.hpp>
+#include <vpf/workspace.hpp>

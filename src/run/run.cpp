@@ -81,6 +81,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <vpf/agv.hpp>
 #include <vpf/controller.hpp>
@@ -116,8 +117,13 @@ constexpr double kParkDistance = 0.05, kSlotTolerance = 0.5;
 constexpr int kMaxGroup = 16;        // followers per leader the formation manager handles
 constexpr double kWaitSpeed = 0.02;  // |v| below this while not done counts as waiting [m/s]
 
-using GoalCtl = vpf::GoalController<double, kMaxRays>;
-using FollowCtl = vpf::FollowerController<double, kMaxRays>;
+// A robot's controller is its state alone: the step's scratch is its worker's, and its trap
+// history as long as a scenario may ask (kMaxTrapHistory; issue #21)
+using GoalCtl = vpf::GoalController<double, kMaxRays, 32, vpf::Scratch::kShared, kMaxTrapHistory>;
+using FollowCtl =
+    vpf::FollowerController<double, kMaxRays, 32, vpf::Scratch::kShared, kMaxTrapHistory>;
+using Work = GoalCtl::Work;
+static_assert(std::is_same_v<Work, FollowCtl::Work>, "one workspace serves both");
 using Manager = vpf::FormationManager<double, kMaxGroup>;
 using AgvCtl = vpf::AgvController<double, kMaxRays, 64>;
 
@@ -239,6 +245,8 @@ struct Simulation::Impl {
   std::vector<const WorldEvent*> pending;
   /// run_seed(): the robot being sensed and controlled, one per worker
   std::vector<Observation> current = std::vector<Observation>(1);
+  /// the controllers' scratch, one per worker (a step's contents never outlive it)
+  std::vector<std::unique_ptr<Work>> work;
   /// with RunOptions::threads > 1: the seed's workers (sense and control, the radio)
   std::unique_ptr<Workers> workers;
   std::vector<Observation> observations;  ///< observe(): every robot's, this tick
@@ -275,6 +283,10 @@ struct Simulation::Impl {
       workers = std::make_unique<Workers>(options.threads);
       world->set_scan_threads(options.threads);
       current.resize(static_cast<std::size_t>(options.threads));
+    }
+    work.resize(current.size());
+    for (auto& w : work) {
+      w = std::make_unique<Work>();
     }
     radii.resize(n);
     centres.resize(n);
@@ -579,14 +591,14 @@ struct Simulation::Impl {
   }
 
   void control_goal_seeker(Bot& b, const Pose2d& pose, const Scan& scan,
-                           const vpf::Neighbours<double>& neighbours) {
+                           const vpf::Neighbours<double>& neighbours, Work& ws) {
     vpf::Status st = vpf::Status::kOk;
     if (b.agv_ctl) {
       st = b.agv_ctl->step(pose, scan, tc, b.cmd);
       b.mode = b.agv_ctl->info().mode;
     } else {
       const Vec2d goal = b.amr ? b.amr->waypoint(pose, t, scan) : b.spec->goal;
-      st = b.goal_ctl->step(pose, goal, scan, neighbours, tc, b.cmd);
+      st = b.goal_ctl->step(pose, goal, scan, neighbours, tc, b.cmd, ws);
       const auto& info = b.goal_ctl->info();
       if (info.mode == vpf::Mode::kCirculate && b.mode != vpf::Mode::kCirculate) {
         ++b.circ_episodes;
@@ -714,10 +726,10 @@ struct Simulation::Impl {
     o.target = b.target;
   }
 
-  void control_follower(Bot& b, const Observation& o) {
+  void control_follower(Bot& b, const Observation& o, Work& ws) {
     const vpf::FormationSlot<double> slot =
         b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
-    b.status = b.follow_ctl->step(o.pose, o.leader, slot, o.scan, neighbours_of(o), tc, b.cmd);
+    b.status = b.follow_ctl->step(o.pose, o.leader, slot, o.scan, neighbours_of(o), tc, b.cmd, ws);
     b.mode = b.follow_ctl->info().mode;
     // held still (safety layer, a jam at a passage) while away from its slot
     const bool still_away = std::abs(b.cmd.v) < kBlockSpeed &&
@@ -770,17 +782,18 @@ struct Simulation::Impl {
 
   /// Control of robot i (not done) from what it sensed: its own controller, or `external` (a
   /// command from outside, e.g. Python; see control_external).
-  void control_robot(std::size_t i, const Observation& o, const vpf::Command<double>* external) {
+  void control_robot(std::size_t i, const Observation& o, const vpf::Command<double>* external,
+                     Work& ws) {
     Bot& b = bots[i];
     if (external != nullptr) {
       control_external(b, o, *external);
     } else if (options.controller_tap != nullptr &&
                static_cast<std::size_t>(options.controller_tap_robot) == i) {
-      control_tapped(b, o);
+      control_tapped(b, o, ws);
     } else if (b.follow_ctl) {
-      control_follower(b, o);
+      control_follower(b, o, ws);
     } else {
-      control_goal_seeker(b, o.pose, o.scan, neighbours_of(o));
+      control_goal_seeker(b, o.pose, o.scan, neighbours_of(o), ws);
     }
     if (!vpf::is_usable(b.status) || !std::isfinite(b.cmd.v) || !std::isfinite(b.cmd.omega)) {
       b.cmd = {};
@@ -790,7 +803,7 @@ struct Simulation::Impl {
 
   /// The tapped robot (RunOptions::controller_tap, issue #24): its controller's inputs and
   /// outputs go to the tap, which may supply the command instead (a goal seeker only).
-  void control_tapped(Bot& b, const Observation& o) {
+  void control_tapped(Bot& b, const Observation& o, Work& ws) {
     ControllerTap& tap = *options.controller_tap;
     ControllerInput in;
     in.tick = tick;
@@ -818,9 +831,9 @@ struct Simulation::Impl {
       settle_goal_seeker(b, out.status, out.circulation_failed);
     } else {
       if (in.follower) {
-        control_follower(b, o);
+        control_follower(b, o, ws);
       } else {
-        control_goal_seeker(b, o.pose, o.scan, neighbours_of(o));
+        control_goal_seeker(b, o.pose, o.scan, neighbours_of(o), ws);
       }
       const vpf::StepInfo<double>& info = in.follower ? b.follow_ctl->info() : b.goal_ctl->info();
       out.cmd = b.cmd;
@@ -1023,7 +1036,7 @@ struct Simulation::Impl {
       if (!bots[i].done) {
         Observation& o = current[static_cast<std::size_t>(w)];
         sense_robot(i, o, w);
-        control_robot(i, o, nullptr);
+        control_robot(i, o, nullptr, *work[static_cast<std::size_t>(w)]);
       }
     });
     return end_tick();
@@ -1062,9 +1075,10 @@ struct Simulation::Impl {
       return false;
     }
     observed = false;
-    for_each_robot([&](int /*worker*/, std::size_t i) {
+    for_each_robot([&](int w, std::size_t i) {
       if (!bots[i].done) {
-        control_robot(i, observations[i], external[i] ? &*external[i] : nullptr);
+        control_robot(i, observations[i], external[i] ? &*external[i] : nullptr,
+                      *work[static_cast<std::size_t>(w)]);
       }
     });
     return end_tick();
@@ -1243,16 +1257,16 @@ SeedResult Simulation::take_result() {
 }
 
 std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
-  // Measured (issue #16; 1 to 4,000 robots on a sparse floor, 2 Debian 12 builds): peak RSS is
-  // 12.7 MB + 235 kB per robot, and the address space a worker needs (ulimit -v) 20-30 MB more.
-  // The controllers, sized by their fixed capacities, are most of the per-robot figure; the
-  // rest (Box2D body and fixture, FCL object, indices, scan buffers, the robot's metrics) is
-  // kPerRobotRest. The estimate follows the controllers' sizes when they shrink.
+  // Measured (issues #16, #21; 1,000 to 4,000 robots on a sparse floor, BM_SeedMemory): peak
+  // RSS grows by 31 kB per robot (235 kB while every controller kept its step's scratch), and
+  // the address space a worker needs (ulimit -v) is 20-30 MB more. The controllers' state is
+  // most of the per-robot figure; the rest (Box2D body and fixture, FCL object, indices, the
+  // robot's metrics) is kPerRobotRest. The estimate follows the controllers' sizes.
   constexpr std::uint64_t kBase = 48ULL << 20;         // process, libraries, empty world
   constexpr std::uint64_t kPerRobotRest = 4ULL << 10;  // Box2D, FCL, scans, metrics
   constexpr std::uint64_t kPerShape = 2ULL << 10;      // an obstacle or station in both engines
   constexpr std::uint64_t kPerBroadcast = 128;         // a radio message on the air (issue #19)
-  std::uint64_t bytes = kBase;
+  std::uint64_t bytes = kBase + sizeof(Work);          // a worker's scratch (one per --threads)
   // with a listener, the radio: a table per robot and every robot's broadcasts on the air
   // (one per tick each, for the latency)
   const bool radio = std::any_of(scenario.robots.begin(), scenario.robots.end(), [](const auto& r) {

@@ -271,6 +271,12 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
                                                  ") must not exceed v_max (" + fmt(p.v_max) + ")");
   blame("trap_window")
       .require(p.trap_window > sc.control_period, "trap_window must exceed the control period");
+  // the controller's own test (GoalController::set_params), on its own control_period
+  blame("trap_window")
+      .require(p.trap_window / p.control_period <= double(kMaxTrapHistory),
+               "trap_window / control_period = " + fmt(p.trap_window / p.control_period) +
+                   " control periods, must be <= " + std::to_string(kMaxTrapHistory) +
+                   " (the trap history a robot keeps)");
   blame("radius").require(p.radius <= 10, "must be <= 10 m, got " + fmt(p.radius));
   // the sub-step rule of choose_substeps(), per robot so the message can point at the key
   const double substeps_needed = std::ceil(p.v_max * sc.control_period / (p.radius / 4) - 1e-12);

@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -172,6 +173,58 @@ TYPED_TEST(ControllerTyped, WallAheadNeverRaisesSpeedAsItGetsCloser) {
   EXPECT_LE(last, T(0.4 * 0.1) + T(1e-6));  // the safety layer's floor near contact
 }
 
+// A controller handed a workspace (Scratch::kShared) computes what one with its own computes,
+// whatever other controllers did in that workspace between its steps: a worker's workspace
+// serves every robot it steps (the simulator's 1,000 robots, issue #21). Two robots meet
+// head-on in a corridor with a robot standing at its side (the standing-robot copy), a third
+// scribbles the shared workspace before each of their steps; VP and DWA (its points).
+TYPED_TEST(ControllerTyped, ASharedWorkspaceGivesTheCommandsOfAnOwnOne) {
+  using T = TypeParam;
+  using testing::Disc;
+  using Shared = GoalController<T, 360, 32, Scratch::kShared>;
+  const std::vector<Segment> walls = box_walls(-1, 7, -1.5, 1.5);
+  for (const Method method : {Method::kVelocityPotential, Method::kDwa}) {
+    Params<T> p = default_params<T>();
+    p.method = method;
+    GoalController<T, 360> own_a(p), own_b(p);
+    Shared shared_a(p), shared_b(p), scribbler(p);
+    auto work = std::make_unique<typename Shared::Work>();
+    Pose2<T> pa{T(0), T(0.1), T(0)}, pb{T(6), T(-0.1), kPi<T>};
+    RayScan<T, 360> sa, sb, sc;
+    int steered = 0;
+    for (int k = 0; k < 150; ++k) {
+      scan_at(pa, walls, {Disc{double(pb.x), double(pb.y), 0.25, 1}, Disc{3, 1.1, 0.25, 5}}, sa);
+      scan_at(pb, walls, {Disc{double(pa.x), double(pa.y), 0.25, 0}, Disc{3, 1.1, 0.25, 5}}, sb);
+      // the scribbler stands where robot a is, among walls that differ close by: what it
+      // leaves in the workspace is near enough to a's returns to matter if it were read
+      const Pose2<T> pc{pa.x, pa.y, T(pa.theta + T(0.3))};
+      std::vector<Segment> other = walls;
+      other.push_back(
+          {double(pa.x) + 0.4, double(pa.y) - 0.6, double(pa.x) + 0.6, double(pa.y) + 0.6});
+      scan_at(pc, other, {Disc{double(pa.x) - 0.7, double(pa.y), 0.25, 7}}, sc);
+      Command<T> ca, cb, shared_ca, shared_cb, scribbled;
+      const Status st_a = own_a.step(pa, Vec2<T>(T(6), T(0)), sa, T(0.1), ca);
+      const Status st_b = own_b.step(pb, Vec2<T>(T(0), T(0)), sb, T(0.1), cb);
+      (void)scribbler.step(pc, Vec2<T>(T(5), T(1)), sc, Neighbours<T>{}, T(0.1), scribbled, *work);
+      EXPECT_EQ(
+          shared_a.step(pa, Vec2<T>(T(6), T(0)), sa, Neighbours<T>{}, T(0.1), shared_ca, *work),
+          st_a);
+      (void)scribbler.step(pc, Vec2<T>(T(5), T(1)), sc, Neighbours<T>{}, T(0.1), scribbled, *work);
+      EXPECT_EQ(
+          shared_b.step(pb, Vec2<T>(T(0), T(0)), sb, Neighbours<T>{}, T(0.1), shared_cb, *work),
+          st_b);
+      ASSERT_EQ(shared_ca.v, ca.v) << "tick " << k;
+      ASSERT_EQ(shared_ca.omega, ca.omega) << "tick " << k;
+      ASSERT_EQ(shared_cb.v, cb.v) << "tick " << k;
+      ASSERT_EQ(shared_cb.omega, cb.omega) << "tick " << k;
+      steered += ca.omega != T(0) ? 1 : 0;
+      pa = integrate_unicycle(pa, ca, T(0.1));
+      pb = integrate_unicycle(pb, cb, T(0.1));
+    }
+    EXPECT_GT(steered, 10) << "the robots met nothing to steer around";
+  }
+}
+
 TEST(ControllerTrap, FlatWallVpPassesApfAndKt0Stall) {
   const auto wall = trap("wall");
   const Vec2<double> goal(9, 0);
@@ -300,17 +353,19 @@ TEST(ControllerRobots, StandingRobotIsStaticMovingOneIsNot) {
     }
     return n;
   };
+  // one scratch for both, as a worker's workspace serves every robot it steps
+  auto ws = std::make_unique<detail::StationaryScratch<double, 360>>();
   for (int k = 0; k < 50; ++k) {
     const double t = 0.1 * k;
     scan_at(me, {}, {Disc{1.5, 0.2, 0.25, 1}}, scan);
-    const auto& a = still.classify(me, scan, p, 0.1);
+    const auto& a = still.classify(me, scan, p, 0.1, *ws);
     if (t < p.stationary_time) {
       EXPECT_EQ(count(a, HitClass::kStatic), 0) << t;
     } else if (t > p.stationary_time + 0.15) {
       EXPECT_EQ(count(a, HitClass::kRobot), 0) << t;
     }
     scan_at(me, {}, {Disc{1.5, -1.0 + 0.3 * t, 0.25, 1}}, scan);
-    const auto& b = moving.classify(me, scan, p, 0.1);
+    const auto& b = moving.classify(me, scan, p, 0.1, *ws);
     EXPECT_EQ(count(b, HitClass::kStatic), 0) << t;
   }
 }
@@ -478,22 +533,24 @@ TEST(ControllerStatus, ReportsClusterOverflowAndKeepsClosest) {
   // (the closest are the ones the safety of the next metre depends on)
   const Vec2<double> g(1, 0);
   detail::ObstacleField<double, 720, 32> all;
+  auto all_ws = std::make_unique<detail::FieldScratch<double, 720, 32>>();
   const detail::ObstacleTerm<double> every =
-      all.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1);
+      all.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1, *all_ws);
   ASSERT_FALSE(every.overflow);
   ASSERT_GT(every.clusters, 4);
   std::vector<double> clearances;
   for (int c = 0; c < every.clusters; ++c) {
-    clearances.push_back(all.cluster(c).clearance);
+    clearances.push_back(all.clusters(*all_ws).cluster(c).clearance);
   }
   std::sort(clearances.begin(), clearances.end());
   detail::ObstacleField<double, 720, 4> field;
+  auto field_ws = std::make_unique<detail::FieldScratch<double, 720, 4>>();
   const detail::ObstacleTerm<double> kept =
-      field.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1);
+      field.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1, *field_ws);
   EXPECT_TRUE(kept.overflow);
   ASSERT_EQ(kept.clusters, 4);
   for (int c = 0; c < 4; ++c) {
-    EXPECT_LE(field.cluster(c).clearance, clearances[3]) << "cluster " << c;
+    EXPECT_LE(field.clusters(*field_ws).cluster(c).clearance, clearances[3]) << "cluster " << c;
   }
 }
 

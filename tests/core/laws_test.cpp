@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
@@ -262,11 +263,14 @@ template <class T>
 using Field = detail::ObstacleField<T, 360, 32>;
 
 template <class T>
-detail::ObstacleTerm<T> field_step(Field<T>& f, const std::vector<Segment>& walls,
+using FieldWork = detail::FieldScratch<T, 360, 32>;
+
+template <class T>
+detail::ObstacleTerm<T> field_step(Field<T>& f, FieldWork<T>& ws, const std::vector<Segment>& walls,
                                    const Vec2<T>& g_ref, const Params<T>& p) {
   RayScan<T, 360> scan;
   scan_at(Pose2<T>{}, walls, {}, scan);
-  return f.update(Pose2<T>{}, scan, g_ref, p, p.k_n, p.k_t, T(0.1));
+  return f.update(Pose2<T>{}, scan, g_ref, p, p.k_n, p.k_t, T(0.1), ws);
 }
 
 // A wall ahead, N = (-1, 0): the goal side decides a new cluster's sign (tau = R(pi/2) N . g).
@@ -278,25 +282,27 @@ TYPED_TEST(LawsTyped, SignLatchHoldsThroughAnEmptyWindowUntilRelease) {
   const Params<T> p = default_params<T>();
   const std::vector<Segment> wall = {{0.75, -1.5, 0.75, 1.5}};
   const Vec2<T> up(T(0.6), T(0.8)), down(T(0.6), T(-0.8));
+  auto ws = std::make_unique<FieldWork<T>>();  // one for both fields, as a worker's
   Field<T> fresh;
-  ASSERT_EQ(field_step(fresh, wall, down, p).clusters, 1);
-  const std::int8_t down_sign = fresh.cluster(0).sign;
+  ASSERT_EQ(field_step(fresh, *ws, wall, down, p).clusters, 1);
+  const std::int8_t down_sign = fresh.clusters(*ws).cluster(0).sign;
   Field<T> f;
-  ASSERT_EQ(field_step(f, wall, up, p).clusters, 1);
-  const std::int8_t latched = f.cluster(0).sign;
+  ASSERT_EQ(field_step(f, *ws, wall, up, p).clusters, 1);
+  const std::int8_t latched = f.clusters(*ws).cluster(0).sign;
   ASSERT_NE(latched, down_sign) << "the two goals must choose different signs";
-  (void)field_step(f, wall, down, p);
-  EXPECT_EQ(f.cluster(0).sign, latched) << "latched against the goal";
-  (void)field_step(f, {}, down, p);  // one tick with an empty window
+  (void)field_step(f, *ws, wall, down, p);
+  EXPECT_EQ(f.clusters(*ws).cluster(0).sign, latched) << "latched against the goal";
+  (void)field_step(f, *ws, {}, down, p);  // one tick with an empty window
   ASSERT_TRUE(f.engaged());
-  (void)field_step(f, wall, down, p);
-  EXPECT_EQ(f.cluster(0).sign, latched) << "the latch survives an empty window";
+  (void)field_step(f, *ws, wall, down, p);
+  EXPECT_EQ(f.clusters(*ws).cluster(0).sign, latched) << "the latch survives an empty window";
   for (int k = 0; k < 12; ++k) {  // 1.2 s with nothing in sight: released
-    (void)field_step(f, {}, down, p);
+    (void)field_step(f, *ws, {}, down, p);
   }
   EXPECT_FALSE(f.engaged());
-  (void)field_step(f, wall, down, p);
-  EXPECT_EQ(f.cluster(0).sign, down_sign) << "after release the goal side decides again";
+  (void)field_step(f, *ws, wall, down, p);
+  EXPECT_EQ(f.clusters(*ws).cluster(0).sign, down_sign)
+      << "after release the goal side decides again";
 }
 
 // §2.2 step 2b: rays through a gap narrower than d_link split a face into two clusters whose
@@ -307,8 +313,9 @@ TYPED_TEST(LawsTyped, GapClosingMergesFacesAcrossANarrowGapOnly) {
     Params<T> p = default_params<T>();
     p.gap_close = gap_close;
     Field<T> f;
+    auto ws = std::make_unique<FieldWork<T>>();
     const std::vector<Segment> faces = {{0.7, -1.0, 0.7, -half_gap}, {0.7, half_gap, 0.7, 1.0}};
-    return field_step(f, faces, Vec2<T>(T(1), T(0)), p).clusters;
+    return field_step(f, *ws, faces, Vec2<T>(T(1), T(0)), p).clusters;
   };
   EXPECT_EQ(clusters(0.15, false), 2);
   EXPECT_EQ(clusters(0.15, true), 1);

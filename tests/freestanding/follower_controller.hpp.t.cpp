@@ -7,3 +7,5 @@ template struct vpf::FormationSlot<float>;
 template struct vpf::FormationSlot<double>;
 template class vpf::FollowerController<float, 64, 8>;
 template class vpf::FollowerController<double, 360, 32>;
+template class vpf::FollowerController<float, 64, 8, vpf::Scratch::kShared>;
+template class vpf::FollowerController<double, 360, 32, vpf::Scratch::kShared>;

@@ -5,3 +5,5 @@
 
 template class vpf::GoalController<float, 64, 8>;
 template class vpf::GoalController<double, 360, 32>;
+template class vpf::GoalController<float, 64, 8, vpf::Scratch::kShared>;
+template class vpf::GoalController<double, 360, 32, vpf::Scratch::kShared>;

@@ -307,8 +307,10 @@ TEST(RunTest, MemoryEstimateGrowsWithRobotsAndCoversTheControllers) {
   const auto a = estimate_seed_memory_bytes(one);
   const auto b = estimate_seed_memory_bytes(many);
   EXPECT_GT(a, 16ULL << 20);  // a process with its libraries, whatever the scene
-  // each robot costs at least its controller's fixed-capacity state (about 235 kB measured)
-  EXPECT_GT(b - a, 97ULL * (100ULL << 10));
+  // each robot costs at least its controller's state (21.6 kB; 31 kB a robot measured in all,
+  // BM_SeedMemory, issue #21), and not the 235 kB it took while the step's scratch was its own
+  EXPECT_GT(b - a, 97ULL * (16ULL << 10));
+  EXPECT_LT(b - a, 97ULL * (64ULL << 10));
   EXPECT_LT(b - a, 97ULL * (1ULL << 20));
 }
 

@@ -56,7 +56,7 @@ bool goal_ray_free(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, const RaySca
 /// are kept at a spacing that doubles when full (bounded memory, any path length).
 template <class T, int MaxRays, int MaxClusters, int MaxHistory>
 class TrapEscape {
-  using Field = ObstacleField<T, MaxRays, MaxClusters>;
+  using Field = ClusterSet<T>;
 
  public:
   /// Sets the progress window in ticks, 1..MaxHistory (T_p / T_c); takes effect with reset().

@@ -33,6 +33,21 @@ struct Cluster {
   bool is_new = true;
 };
 
+/// This tick's clusters as the escape mode reads them.
+template <class T>
+struct ClusterSet {
+  const Cluster<T>* items = nullptr;
+  int n = 0;
+  bool is_engaged = false;
+
+  const Cluster<T>& cluster(int i) const noexcept { return items[i]; }
+
+  int count() const noexcept { return n; }
+
+  /// An obstacle has been inside the window and has not been beyond release for long.
+  bool engaged() const noexcept { return is_engaged; }
+};
+
 /// Result of the obstacle field for one tick.
 template <class T>
 struct ObstacleTerm {
@@ -44,13 +59,53 @@ struct ObstacleTerm {
   bool overflow = false;  ///< more clusters than capacity (closest kept)
 };
 
+/// A cluster before the capacity cut: sums over its window rays (§2.2 step 3).
+template <class T>
+struct RawCluster {
+  Vec2<T> sum = Vec2<T>::Zero();
+  T weight = T(0);
+  T clearance = std::numeric_limits<T>::infinity();
+  Vec2<T> closest_normal = Vec2<T>(1, 0);
+  int rays = 0;
+};
+
+/// Hit points kept per cluster for the association of §2.2 step 4.
+inline constexpr int kClusterSamples = 12;
+
+/// Scratch of ObstacleField::update() for one step (see vpf::Workspace): every entry is
+/// written before it is read within the step, so one serves any number of fields in turn.
+template <class T, int MaxRays, int MaxClusters>
+struct FieldScratch {
+  template <class U, int Size>
+  using Buf = std::array<U, static_cast<std::size_t>(Size)>;
+
+  Buf<Cluster<T>, MaxClusters> clusters{};  ///< this tick's (ObstacleField::clusters())
+  Buf<int, MaxClusters> samples_n{};
+  Buf<int, MaxClusters> rays{};
+  Buf<int, MaxClusters> seen{};
+  Buf<Buf<Vec2<T>, kClusterSamples>, MaxClusters> samples{};
+  Buf<bool, MaxRays> in_window{};
+  Buf<int, MaxRays> window{};
+  Buf<int, MaxRays> pos_of_ray{};
+  Buf<T, MaxRays> clear{};
+  Buf<Vec2<T>, MaxRays> hit{};
+  Buf<int, MaxRays> parent{};
+  Buf<int, MaxRays> root_slot{};
+  Buf<int, MaxRays> run_first{};
+  Buf<int, MaxRays> run_last{};
+  Buf<RawCluster<T>, MaxRays> raw{};
+  Buf<int, MaxRays> order{};
+  Buf<int, MaxRays> slot_of_raw{};
+};
+
 /// Static obstacles seen in the scan, clustered and latched across ticks (§2.2-§2.4).
 /// Keeps, between ticks, each cluster's sample hit points (world frame) and sign.
 /// @tparam MaxClusters clusters kept per tick; beyond it the closest are kept (a status).
 template <class T, int MaxRays, int MaxClusters>
 class ObstacleField {
  public:
-  static constexpr int kSamples = 12;  ///< hit points kept per cluster for association
+  static constexpr int kSamples = kClusterSamples;  ///< hit points kept per cluster
+  using Scratch = FieldScratch<T, MaxRays, MaxClusters>;
 
   /// Forgets every latched cluster.
   void reset() noexcept {
@@ -63,13 +118,15 @@ class ObstacleField {
   /// An obstacle has been inside the window and has not been beyond release for long.
   bool engaged() const noexcept { return engaged_; }
 
-  const Cluster<T>& cluster(int i) const noexcept { return clusters_[static_cast<std::size_t>(i)]; }
-
-  int count() const noexcept { return count_; }
+  /// This tick's clusters, in the workspace of the last update() (valid while it is unused).
+  ClusterSet<T> clusters(const Scratch& ws) const noexcept {
+    return {ws.clusters.data(), count_, engaged_};
+  }
 
   /// Computes O for this tick. `g_ref` is the unit reference direction for new signs (§2.4).
   ObstacleTerm<T> update(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
-                         const Vec2<T>& g_ref, const Params<T>& p, T k_n, T k_t, T dt) noexcept {
+                         const Vec2<T>& g_ref, const Params<T>& p, T k_n, T k_t, T dt,
+                         Scratch& ws) noexcept {
     ObstacleTerm<T> out;
     const Vec2<T> p_WR = pose.position();
     // window rays: static returns with clearance below rho_OR, in angular order
@@ -78,17 +135,17 @@ class ObstacleField {
       T r;
       bool has_return;
       const auto ku = static_cast<std::size_t>(k);
-      in_window_[ku] = false;
+      ws.in_window[ku] = false;
       if (scan.hit[ku] != HitClass::kStatic || !ray_range(scan, k, r, has_return) || !has_return) {
         continue;
       }
       const T c = r - p.radius;
       out.clearance = std::min(out.clearance, c);
       if (c < p.rho_or) {
-        in_window_[ku] = true;
-        window_[static_cast<std::size_t>(nw)] = k;
-        clear_[ku] = c;
-        hit_[ku] = p_WR + r * unit(pose.theta + scan.angle[ku]);
+        ws.in_window[ku] = true;
+        ws.window[static_cast<std::size_t>(nw)] = k;
+        ws.clear[ku] = c;
+        ws.hit[ku] = p_WR + r * unit(pose.theta + scan.angle[ku]);
         ++nw;
       }
     }
@@ -107,13 +164,13 @@ class ObstacleField {
       return out;
     }
     engaged_ = true;
-    label_window(scan, nw, p);
-    build_clusters(scan, nw, pose, p, out);
-    associate_and_sign(scan, nw, pose, g_ref, p);
+    label_window(scan, nw, p, ws);
+    build_clusters(scan, nw, pose, p, out, ws);
+    associate_and_sign(scan, nw, pose, g_ref, p, ws);
     // the spiral-vortex element of each cluster (eqs 13, 18, 19, 22)
     T best = std::numeric_limits<T>::infinity();
     for (int c = 0; c < count_; ++c) {
-      Cluster<T>& cl = clusters_[static_cast<std::size_t>(c)];
+      Cluster<T>& cl = ws.clusters[static_cast<std::size_t>(c)];
       cl.tangent = cl.sign > 0 ? perp(cl.normal) : Vec2<T>(-perp(cl.normal));
       if (cl.clearance < best) {
         best = cl.clearance;
@@ -124,49 +181,50 @@ class ObstacleField {
       if (p.obstacle_mode == ObstacleMode::kClosest && c != out.closest) {
         continue;
       }
-      const Cluster<T>& cl = clusters_[static_cast<std::size_t>(c)];
+      const Cluster<T>& cl = ws.clusters[static_cast<std::size_t>(c)];
       const T w = window_weight(cl.clearance, p.rho_or);
       const T scale = w * cl.normal_sum.norm() / std::max(cl.clearance, p.rho_floor);
       out.velocity += scale * (k_n * cl.normal + k_t * cl.tangent);
       out.weight = std::max(out.weight, w);
     }
     out.clusters = count_;
-    remember(nw);
+    remember(nw, ws);
     return out;
   }
 
  private:
-  // find-union over window positions (indices into window_)
-  int find(int i) noexcept {
-    while (parent_[static_cast<std::size_t>(i)] != i) {
+  // find-union over window positions (indices into ws.window)
+  static int find(Scratch& ws, int i) noexcept {
+    while (ws.parent[static_cast<std::size_t>(i)] != i) {
       const auto iu = static_cast<std::size_t>(i);
-      parent_[iu] = parent_[static_cast<std::size_t>(parent_[iu])];
-      i = parent_[iu];
+      ws.parent[iu] = ws.parent[static_cast<std::size_t>(ws.parent[iu])];
+      i = ws.parent[iu];
     }
     return i;
   }
 
-  void unite(int a, int b) noexcept {
-    a = find(a);
-    b = find(b);
+  static void unite(Scratch& ws, int a, int b) noexcept {
+    a = find(ws, a);
+    b = find(ws, b);
     if (a != b) {
-      parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+      ws.parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
     }
   }
 
-  T hit_distance(int ka, int kb) const noexcept {
-    return (hit_[static_cast<std::size_t>(ka)] - hit_[static_cast<std::size_t>(kb)]).norm();
+  static T hit_distance(const Scratch& ws, int ka, int kb) noexcept {
+    return (ws.hit[static_cast<std::size_t>(ka)] - ws.hit[static_cast<std::size_t>(kb)]).norm();
   }
 
   // §2.2 steps 2 and 2b: link neighbouring window rays, then close see-through gaps
-  void label_window(const RayScan<T, MaxRays>& scan, int nw, const Params<T>& p) noexcept {
+  static void label_window(const RayScan<T, MaxRays>& scan, int nw, const Params<T>& p,
+                           Scratch& ws) noexcept {
     const int n = scan.count;
     for (int i = 0; i < nw; ++i) {
-      parent_[static_cast<std::size_t>(i)] = i;
-      pos_of_ray_[static_cast<std::size_t>(window_[static_cast<std::size_t>(i)])] = i;
+      ws.parent[static_cast<std::size_t>(i)] = i;
+      ws.pos_of_ray[static_cast<std::size_t>(ws.window[static_cast<std::size_t>(i)])] = i;
     }
     for (int i = 0; i < nw; ++i) {
-      const int k = window_[static_cast<std::size_t>(i)];
+      const int k = ws.window[static_cast<std::size_t>(i)];
       int prev = k - 1;
       if (prev < 0) {
         if (!scan.full_circle) {
@@ -174,9 +232,9 @@ class ObstacleField {
         }
         prev = n - 1;
       }
-      if (prev != k && in_window_[static_cast<std::size_t>(prev)] &&
-          hit_distance(k, prev) < p.d_link) {
-        unite(i, pos_of_ray_[static_cast<std::size_t>(prev)]);
+      if (prev != k && ws.in_window[static_cast<std::size_t>(prev)] &&
+          hit_distance(ws, k, prev) < p.d_link) {
+        unite(ws, i, ws.pos_of_ray[static_cast<std::size_t>(prev)]);
       }
     }
     if (!p.gap_close || nw < 2) {
@@ -185,17 +243,17 @@ class ObstacleField {
     // maximal runs of consecutive window rays (circular for a full scan)
     int runs = 0;
     for (int i = 0; i < nw; ++i) {
-      const int k = window_[static_cast<std::size_t>(i)];
-      if (i == 0 || window_[static_cast<std::size_t>(i - 1)] != k - 1) {
-        run_first_[static_cast<std::size_t>(runs)] = i;
+      const int k = ws.window[static_cast<std::size_t>(i)];
+      if (i == 0 || ws.window[static_cast<std::size_t>(i - 1)] != k - 1) {
+        ws.run_first[static_cast<std::size_t>(runs)] = i;
         ++runs;
       }
-      run_last_[static_cast<std::size_t>(runs - 1)] = i;
+      ws.run_last[static_cast<std::size_t>(runs - 1)] = i;
     }
-    if (scan.full_circle && runs > 1 && window_[0] == 0 &&
-        window_[static_cast<std::size_t>(nw - 1)] == n - 1) {
+    if (scan.full_circle && runs > 1 && ws.window[0] == 0 &&
+        ws.window[static_cast<std::size_t>(nw - 1)] == n - 1) {
       // the first and the last run touch across the seam: one run
-      run_first_[0] = run_first_[static_cast<std::size_t>(runs - 1)];
+      ws.run_first[0] = ws.run_first[static_cast<std::size_t>(runs - 1)];
       --runs;
     }
     if (runs < 2) {
@@ -203,34 +261,34 @@ class ObstacleField {
     }
     const int pairs = scan.full_circle ? runs : runs - 1;
     for (int u = 0; u < pairs; ++u) {
-      const int a = run_last_[static_cast<std::size_t>(u)];
-      const int b = run_first_[static_cast<std::size_t>((u + 1) % runs)];
-      if (hit_distance(window_[static_cast<std::size_t>(a)], window_[static_cast<std::size_t>(b)]) <
-          p.d_link) {
-        unite(a, b);
+      const int a = ws.run_last[static_cast<std::size_t>(u)];
+      const int b = ws.run_first[static_cast<std::size_t>((u + 1) % runs)];
+      if (hit_distance(ws, ws.window[static_cast<std::size_t>(a)],
+                       ws.window[static_cast<std::size_t>(b)]) < p.d_link) {
+        unite(ws, a, b);
       }
     }
   }
 
   // §2.2 step 3: weighted normal, clearance and sample points of each cluster
   void build_clusters(const RayScan<T, MaxRays>& scan, int nw, const Pose2<T>& pose,
-                      const Params<T>& p, ObstacleTerm<T>& out) noexcept {
+                      const Params<T>& p, ObstacleTerm<T>& out, Scratch& ws) noexcept {
     int roots = 0;
     for (int i = 0; i < nw; ++i) {
-      if (find(i) == i) {
-        root_slot_[static_cast<std::size_t>(i)] = roots++;
+      if (find(ws, i) == i) {
+        ws.root_slot[static_cast<std::size_t>(i)] = roots++;
       }
     }
     // raw clusters may exceed capacity: accumulate all, keep the closest MaxClusters
     for (int c = 0; c < roots; ++c) {
-      raw_[static_cast<std::size_t>(c)] = RawCluster{};
+      ws.raw[static_cast<std::size_t>(c)] = RawCluster<T>{};
     }
     for (int i = 0; i < nw; ++i) {
-      const int k = window_[static_cast<std::size_t>(i)];
+      const int k = ws.window[static_cast<std::size_t>(i)];
       const auto ku = static_cast<std::size_t>(k);
-      RawCluster& rc =
-          raw_[static_cast<std::size_t>(root_slot_[static_cast<std::size_t>(find(i))])];
-      const T c = clear_[ku];
+      RawCluster<T>& rc =
+          ws.raw[static_cast<std::size_t>(ws.root_slot[static_cast<std::size_t>(find(ws, i))])];
+      const T c = ws.clear[ku];
       const T q = window_weight(c, p.rho_or) / std::max(c, p.rho_floor);
       const Vec2<T> n = -unit(pose.theta + scan.angle[ku]);
       rc.sum += q * n;
@@ -242,7 +300,7 @@ class ObstacleField {
       ++rc.rays;
     }
     for (int c = 0; c < roots; ++c) {
-      order_[static_cast<std::size_t>(c)] = c;
+      ws.order[static_cast<std::size_t>(c)] = c;
     }
     int keep = roots;
     if (roots > MaxClusters) {
@@ -252,67 +310,68 @@ class ObstacleField {
       for (int a = 0; a < keep; ++a) {
         int best = a;
         for (int b = a + 1; b < roots; ++b) {
-          if (raw_[static_cast<std::size_t>(order_[static_cast<std::size_t>(b)])].clearance <
-              raw_[static_cast<std::size_t>(order_[static_cast<std::size_t>(best)])].clearance) {
+          if (ws.raw[static_cast<std::size_t>(ws.order[static_cast<std::size_t>(b)])].clearance <
+              ws.raw[static_cast<std::size_t>(ws.order[static_cast<std::size_t>(best)])]
+                  .clearance) {
             best = b;
           }
         }
-        std::swap(order_[static_cast<std::size_t>(a)], order_[static_cast<std::size_t>(best)]);
+        std::swap(ws.order[static_cast<std::size_t>(a)], ws.order[static_cast<std::size_t>(best)]);
       }
     }
     for (int c = 0; c < roots; ++c) {
-      slot_of_raw_[static_cast<std::size_t>(c)] = -1;
+      ws.slot_of_raw[static_cast<std::size_t>(c)] = -1;
     }
     count_ = keep;
     for (int c = 0; c < keep; ++c) {
-      const int r = order_[static_cast<std::size_t>(c)];
-      slot_of_raw_[static_cast<std::size_t>(r)] = c;
-      const RawCluster& rc = raw_[static_cast<std::size_t>(r)];
-      Cluster<T>& cl = clusters_[static_cast<std::size_t>(c)];
+      const int r = ws.order[static_cast<std::size_t>(c)];
+      ws.slot_of_raw[static_cast<std::size_t>(r)] = c;
+      const RawCluster<T>& rc = ws.raw[static_cast<std::size_t>(r)];
+      Cluster<T>& cl = ws.clusters[static_cast<std::size_t>(c)];
       cl = Cluster<T>{};
       cl.normal_sum = rc.weight > T(0) ? Vec2<T>(rc.sum / rc.weight) : Vec2<T>(Vec2<T>::Zero());
       const T len = cl.normal_sum.norm();
       cl.normal = len > T(1e-9) ? Vec2<T>(cl.normal_sum / len) : rc.closest_normal;
       cl.clearance = rc.clearance;
-      samples_n_[static_cast<std::size_t>(c)] = 0;
-      rays_[static_cast<std::size_t>(c)] = rc.rays;
-      seen_[static_cast<std::size_t>(c)] = 0;
+      ws.samples_n[static_cast<std::size_t>(c)] = 0;
+      ws.rays[static_cast<std::size_t>(c)] = rc.rays;
+      ws.seen[static_cast<std::size_t>(c)] = 0;
     }
     // sample points for association: evenly spaced over each cluster's rays
     for (int i = 0; i < nw; ++i) {
-      const int slot =
-          slot_of_raw_[static_cast<std::size_t>(root_slot_[static_cast<std::size_t>(find(i))])];
+      const int slot = ws.slot_of_raw[static_cast<std::size_t>(
+          ws.root_slot[static_cast<std::size_t>(find(ws, i))])];
       if (slot < 0) {
         continue;
       }
       const auto su = static_cast<std::size_t>(slot);
-      const int idx = seen_[su]++;
-      const int rays = rays_[su];
+      const int idx = ws.seen[su]++;
+      const int rays = ws.rays[su];
       // keep ray idx when it falls on one of kSamples even positions (first and last included)
-      const int want = samples_n_[su];
+      const int want = ws.samples_n[su];
       if (want < kSamples && (rays <= kSamples || idx * (kSamples - 1) >= want * (rays - 1))) {
-        samples_[su][static_cast<std::size_t>(want)] =
-            hit_[static_cast<std::size_t>(window_[static_cast<std::size_t>(i)])];
-        samples_n_[su] = want + 1;
+        ws.samples[su][static_cast<std::size_t>(want)] =
+            ws.hit[static_cast<std::size_t>(ws.window[static_cast<std::size_t>(i)])];
+        ws.samples_n[su] = want + 1;
       }
     }
   }
 
   // §2.2 step 4 and §2.4: inherit the sign of a nearby previous cluster, else choose it
   void associate_and_sign(const RayScan<T, MaxRays>& scan, int nw, const Pose2<T>& pose,
-                          const Vec2<T>& g_ref, const Params<T>& p) noexcept {
+                          const Vec2<T>& g_ref, const Params<T>& p, Scratch& ws) noexcept {
     (void)nw;
     const T radius = p.d_assoc + p.v_max * p.control_period;
     for (int c = 0; c < count_; ++c) {
       const auto cu = static_cast<std::size_t>(c);
-      Cluster<T>& cl = clusters_[cu];
+      Cluster<T>& cl = ws.clusters[cu];
       T best = std::numeric_limits<T>::infinity();
       int match = -1;
       for (int q = 0; q < prev_count_; ++q) {
         const auto qu = static_cast<std::size_t>(q);
-        for (int a = 0; a < samples_n_[cu]; ++a) {
+        for (int a = 0; a < ws.samples_n[cu]; ++a) {
           for (int b = 0; b < prev_samples_n_[qu]; ++b) {
-            const T d = (samples_[cu][static_cast<std::size_t>(a)] -
+            const T d = (ws.samples[cu][static_cast<std::size_t>(a)] -
                          prev_samples_[qu][static_cast<std::size_t>(b)])
                             .norm();
             if (d < best) {
@@ -369,24 +428,16 @@ class ObstacleField {
     return n > 0 ? sum / T(n) : T(0);
   }
 
-  void remember(int nw) noexcept {
+  void remember(int nw, const Scratch& ws) noexcept {
     (void)nw;
     prev_count_ = count_;
     for (int c = 0; c < count_; ++c) {
       const auto cu = static_cast<std::size_t>(c);
-      prev_sign_[cu] = clusters_[cu].sign;
-      prev_samples_n_[cu] = samples_n_[cu];
-      prev_samples_[cu] = samples_[cu];
+      prev_sign_[cu] = ws.clusters[cu].sign;
+      prev_samples_n_[cu] = ws.samples_n[cu];
+      prev_samples_[cu] = ws.samples[cu];
     }
   }
-
-  struct RawCluster {
-    Vec2<T> sum = Vec2<T>::Zero();
-    T weight = T(0);
-    T clearance = std::numeric_limits<T>::infinity();
-    Vec2<T> closest_normal = Vec2<T>(1, 0);
-    int rays = 0;
-  };
 
   template <class U, int Size>
   using Buf = std::array<U, static_cast<std::size_t>(Size)>;
@@ -398,25 +449,7 @@ class ObstacleField {
   Buf<Buf<Vec2<T>, kSamples>, MaxClusters> prev_samples_{};
   bool engaged_ = false;
   T far_time_ = T(0);
-  // this tick (kept as members so that the step's stack use stays small on firmware)
-  int count_ = 0;
-  Buf<Cluster<T>, MaxClusters> clusters_{};
-  Buf<int, MaxClusters> samples_n_{};
-  Buf<int, MaxClusters> rays_{};
-  Buf<int, MaxClusters> seen_{};
-  Buf<Buf<Vec2<T>, kSamples>, MaxClusters> samples_{};
-  Buf<bool, MaxRays> in_window_{};
-  Buf<int, MaxRays> window_{};
-  Buf<int, MaxRays> pos_of_ray_{};
-  Buf<T, MaxRays> clear_{};
-  Buf<Vec2<T>, MaxRays> hit_{};
-  Buf<int, MaxRays> parent_{};
-  Buf<int, MaxRays> root_slot_{};
-  Buf<int, MaxRays> run_first_{};
-  Buf<int, MaxRays> run_last_{};
-  Buf<RawCluster, MaxRays> raw_{};
-  Buf<int, MaxRays> order_{};
-  Buf<int, MaxRays> slot_of_raw_{};
+  int count_ = 0;  // this tick's clusters (in the workspace)
 };
 
 }  // namespace vpf::detail

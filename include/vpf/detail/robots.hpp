@@ -10,7 +10,10 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include <vpf/config.hpp>
 #include <vpf/detail/rays.hpp>
@@ -75,9 +78,27 @@ RobotTerm<T> robot_term(const Pose2<T>& pose, const RayScan<T, N>& scan,
 /// point + radius along the ray, equal-sized robots) was also the implied centre of a robot
 /// return between stationary_time and twice that ago, within est_v_threshold *
 /// stationary_time; all rays of the contiguous robot run it belongs to are reclassified.
+/// Scratch of StationaryRobots::classify() for one step (see vpf::Workspace).
+template <class T, int MaxRays>
+struct StationaryScratch {
+  RayScan<T, MaxRays> out{};                 ///< the scan with standing robots marked static
+  std::array<bool, MaxRays> centre_valid{};  ///< ray k is a robot return (centre[k] is set)
+  std::array<Vec2<T>, MaxRays> centre{};     ///< the robot centre ray k implies [m, world]
+  std::array<T, MaxRays> range{};            ///< ray k's range, where centre_valid [m]
+  std::array<T, MaxRays> nearest{};          ///< a snapshot's selection of the nearest
+};
+
 template <class T, int MaxRays>
 class StationaryRobots {
+  static_assert(MaxRays <= 65535, "ray indices are kept in 16 bits");
+
  public:
+  /// Robot returns a snapshot keeps: all of them up to this many, else the nearest ones. A
+  /// robot close by covers 40-50 rays of a 360-ray laser, so this is four such neighbours all
+  /// round; in a crowd (warehouse_1000's docks) the farther returns are not remembered, and a
+  /// robot seen only by them is not known to stand until it comes nearer.
+  static constexpr int kSnapshotReturns = MaxRays < 192 ? MaxRays : 192;
+
   void reset() noexcept {
     clock_ = T(0);
     standing_ahead_ = std::numeric_limits<T>::infinity();
@@ -86,10 +107,11 @@ class StationaryRobots {
   }
 
   /// Returns `scan` with the returns of standing robots marked static: `scan` itself when
-  /// there are none (the common case costs no copy), else a copy kept here. Valid until the
-  /// next call and while `scan` lives.
+  /// there are none (the common case costs no copy), else a copy in `ws`. Valid until the
+  /// next use of `ws` and while `scan` lives.
   const RayScan<T, MaxRays>& classify(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
-                                      const Params<T>& p, T dt) noexcept {
+                                      const Params<T>& p, T dt,
+                                      StationaryScratch<T, MaxRays>& ws) noexcept {
     bool copied = false;
     clock_ += dt;
     standing_ahead_ = std::numeric_limits<T>::infinity();
@@ -102,36 +124,46 @@ class StationaryRobots {
       const auto ku = static_cast<std::size_t>(k);
       T r;
       bool has_return;
-      centre_valid_[ku] =
+      ws.centre_valid[ku] =
           scan.hit[ku] == HitClass::kRobot && ray_range(scan, k, r, has_return) && has_return;
-      if (centre_valid_[ku]) {
-        centre_[ku] = p_W + (r + p.radius) * unit(pose.theta + scan.angle[ku]);
+      if (ws.centre_valid[ku]) {
+        ws.centre[ku] = p_W + (r + p.radius) * unit(pose.theta + scan.angle[ku]);
+        ws.range[ku] = r;
       }
     }
+    // the old snapshot's ray angles are this scan's when the laser's geometry is unchanged
+    // (asked once, at the first robot run: most scans have none)
+    int same_angles = -1;
     // one decision per contiguous run of robot rays (one robot, seen over several rays)
     int k = 0;
     while (k < scan.count) {
-      if (!centre_valid_[static_cast<std::size_t>(k)]) {
+      if (!ws.centre_valid[static_cast<std::size_t>(k)]) {
         ++k;
         continue;
       }
       int end = k;
       bool any = false;
-      while (end < scan.count && centre_valid_[static_cast<std::size_t>(end)] &&
-             (end == k ||
-              (centre_[static_cast<std::size_t>(end)] - centre_[static_cast<std::size_t>(end - 1)])
-                      .norm() < p.radius)) {
+      while (end < scan.count && ws.centre_valid[static_cast<std::size_t>(end)] &&
+             (end == k || (ws.centre[static_cast<std::size_t>(end)] -
+                           ws.centre[static_cast<std::size_t>(end - 1)])
+                                  .norm() < p.radius)) {
         // one match marks the whole run: the rest of it need not be looked up
-        any = any || (old_.valid && seen_before(centre_[static_cast<std::size_t>(end)], tol));
+        if (!any && old_.valid) {
+          if (same_angles < 0) {
+            same_angles = old_.count == scan.count && old_.angles_key == key_of(scan) ? 1 : 0;
+          }
+          any = seen_before(ws.centre[static_cast<std::size_t>(end)], tol,
+                            same_angles == 1 ? &scan : nullptr);
+        }
         ++end;
       }
       if (any && !copied) {
-        copy_rays(scan);
+        copy_rays(scan, ws.out);
         copied = true;
       }
       for (int j = k; j < end && any; ++j) {
         const auto ju = static_cast<std::size_t>(j);
-        out_.hit[ju] = HitClass::kStatic;
+        ws.out.hit[ju] = HitClass::kStatic;
         T r;
         bool has_return;
         if (std::abs(wrap(scan.angle[ju])) < kPi<T> / T(2) && ray_range(scan, j, r, has_return)) {
@@ -142,18 +174,9 @@ class StationaryRobots {
     }
     if (!new_.valid || clock_ - new_.time >= p.stationary_time) {
       old_ = new_;
-      new_.valid = true;
-      new_.time = clock_;
-      new_.pose = pose;
-      new_.count = scan.count;
-      for (int j = 0; j < scan.count; ++j) {
-        const auto ju = static_cast<std::size_t>(j);
-        new_.angle[ju] = scan.angle[ju];
-        new_.has[ju] = centre_valid_[ju];
-        new_.centre[ju] = centre_[ju];
-      }
+      take_snapshot(pose, scan, ws);
     }
-    return copied ? out_ : scan;
+    return copied ? ws.out : scan;
   }
 
   /// Clearance to the closest return of the last classify() that it marked static and that
@@ -161,77 +184,132 @@ class StationaryRobots {
   T standing_ahead() const noexcept { return standing_ahead_; }
 
  private:
+  /// The robot returns of one scan, kept for stationary_time to twice that: a few kilobytes
+  /// where a copy of every ray's angle and centre took 25 bytes a ray (issue #21).
   struct Snapshot {
     bool valid = false;
     T time = T(0);
     Pose2<T> pose{};
-    int count = 0;
-    std::array<T, MaxRays> angle{};
-    std::array<bool, MaxRays> has{};
-    std::array<Vec2<T>, MaxRays> centre{};
+    int count = 0;                 ///< rays of that scan
+    std::uint64_t angles_key = 0;  ///< key_of() its angles
+    T first_angle = T(0);          ///< its ray angles' range [rad]
+    T last_angle = T(0);
+    int returns = 0;                                    ///< robot returns kept, in ray order
+    std::array<std::uint16_t, kSnapshotReturns> ray{};  ///< the ray of each
+    std::array<Vec2<T>, kSnapshotReturns> centre{};     ///< the robot centre it implied [m]
   };
 
-  // out_ = scan, copying only the rays in use
-  void copy_rays(const RayScan<T, MaxRays>& scan) noexcept {
-    out_.count = scan.count;
-    out_.overflow = scan.overflow;
-    out_.full_circle = scan.full_circle;
-    out_.range_max = scan.range_max;
+  void take_snapshot(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
+                     StationaryScratch<T, MaxRays>& ws) noexcept {
+    new_.valid = true;
+    new_.time = clock_;
+    new_.pose = pose;
+    new_.count = scan.count;
+    new_.angles_key = key_of(scan);
+    new_.first_angle = scan.count > 0 ? scan.angle[0] : T(0);
+    new_.last_angle = scan.count > 0 ? scan.angle[static_cast<std::size_t>(scan.count - 1)] : T(0);
+    // more robot returns than room: the nearest (range below the kSnapshotReturns-th, and
+    // ties in ray order)
+    int robot_returns = 0;
+    for (int j = 0; j < scan.count; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (ws.centre_valid[ju]) {
+        ws.nearest[static_cast<std::size_t>(robot_returns++)] = ws.range[ju];
+      }
+    }
+    T cut = std::numeric_limits<T>::infinity();
+    int ties = kSnapshotReturns;  // returns at range == cut that fit
+    if (robot_returns > kSnapshotReturns) {
+      const auto first = ws.nearest.begin();
+      std::nth_element(first, first + (kSnapshotReturns - 1), first + robot_returns);
+      cut = ws.nearest[static_cast<std::size_t>(kSnapshotReturns - 1)];
+      ties = kSnapshotReturns -
+             static_cast<int>(std::count_if(first, first + robot_returns, [cut](T r) {
+               return r < cut;
+             }));
+    }
+    new_.returns = 0;
+    for (int j = 0; j < scan.count && new_.returns < kSnapshotReturns; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (!ws.centre_valid[ju]) {
+        continue;
+      }
+      if (robot_returns <= kSnapshotReturns || ws.range[ju] < cut ||
+          (ws.range[ju] == cut && ties-- > 0)) {
+        const auto n = static_cast<std::size_t>(new_.returns++);
+        new_.ray[n] = static_cast<std::uint16_t>(j);
+        new_.centre[n] = ws.centre[ju];
+      }
+    }
+  }
+
+  /// FNV-1a (a word per angle) over the bits of the ray angles: equal keys are equal angles
+  /// (but for a tiny chance), so the snapshot need not keep its own copy of them.
+  static std::uint64_t key_of(const RayScan<T, MaxRays>& scan) noexcept {
+    using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
+    static_assert(sizeof(Bits) == sizeof(T), "angles are hashed by their bits");
+    std::uint64_t h = 14695981039346656037ULL;
+    for (int k = 0; k < scan.count; ++k) {
+      Bits bits;
+      std::memcpy(&bits, &scan.angle[static_cast<std::size_t>(k)], sizeof(T));
+      h = (h ^ static_cast<std::uint64_t>(bits)) * 1099511628211ULL;
+    }
+    return h;
+  }
+
+  // out = scan, copying only the rays in use
+  static void copy_rays(const RayScan<T, MaxRays>& scan, RayScan<T, MaxRays>& out) noexcept {
+    out.count = scan.count;
+    out.overflow = scan.overflow;
+    out.full_circle = scan.full_circle;
+    out.range_max = scan.range_max;
     const int n = scan.count < 0 ? 0 : (scan.count > MaxRays ? MaxRays : scan.count);
     for (int j = 0; j < n; ++j) {
       const auto ju = static_cast<std::size_t>(j);
-      out_.angle[ju] = scan.angle[ju];
-      out_.range[ju] = scan.range[ju];
-      out_.hit[ju] = scan.hit[ju];
-      out_.robot_id[ju] = scan.robot_id[ju];
+      out.angle[ju] = scan.angle[ju];
+      out.range[ju] = scan.range[ju];
+      out.hit[ju] = scan.hit[ju];
+      out.robot_id[ju] = scan.robot_id[ju];
     }
+  }
+
+  // ray j's angle in o's scan: `angles` itself when it has o's angles, else evenly spaced
+  // over o's range (a laser whose reported angles move, e.g. mounted off the centre)
+  static T angle_of(const Snapshot& o, const RayScan<T, MaxRays>* angles, int j) noexcept {
+    if (angles != nullptr) {
+      return angles->angle[static_cast<std::size_t>(j)];
+    }
+    return o.count > 1 ? o.first_angle + (o.last_angle - o.first_angle) * T(j) / T(o.count - 1)
+                       : o.first_angle;
   }
 
   // std::lower_bound of a in o's sorted angles, started from where evenly spaced rays put it:
   // a laser's rays are, so the walk is a step or two instead of a binary search's cache misses
-  static int first_at_least(const Snapshot& o, T a) noexcept {
+  static int first_at_least(const Snapshot& o, const RayScan<T, MaxRays>* angles, T a) noexcept {
     const int n = o.count;
     int g = 0;
     if (n > 1) {
-      const T lo = o.angle[0];
-      const T span = o.angle[static_cast<std::size_t>(n - 1)] - lo;
+      const T lo = o.first_angle;
+      const T span = o.last_angle - lo;
       const T x = span > T(0) ? (a - lo) / span * T(n - 1) : T(0);
       g = x > T(0) ? (x < T(n) ? static_cast<int>(x) : n) : 0;
     }
-    while (g > 0 && !(o.angle[static_cast<std::size_t>(g - 1)] < a)) {
+    while (g > 0 && !(angle_of(o, angles, g - 1) < a)) {
       --g;
     }
-    while (g < n && o.angle[static_cast<std::size_t>(g)] < a) {
+    while (g < n && angle_of(o, angles, g) < a) {
       ++g;
     }
     return g;
   }
 
-  // a robot centre of the old snapshot near c, among the old rays around c's bearing
-  bool seen_before(const Vec2<T>& c, T tol) const noexcept {
-    const Snapshot& o = old_;
-    if (o.count <= 0) {
-      return false;
-    }
-    const Vec2<T> d = c - o.pose.position();
-    T a = wrap(std::atan2(d.y(), d.x()) - o.pose.theta);
-    const T lo = o.angle[0];
-    while (a < lo) {
-      a += T(2) * kPi<T>;
-    }
-    const int idx = first_at_least(o, a);
-    constexpr int kSpan = 6;
-    for (int j = idx - kSpan; j <= idx + kSpan; ++j) {
-      // j mod count (idx is in [0, count]: one wrap suffices unless the scan is tiny)
-      int jj = j < 0 ? j + o.count : (j >= o.count ? j - o.count : j);
-      if (jj < 0 || jj >= o.count) {
-        jj = ((j % o.count) + o.count) % o.count;
-      }
-      const auto ju = static_cast<std::size_t>(jj);
-      if (!o.has[ju]) {
-        continue;
-      }
-      const Vec2<T> e = o.centre[ju] - c;
+  // a kept centre of o within tol of c among the returns of rays from..to
+  static bool near_in(const Snapshot& o, int from, int to, const Vec2<T>& c, T tol) noexcept {
+    const auto* first = o.ray.begin();
+    const auto* last = o.ray.begin() + o.returns;
+    for (const auto* it = std::lower_bound(first, last, static_cast<std::uint16_t>(from));
+         it != last && *it <= to; ++it) {
+      const Vec2<T> e = o.centre[static_cast<std::size_t>(it - first)] - c;
       // |e| < tol needs both |e_x| and |e_y| below tol: most centres fail that without a root
       if (std::abs(e.x()) < tol && std::abs(e.y()) < tol && e.norm() < tol) {
         return true;
@@ -240,13 +318,45 @@ class StationaryRobots {
     return false;
   }
 
+  // a robot centre of the old snapshot near c, among the old rays around c's bearing (the
+  // kSpan rays either side, circularly)
+  bool seen_before(const Vec2<T>& c, T tol, const RayScan<T, MaxRays>* angles) const noexcept {
+    const Snapshot& o = old_;
+    if (o.count <= 0 || o.returns == 0) {
+      return false;
+    }
+    const Vec2<T> d = c - o.pose.position();
+    T a = wrap(std::atan2(d.y(), d.x()) - o.pose.theta);
+    while (a < o.first_angle) {
+      a += T(2) * kPi<T>;
+    }
+    const int idx = first_at_least(o, angles, a);  // in [0, count]
+    constexpr int kSpan = 6;
+    const int n = o.count;
+    if (n <= 2 * kSpan) {
+      return near_in(o, 0, n - 1, c, tol);  // the window wraps onto every ray
+    }
+    int lo = idx - kSpan;
+    int hi = idx + kSpan;
+    if (lo < 0) {
+      if (near_in(o, lo + n, n - 1, c, tol)) {
+        return true;
+      }
+      lo = 0;
+    }
+    if (hi >= n) {
+      if (near_in(o, 0, hi - n, c, tol)) {
+        return true;
+      }
+      hi = n - 1;
+    }
+    return near_in(o, lo, hi, c, tol);
+  }
+
   T clock_ = T(0);
   T standing_ahead_ = std::numeric_limits<T>::infinity();
   Snapshot old_{};
   Snapshot new_{};
-  RayScan<T, MaxRays> out_{};
-  std::array<bool, MaxRays> centre_valid_{};
-  std::array<Vec2<T>, MaxRays> centre_{};
 };
 
 }  // namespace vpf::detail

@@ -24,6 +24,11 @@ using Pose2d = vpf::Pose2<double>;
 /// Most rays a laser of a scenario may have (the loader rejects more).
 inline constexpr int kMaxRays = 1024;
 
+/// Longest trap-detection history of a scenario's robots, in control periods: trap_window /
+/// control_period may not exceed it (the loader rejects more). 25.6 s at T_c = 0.1 s, 12.8 s
+/// at 0.05 s; the controllers keep a ring of this many ticks (2 kB each, issue #21).
+inline constexpr int kMaxTrapHistory = 256;
+
 /// Most control ticks one seed may take, ticks_per_seed(t_max, control_period) (the loader
 /// rejects more): 10^7 ticks are 11.6 simulated days at T_c = 0.1 s, and keep every tick
 /// counter, and t = tick * T_c, exact.
