@@ -271,6 +271,9 @@ class NeighbourTable {
     // neighbour by neighbour over the rays of its bearing interval only; robot_id holds the
     // index of the nearest neighbour found so far (the lowest index wins a tie, as j ascends)
     const bool sorted = sorted_in_two_turns(scan, count);
+    // best[k]: ray k's excess over the reach of neighbour robot_id[k] (set with it, read only
+    // where it is set: no initialisation, and no second hit point for the same comparison)
+    std::array<T, MaxRays> best;  // NOLINT(cppcoreguidelines-pro-type-member-init)
     for (int j = 0; j < n; ++j) {
       const auto ju = static_cast<std::size_t>(j);
       RayRanges ranges;
@@ -282,12 +285,10 @@ class NeighbourTable {
           if (!excess_over_reach(self, scan, k, centre[ju], reach[ju], excess)) {
             continue;
           }
-          const std::int32_t cur = scan.robot_id[static_cast<std::size_t>(k)];
-          T cur_excess = T(0);
-          if (cur < 0 || (excess_over_reach(self, scan, k, centre[static_cast<std::size_t>(cur)],
-                                            reach[static_cast<std::size_t>(cur)], cur_excess) &&
-                          excess < cur_excess)) {
-            scan.robot_id[static_cast<std::size_t>(k)] = j;
+          const auto ku = static_cast<std::size_t>(k);
+          if (scan.robot_id[ku] < 0 || excess < best[ku]) {
+            scan.robot_id[ku] = j;
+            best[ku] = excess;
           }
         }
       }

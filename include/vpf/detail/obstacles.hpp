@@ -88,6 +88,7 @@ struct FieldScratch {
   Buf<int, MaxRays> window{};
   Buf<int, MaxRays> pos_of_ray{};
   Buf<T, MaxRays> clear{};
+  Buf<Vec2<T>, MaxRays> dir{};  ///< a window ray's direction in the world
   Buf<Vec2<T>, MaxRays> hit{};
   Buf<int, MaxRays> parent{};
   Buf<int, MaxRays> root_slot{};
@@ -145,7 +146,8 @@ class ObstacleField {
         ws.in_window[ku] = true;
         ws.window[static_cast<std::size_t>(nw)] = k;
         ws.clear[ku] = c;
-        ws.hit[ku] = p_WR + r * unit(pose.theta + scan.angle[ku]);
+        ws.dir[ku] = unit(pose.theta + scan.angle[ku]);  // the cluster normal needs it too
+        ws.hit[ku] = p_WR + r * ws.dir[ku];
         ++nw;
       }
     }
@@ -290,7 +292,7 @@ class ObstacleField {
           ws.raw[static_cast<std::size_t>(ws.root_slot[static_cast<std::size_t>(find(ws, i))])];
       const T c = ws.clear[ku];
       const T q = window_weight(c, p.rho_or) / std::max(c, p.rho_floor);
-      const Vec2<T> n = -unit(pose.theta + scan.angle[ku]);
+      const Vec2<T> n = -ws.dir[ku];
       rc.sum += q * n;
       rc.weight += q;
       if (c < rc.clearance) {

@@ -248,13 +248,15 @@ class StationaryRobots {
   static std::uint64_t key_of(const RayScan<T, MaxRays>& scan) noexcept {
     using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
     static_assert(sizeof(Bits) == sizeof(T), "angles are hashed by their bits");
-    std::uint64_t h = 14695981039346656037ULL;
+    // four interleaved lanes: a step hashes its scan, and one chain of multiplies is 4x slower
+    std::array<std::uint64_t, 4> h = {14695981039346656037ULL, 1ULL, 2ULL, 3ULL};
     for (int k = 0; k < scan.count; ++k) {
       Bits bits;
       std::memcpy(&bits, &scan.angle[static_cast<std::size_t>(k)], sizeof(T));
-      h = (h ^ static_cast<std::uint64_t>(bits)) * 1099511628211ULL;
+      std::uint64_t& lane = h[static_cast<std::size_t>(k & 3)];
+      lane = (lane ^ static_cast<std::uint64_t>(bits)) * 1099511628211ULL;
     }
-    return h;
+    return ((h[0] * 31 + h[1]) * 31 + h[2]) * 31 + h[3] + static_cast<std::uint64_t>(scan.count);
   }
 
   // out = scan, copying only the rays in use
