@@ -167,7 +167,7 @@ class ObstacleField {
     }
     engaged_ = true;
     label_window(scan, nw, p, ws);
-    build_clusters(scan, nw, pose, p, out, ws);
+    build_clusters(nw, p, out, ws);
     associate_and_sign(scan, nw, pose, g_ref, p, ws);
     // the spiral-vortex element of each cluster (eqs 13, 18, 19, 22)
     T best = std::numeric_limits<T>::infinity();
@@ -273,8 +273,7 @@ class ObstacleField {
   }
 
   // §2.2 step 3: weighted normal, clearance and sample points of each cluster
-  void build_clusters(const RayScan<T, MaxRays>& scan, int nw, const Pose2<T>& pose,
-                      const Params<T>& p, ObstacleTerm<T>& out, Scratch& ws) noexcept {
+  void build_clusters(int nw, const Params<T>& p, ObstacleTerm<T>& out, Scratch& ws) noexcept {
     int roots = 0;
     for (int i = 0; i < nw; ++i) {
       if (find(ws, i) == i) {
