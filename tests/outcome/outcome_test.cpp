@@ -510,12 +510,12 @@ TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
 // warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (789 of 1,000 on seed 0
 // at 900 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
-// four flows to leave the docks and meet. Measured on the robot as it is (issue #19): 36,483 m
-// driven by the 1,000 robots (0.30 m/s each on average against v_max 0.4), no collision,
-// clearance 0.027 m, nobody stuck, one delivery (37,579 m on the ideal robot). A jam at the
-// docks or where the flows first meet shows as robots that stand; the bound allows a quarter
-// less driving than measured.
-constexpr double kWarehouseShortPathM = 36483;
+// four flows to leave the docks and meet. Measured on the robot as it is (issue #19; since
+// issue #21's snapshots): 36,595 m driven by the 1,000 robots (0.30 m/s each on average against
+// v_max 0.4), no collision, clearance 0.044 m, nobody stuck, one delivery (37,579 m on the
+// ideal robot, before issue #19). A jam at the docks or where the flows first meet shows as
+// robots that stand; the bound allows a quarter less driving than measured.
+constexpr double kWarehouseShortPathM = 36595;
 
 TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksWithoutCollisions) {
   const Scenario s = load_scenario("warehouse_1000", {{"termination.t_max", "120"}});
