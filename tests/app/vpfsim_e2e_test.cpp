@@ -335,8 +335,9 @@ TEST_F(VpfsimE2E, OverwriteDeletesOnlyWhatVpfsimWrote) {
   EXPECT_TRUE(fs::exists(q / "trajectories" / "seed_000001.csv"));
 }
 
-// 20,000 robots need about 4.8 GB per seed: under `ulimit -v 3000000` that is refused before the
-// run, with the estimate, instead of bad_alloc in the worker and a `crashed` seed (issue #16).
+// 20,000 robots need about 671 MB per seed (4.8 GB before issue #21's workspace): under
+// `ulimit -v 500000` that is refused before the run, with the estimate, instead of bad_alloc in
+// the worker and a `crashed` seed (issue #16).
 TEST_F(VpfsimE2E, ARunThatCannotFitInMemoryIsRefusedBeforeItStarts) {
 #ifdef VPF_SANITIZED
   GTEST_SKIP() << "ASan and TSan reserve terabytes of shadow memory: no RLIMIT_AS admits them";
@@ -353,9 +354,10 @@ TEST_F(VpfsimE2E, ARunThatCannotFitInMemoryIsRefusedBeforeItStarts) {
   }
   std::ofstream(dir_ / "big.toml") << toml.str();
   const Result r = wait_for(spawn({"--scenario", "big.toml", "--seeds", "0", "--out", "big"}, dir_,
-                                  {}, RLIM_INFINITY, 3'000'000'000ULL));
+                                  {}, RLIM_INFINITY, 500'000'000ULL));
   EXPECT_EQ(r.status, 2) << r.err;
-  EXPECT_NE(r.err.find("needs about 4."), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("needs about 6"), std::string::npos) << r.err;  // 671 MB
+  EXPECT_NE(r.err.find(" MB of memory"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("ulimit -v"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "big"));
 }
