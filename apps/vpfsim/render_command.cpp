@@ -65,8 +65,9 @@ std::string seed_picture(const vpf::sim::Scenario& sc, const path& dir, std::uin
   }
   vpf::sim::RenderOptions o;
   o.seed = seed;
+  // a procedural family's walls and robots are the seed's own
   return vpf::sim::render_trajectories_svg(
-      sc, vpf::sim::read_trajectory_csv(traj.string()),
+      vpf::sim::scenario_for_seed(sc, seed), vpf::sim::read_trajectory_csv(traj.string()),
       vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed), o);
 }
 
@@ -109,6 +110,7 @@ int render_command(const RenderArgs& a) {
   }
   std::string doc;
   if (a.animate) {
+    const vpf::sim::Scenario seeded = vpf::sim::scenario_for_seed(sc, seed);
     const auto traj =
         vpf::sim::read_trajectory_csv(vpfsim::existing_trajectory(dir, seed).string());
     const auto robots = vpf::sim::read_robots_csv((dir / "robots.csv").string(), seed);
@@ -125,14 +127,14 @@ int render_command(const RenderArgs& a) {
       vo.width_px = a.width > 0 ? a.width : vo.width_px;
       o.frame_interval_s = o.playback_speed / vo.fps;
       const int frames = vpfsim::write_video(a.out, format, vo, [&](const auto& sink) {
-        return vpf::sim::render_video_frames(sc, traj, robots, o, sink);
+        return vpf::sim::render_video_frames(seeded, traj, robots, o, sink);
       });
       std::cout << a.out << " (" << frames << " frames at " << vo.fps << " fps)\n";
       return kExitOk;
     }
     doc = format == vpfsim::PictureFormat::kHtml
-              ? vpf::sim::render_animation_html(sc, traj, robots, o)
-              : vpf::sim::render_animation_svg(sc, traj, robots, o);
+              ? vpf::sim::render_animation_html(seeded, traj, robots, o)
+              : vpf::sim::render_animation_svg(seeded, traj, robots, o);
   } else {
     doc = seed_picture(sc, dir, seed);
   }
@@ -155,7 +157,9 @@ int field_command(const FieldArgs& a) {
     }
   } else {
     const auto overrides = parse_sets(a.sets);
-    const vpf::sim::Scenario sc = vpf::sim::load_scenario(a.scenario, overrides);
+    // a procedural family: the layout of seed 0
+    const vpf::sim::Scenario sc =
+        vpf::sim::scenario_for_seed(vpf::sim::load_scenario(a.scenario, overrides), 0);
     if (a.robot < 0 || a.robot >= static_cast<int>(sc.robots.size())) {
       throw vpfsim::UsageError("--robot must be in 0.." + std::to_string(sc.robots.size() - 1));
     }

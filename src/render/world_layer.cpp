@@ -260,7 +260,10 @@ std::vector<Drawn> initial_world(const Scenario& sc, const std::vector<Obstacle>
     return it == notes.end() ? name : name + " (" + it->second + ")";
   };
   for (const auto& o : sc.obstacles) {
-    out.push_back({o.name, o.shape, Drawn::Kind::kObstacle, label_of(o.name), nullptr});
+    // a procedural family's walls ("layout_N") are not named on the picture: they are many
+    const bool drawn_wall = o.name.rfind("layout_", 0) == 0;
+    out.push_back(
+        {o.name, o.shape, Drawn::Kind::kObstacle, drawn_wall ? "" : label_of(o.name), nullptr});
   }
   for (const auto& c : clutter) {
     out.push_back({c.name, c.shape, Drawn::Kind::kClutter, "", nullptr});

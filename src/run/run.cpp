@@ -79,6 +79,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -224,6 +225,8 @@ void formation_error(const Pose2d& pf, const Pose2d& pl, double d, double l_d, d
 
 /// State of one running seed (see Simulation).
 struct Simulation::Impl {
+  /// a procedural family's scenario of this seed (scenario_for_seed); empty for a fixed layout
+  const std::optional<Scenario> laid_out;
   const Scenario& scenario;
   const std::uint64_t seed;
   const RunOptions options;
@@ -261,7 +264,14 @@ struct Simulation::Impl {
   std::atomic<bool> goal_delivered_now{false};  ///< set by workers
 
   Impl(const Scenario& s, std::uint64_t sd, const RunOptions& o)
-      : scenario(s), seed(sd), options(o), n(s.robots.size()), tc(s.control_period) {
+      : laid_out(s.layout.family == LayoutSpec::Family::kNone
+                     ? std::nullopt
+                     : std::optional<Scenario>(scenario_for_seed(s, sd)))
+      , scenario(laid_out ? *laid_out : s)
+      , seed(sd)
+      , options(o)
+      , n(scenario.robots.size())
+      , tc(scenario.control_period) {
     if (!(std::isfinite(tc) && tc > 0)) {
       throw std::invalid_argument("run_seed: control_period must be finite and > 0");
     }

@@ -150,6 +150,9 @@ struct Builder {
 
   void read_clutter(Tab& top);
 
+  /// A procedural layout family (issue #20): [layout] family = "rooms" | "maze" | ...
+  void read_layout(Tab& top);
+
   std::optional<Item> clutter_item;
   std::optional<Item> route_inflation_item;
 

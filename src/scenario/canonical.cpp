@@ -6,6 +6,7 @@
 
 #include "scenario/canonical.hpp"
 
+#include <array>
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -296,6 +297,33 @@ std::string render(const Scenario& sc) {
   e.num("keep_clear", c.keep_clear);
   e.num("route_inflation", c.route_inflation);
   e.integer("max_attempts", c.max_attempts);
+  // only for a family: every fixed layout's canonical text (and run identity) stays as it was
+  if (const LayoutSpec& L = sc.layout; L.family != LayoutSpec::Family::kNone) {
+    const auto ints = [&](const char* key, const std::array<int, 2>& r) {
+      e.raw(std::string(key) + " = [" + std::to_string(r[0]) + ", " + std::to_string(r[1]) + "]\n");
+    };
+    const auto reals = [&](const char* key, const std::array<double, 2>& r) {
+      e.nums(key, {r[0], r[1]});
+    };
+    e.section("[layout]");
+    e.str("family", to_string(L.family));
+    e.num("wall_thickness", L.wall_thickness);
+    e.num("route_inflation", L.route_inflation);
+    e.integer("max_attempts", L.max_attempts);
+    ints("followers", L.followers);
+    ints("rooms_x", L.rooms_x);
+    ints("rooms_y", L.rooms_y);
+    reals("door_width", L.door_width);
+    e.num("extra_door", L.extra_door);
+    reals("corridor_width", L.corridor_width);
+    e.num("dead_end_goal", L.dead_end_goal);
+    e.num("loops", L.loops);
+    ints("robots", L.robots);
+    ints("bends", L.bends);
+    e.num("bay_depth", L.bay_depth);
+    ints("pockets", L.pockets);
+    reals("pocket_size", L.pocket_size);
+  }
   const Randomization& z = sc.randomization;
   e.section("[randomization]");
   e.num("start_xy", z.start_xy);

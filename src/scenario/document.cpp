@@ -5,6 +5,7 @@
 /// reading order), run, world, termination, randomization, stations, obstacles, events, clutter.
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <map>
@@ -92,7 +93,10 @@ void Builder::build() {
         check_clutter_route();
       });
     }
-    all_read = all_read && statics_ok && robots_ok && events_ok && clutter_ok;
+    const bool layout_ok = robots_ok && clutter_ok && attempt([&] {
+                             read_layout(top);
+                           });
+    all_read = all_read && statics_ok && robots_ok && events_ok && clutter_ok && layout_ok;
   }
   all_read = attempt([&] {
                read_comms(top);
@@ -240,8 +244,10 @@ void Builder::read_randomization(Tab& top) {
 
 std::string Builder::shape_name(const Item& n, std::set<std::string>& names) const {
   const std::string name = n.name();
-  n.require(name.rfind("__", 0) != 0 && name.rfind("clutter_", 0) != 0,
-            "names starting with \"__\" or \"clutter_\" are reserved for the simulator");
+  n.require(
+      name.rfind("__", 0) != 0 && name.rfind("clutter_", 0) != 0 && name.rfind("layout_", 0) != 0,
+      "names starting with \"__\", \"clutter_\" or \"layout_\" are reserved for the "
+      "simulator");
   n.require(names.insert(name).second, "duplicate name '" + name + "'");
   return name;
 }
@@ -415,6 +421,145 @@ void Builder::read_clutter(Tab& top) {
   t.finish();
   clutter_item = it;
   route_inflation_item = t.get("route_inflation");
+}
+
+namespace {
+
+/// [lo, hi] of integers in [min, max], lo <= hi.
+std::array<int, 2> int_range(const Item& it, int min, int max) {
+  const toml::array& a = it.array();
+  it.require(a.size() == 2, "expected [lo, hi], got an array of " + std::to_string(a.size()));
+  std::array<int, 2> r{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    const std::int64_t v = it.at(k).integer();
+    it.at(k).require(v >= min && v <= max, "must be in " + std::to_string(min) + ".." +
+                                               std::to_string(max) + ", got " + std::to_string(v));
+    r[k] = static_cast<int>(v);
+  }
+  it.require(r[0] <= r[1], "lo must not exceed hi");
+  return r;
+}
+
+/// [lo, hi] of numbers in [min, max], lo <= hi.
+std::array<double, 2> real_range(const Item& it, double min, double max) {
+  const toml::array& a = it.array();
+  it.require(a.size() == 2, "expected [lo, hi], got an array of " + std::to_string(a.size()));
+  std::array<double, 2> r{};
+  for (std::size_t k = 0; k < 2; ++k) {
+    r[k] = it.at(k).number();
+    it.at(k).require(r[k] >= min && r[k] <= max,
+                     "must be in [" + fmt(min) + ", " + fmt(max) + "], got " + fmt(r[k]));
+  }
+  it.require(r[0] <= r[1], "lo must not exceed hi");
+  return r;
+}
+
+}  // namespace
+
+void Builder::read_layout(Tab& top) {
+  auto it = top.get("layout");
+  if (!it) {
+    return;
+  }
+  Tab t(ctx, it->table(), "layout");
+  LayoutSpec& L = sc.layout;
+  using F = LayoutSpec::Family;
+  const F families[] = {F::kRooms, F::kMaze, F::kCorridorTraffic, F::kDeadEnds};
+  L.family = families[t.need("family").choice({"rooms", "maze", "corridor_traffic", "dead_ends"})];
+  if (auto d = t.get("wall_thickness")) {
+    L.wall_thickness = positive(*d);
+    d->require(L.wall_thickness >= 0.02 && L.wall_thickness <= 1,
+               "must be in [0.02, 1] m, got " + fmt(L.wall_thickness));
+  }
+  if (auto d = t.get("route_inflation")) {
+    L.route_inflation = positive(*d);
+  }
+  if (auto d = t.get("max_attempts")) {
+    const std::int64_t n = d->integer();
+    d->require(
+        n >= 1 && n <= kMaxClutterAttempts,
+        "must be in 1.." + std::to_string(kMaxClutterAttempts) + ", got " + std::to_string(n));
+    L.max_attempts = static_cast<int>(n);
+  }
+  const auto chance = [](const Item& d) {
+    const double p = d.number();
+    d.require(p >= 0 && p <= 1, "must be in [0, 1], got " + fmt(p));
+    return p;
+  };
+  const int followers =
+      static_cast<int>(std::count_if(sc.robots.begin(), sc.robots.end(), [](const RobotSpec& r) {
+        return r.role == RobotSpec::Role::kFollower;
+      }));
+  const bool goal_seeker = std::any_of(sc.robots.begin(), sc.robots.end(), [](const RobotSpec& r) {
+    return r.role != RobotSpec::Role::kFollower;
+  });
+  it->require(goal_seeker,
+              "a layout family needs a robot that is not a follower as its template ([[robots]])");
+  switch (L.family) {
+    case F::kRooms:
+      if (auto d = t.get("rooms_x")) {
+        L.rooms_x = int_range(*d, 1, 20);
+      }
+      if (auto d = t.get("rooms_y")) {
+        L.rooms_y = int_range(*d, 1, 20);
+      }
+      if (auto d = t.get("door_width")) {
+        L.door_width = real_range(*d, 0.3, 10);
+      }
+      if (auto d = t.get("extra_door")) {
+        L.extra_door = chance(*d);
+      }
+      break;
+    case F::kMaze:
+      if (auto d = t.get("corridor_width")) {
+        L.corridor_width = real_range(*d, 0.3, 20);
+      }
+      if (auto d = t.get("dead_end_goal")) {
+        L.dead_end_goal = chance(*d);
+      }
+      if (auto d = t.get("loops")) {
+        L.loops = chance(*d);
+      }
+      break;
+    case F::kCorridorTraffic:
+      if (auto d = t.get("corridor_width")) {
+        L.corridor_width = real_range(*d, 0.3, 20);
+      }
+      if (auto d = t.get("robots")) {
+        L.robots = int_range(*d, 1, 200);
+      }
+      if (auto d = t.get("bends")) {
+        L.bends = int_range(*d, 0, 10);
+      }
+      if (auto d = t.get("bay_depth")) {
+        L.bay_depth = positive(*d);
+        d->require(2 * L.bay_depth < sc.world_max.x() - sc.world_min.x(),
+                   "two bays must leave room for the corridor in the world");
+      }
+      break;
+    case F::kDeadEnds:
+      if (auto d = t.get("pockets")) {
+        L.pockets = int_range(*d, 0, 10);
+      }
+      if (auto d = t.get("pocket_size")) {
+        L.pocket_size = real_range(*d, 0.5, 20);
+      }
+      break;
+    case F::kNone:
+      break;
+  }
+  if (L.family != F::kCorridorTraffic) {
+    if (auto d = t.get("followers")) {
+      L.followers = int_range(*d, 0, followers);
+    }
+  }
+  t.finish();
+  if (sc.clutter.enabled && clutter_item) {
+    it->fail("a layout family draws its own walls; remove [clutter] or [layout]");
+  }
+  if (sc.map.kind != MapSpec::Kind::kNone) {
+    it->fail("a layout family draws its own walls; remove [map] or [layout]");
+  }
 }
 
 void Builder::read_comms(Tab& top) {

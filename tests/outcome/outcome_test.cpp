@@ -612,6 +612,60 @@ TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
   EXPECT_TRUE(safe(b));
 }
 
+// README, "Unseen layouts" (issue #20): vpf with the defaults on seeds 1000:1100 of each
+// procedural family, seeds no rule was shaped on. Far below the issue's 98/100: this is where
+// the method still fails. The first seeds in the default suite, the bars under `full`.
+struct FamilyCell {
+  const char* scenario;
+  int successes;  // of seeds 1000:1100
+};
+
+void PrintTo(const FamilyCell& c, std::ostream* os) {
+  *os << c.scenario << " " << c.successes << "/100 (seeds 1000:1100)";
+}
+
+const std::vector<FamilyCell>& family_table() {
+  static const std::vector<FamilyCell> cells = {
+      {"rooms", 65},           {"maze", 82},           {"corridor_traffic", 46}, {"dead_ends", 96},
+      {"rooms_formation", 38}, {"maze_formation", 47},
+  };
+  return cells;
+}
+
+constexpr std::uint64_t kFamilySeeds = 1000;  // the families' reported seeds start here
+
+class OutcomeFamilies : public ::testing::TestWithParam<FamilyCell> {};
+
+TEST_P(OutcomeFamilies, FirstSeedsAgreeWithTheFamiliesTable) {
+  const FamilyCell& c = GetParam();
+  const std::vector<Seed> seeds =
+      run_seeds(load_scenario(c.scenario), kFamilySeeds, kFamilySeeds + kFastSeeds, 1);
+  ASSERT_EQ(seeds.size(), static_cast<std::size_t>(kFastSeeds));
+  EXPECT_TRUE(agrees(successes(seeds), c.successes, seeds));
+  EXPECT_TRUE(safe(seeds));
+}
+
+INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeFamilies, ::testing::ValuesIn(family_table()),
+                         [](const ::testing::TestParamInfo<FamilyCell>& i) {
+                           return std::string(i.param.scenario);
+                         });
+
+class OutcomeBarsFamilies : public ::testing::TestWithParam<FamilyCell> {};
+
+TEST_P(OutcomeBarsFamilies, HundredUnseenSeedsGiveTheFamiliesTableCount) {
+  const FamilyCell& c = GetParam();
+  const std::vector<Seed> seeds =
+      run_seeds(load_scenario(c.scenario), kFamilySeeds, kFamilySeeds + 100, jobs());
+  ASSERT_EQ(seeds.size(), 100u);
+  EXPECT_NEAR(successes(seeds), c.successes, kBarTolerance) << outcomes(seeds);
+  EXPECT_TRUE(safe(seeds));
+}
+
+INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeBarsFamilies, ::testing::ValuesIn(family_table()),
+                         [](const ::testing::TestParamInfo<FamilyCell>& i) {
+                           return std::string(i.param.scenario);
+                         });
+
 // README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with each of the scan
 // labels over seeds 0:100, the rest of the robot as it is by default (issue #19).
 // "neighbours" (its own classifier fed by the simulated radio) is the default and the README

@@ -947,7 +947,8 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
            "[[events]]\ntime = 5\nkind = \"move\"\nobstacle = \"b\"\nto = [9.8, 1]\n",
        ":21:6: ", "events[0].to: shape reaches outside the world"},
       {"reserved name", m + "\n[[obstacles]]\nname = \"__wall0\"\nmin = [4, 4]\nmax = [5, 5]\n",
-       ":14:8: ", "obstacles[0].name: names starting with \"__\" or \"clutter_\" are reserved"},
+       ":14:8: ",
+       "obstacles[0].name: names starting with \"__\", \"clutter_\" or \"layout_\" are reserved"},
       {"move without to",
        m + "\n[[obstacles]]\nname = \"b\"\nmin = [4, 4]\nmax = [5, 5]\n"
            "[[events]]\ntime = 5\nkind = \"move\"\nobstacle = \"b\"\n",

@@ -6,6 +6,7 @@
 /// load_scenario() (src/scenario/), which guarantees every invariant stated here; the
 /// runner may rely on them without re-checking. Units: SI and radians, world frame.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -219,6 +220,50 @@ struct ClutterSpec {
   int max_attempts = 200;        ///< resample this often until a route exists, 1..1000
 };
 
+/// A procedural layout family (issue #20, data/scenarios/README.md): every seed draws its own
+/// walls, starts and goals inside the world; the scenario's robots are templates. A scenario
+/// of a family is named after it (`vpfsim --scenario rooms --seeds 1000:1100`).
+struct LayoutSpec {
+  enum class Family : std::uint8_t { kNone, kRooms, kMaze, kCorridorTraffic, kDeadEnds };
+  Family family = Family::kNone;
+  double wall_thickness = 0.15;        ///< every drawn wall [m]
+  double route_inflation = 0.3;        ///< a disc this size joins every start to its goal [m]
+  int max_attempts = 100;              ///< draws until one passes the route check, 1..1000
+  std::array<int, 2> followers{0, 0};  ///< rooms, maze: the template's first k followers kept
+  // rooms
+  std::array<int, 2> rooms_x{2, 4}, rooms_y{1, 3};  ///< rooms along x and y
+  std::array<double, 2> door_width{0.9, 1.6};       ///< [m]
+  double extra_door = 0.25;  ///< chance of a door between neighbours off the spanning tree
+  // maze and corridor_traffic
+  std::array<double, 2> corridor_width{1.2, 2.5};  ///< [m]
+  double dead_end_goal = 0.5;  ///< maze: share of seeds with the goal in a dead-end branch
+  double loops = 0.1;          ///< maze: share of inner walls removed after the perfect maze
+  // corridor_traffic
+  std::array<int, 2> robots{2, 12};  ///< copies of the template robot, half from each end
+  std::array<int, 2> bends{0, 2};    ///< right-angle bend pairs of the corridor
+  double bay_depth = 3.0;            ///< open bay at each end, where robots start and park [m]
+  // dead_ends
+  std::array<int, 2> pockets{1, 3};             ///< traps between start and goal
+  std::array<double, 2> pocket_size{1.5, 3.5};  ///< width and depth of a trap [m]
+};
+
+/// "rooms", "maze", "corridor_traffic", "dead_ends" ("" for none).
+inline const char* to_string(LayoutSpec::Family f) noexcept {
+  switch (f) {
+    case LayoutSpec::Family::kRooms:
+      return "rooms";
+    case LayoutSpec::Family::kMaze:
+      return "maze";
+    case LayoutSpec::Family::kCorridorTraffic:
+      return "corridor_traffic";
+    case LayoutSpec::Family::kDeadEnds:
+      return "dead_ends";
+    case LayoutSpec::Family::kNone:
+      return "";
+  }
+  return "";
+}
+
 /// Per-seed randomization (method.md §5, issue #5).
 struct Randomization {
   double start_xy = 0.1;                    ///< uniform +/- jitter of start positions [m]
@@ -324,10 +369,17 @@ struct Scenario {
   std::vector<RobotSpec> robots;   ///< leaders before their followers
   std::vector<WorldEvent> events;  ///< sorted by time
   ClutterSpec clutter;
+  LayoutSpec layout;  ///< a procedural family (issue #20); kNone for a fixed layout
   Randomization randomization;
   Termination termination;
   CommsSpec comms;
   std::string canonical;  ///< canonical TOML of the resolved scenario (see canonical_text)
 };
+
+/// The scenario of one seed: for a procedural family (Scenario::layout), a copy with this
+/// seed's walls (obstacles named "layout_N"), robots, starts and goals; else the scenario
+/// itself. Deterministic in (scenario, seed). Throws std::runtime_error when no draw passes the
+/// route check within layout.max_attempts.
+Scenario scenario_for_seed(const Scenario& scenario, std::uint64_t seed);
 
 }  // namespace vpf::sim

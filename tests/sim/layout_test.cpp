@@ -1,0 +1,199 @@
+// SPDX-FileCopyrightText: 2026 The vpf authors
+// SPDX-License-Identifier: Apache-2.0
+// Procedural layout families (issue #20, src/scenario/layout.cpp): every seed's layout keeps
+// the family's promises (robots clear of the walls, a route for the inflated robot from every
+// start to its goal, the family's own shape rules), is the same for the same seed, and differs
+// between seeds; a run of a family scenario uses the seed's layout.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <vpf/sim/run.hpp>
+#include <vpf/sim/scenario.hpp>
+
+#include "run/mission.hpp"
+#include "scenario/clutter.hpp"
+#include "world/clearance.hpp"
+
+namespace vpf {
+namespace {
+
+using sim::LayoutSpec;
+using sim::Scenario;
+using sim::Vec2d;
+
+constexpr std::uint64_t kSeeds = 40;
+
+std::vector<sim::StaticGeom> geoms_of(const Scenario& s) {
+  return sim::scenario_geoms(s);
+}
+
+/// Smallest clearance of the straight segment a-b to the walls "layout_N" (sampled at 2 cm).
+double segment_clearance(const Scenario& s, const Vec2d& a, const Vec2d& b) {
+  double best = 1e9;
+  for (const auto& o : s.obstacles) {
+    if (o.name.rfind("layout_", 0) != 0) {
+      continue;
+    }
+    const sim::StaticGeom g = sim::make_geom(o.shape);
+    const int n = static_cast<int>(std::ceil((b - a).norm() / 0.02));
+    for (int k = 0; k <= n; ++k) {
+      best = std::min(best, sim::signed_distance(g, a + (b - a) * (double(k) / n)));
+    }
+  }
+  return best;
+}
+
+/// The invariants every family promises, on seeds 0..kSeeds.
+void expect_layout_invariants(const std::string& name) {
+  SCOPED_TRACE(name);
+  const Scenario base = sim::load_scenario(name);
+  ASSERT_NE(base.layout.family, LayoutSpec::Family::kNone);
+  std::set<std::string> distinct;
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+    SCOPED_TRACE(seed);
+    const Scenario s = sim::scenario_for_seed(base, seed);
+    ASSERT_FALSE(s.robots.empty());
+    EXPECT_GT(s.obstacles.size(), base.obstacles.size());
+    const auto geoms = geoms_of(s);
+    std::vector<std::pair<Vec2d, Vec2d>> pairs;
+    const std::vector<Vec2d> targets = sim::route_targets(s);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const auto& r = s.robots[i];
+      for (const auto& g : geoms) {
+        EXPECT_GE(sim::disc_clearance(g, r.start.position(), r.params.radius), 0.1) << r.name;
+        if (r.has_goal) {
+          EXPECT_GE(sim::disc_clearance(g, r.goal, r.params.radius), 0.0) << r.name;
+        }
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        EXPECT_GE((s.robots[j].start.position() - r.start.position()).norm(),
+                  r.params.radius + s.robots[j].params.radius + 0.1);
+      }
+      if (std::isfinite(targets[i].x())) {
+        pairs.emplace_back(r.start.position(), targets[i]);
+      }
+    }
+    EXPECT_TRUE(
+        sim::route_exists(geoms, s.world_min, s.world_max, pairs, base.layout.route_inflation));
+    // the same seed draws the same layout
+    const Scenario again = sim::scenario_for_seed(base, seed);
+    ASSERT_EQ(again.obstacles.size(), s.obstacles.size());
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      EXPECT_EQ(again.obstacles[k].shape.center, s.obstacles[k].shape.center);
+      EXPECT_EQ(again.obstacles[k].shape.half_extents, s.obstacles[k].shape.half_extents);
+    }
+    std::string key;
+    for (const auto& o : s.obstacles) {
+      key += std::to_string(o.shape.center.x()) + "," + std::to_string(o.shape.center.y()) + ";";
+    }
+    distinct.insert(key + std::to_string(s.robots.front().start.x));
+  }
+  EXPECT_EQ(distinct.size(), kSeeds) << "every seed draws its own layout";
+}
+
+TEST(LayoutTest, EveryFamilyKeepsItsInvariantsOnEverySeed) {
+  for (const char* name :
+       {"rooms", "maze", "corridor_traffic", "dead_ends", "rooms_formation", "maze_formation"}) {
+    expect_layout_invariants(name);
+  }
+}
+
+TEST(LayoutTest, AFixedLayoutIsItsOwnScenarioOfEverySeed) {
+  const Scenario s = sim::load_scenario("u_trap");
+  const Scenario t = sim::scenario_for_seed(s, 7);
+  EXPECT_EQ(t.obstacles.size(), s.obstacles.size());
+  EXPECT_EQ(t.robots.front().start.x, s.robots.front().start.x);
+  EXPECT_EQ(t.canonical, s.canonical);
+}
+
+TEST(LayoutTest, RoomsHideTheDoorsFromTheStraightLineToTheGoal) {
+  const Scenario base = sim::load_scenario("rooms");
+  int blocked = 0;
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+    const Scenario s = sim::scenario_for_seed(base, seed);
+    const auto& r = s.robots.front();
+    blocked += segment_clearance(s, r.start.position(), r.goal) < 0 ? 1 : 0;
+  }
+  // start and goal are in different rooms, and no door is where their line crosses a wall
+  EXPECT_GE(blocked, static_cast<int>(kSeeds) - 2);
+}
+
+TEST(LayoutTest, DeadEndsStandOnTheStraightLineToTheGoal) {
+  const Scenario base = sim::load_scenario("dead_ends");
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+    const Scenario s = sim::scenario_for_seed(base, seed);
+    const auto& r = s.robots.front();
+    EXPECT_LT(segment_clearance(s, r.start.position(), r.goal), 0.0) << seed;
+  }
+}
+
+TEST(LayoutTest, CorridorTrafficRunsBothWaysWithTheDrawnNumberOfRobots) {
+  const Scenario base = sim::load_scenario("corridor_traffic");
+  std::set<std::size_t> counts;
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+    const Scenario s = sim::scenario_for_seed(base, seed);
+    const std::size_t n = s.robots.size();
+    EXPECT_GE(n, static_cast<std::size_t>(base.layout.robots[0]));
+    EXPECT_LE(n, static_cast<std::size_t>(base.layout.robots[1]));
+    counts.insert(n);
+    std::size_t eastward = 0;
+    std::set<std::string> names;
+    const double mid = 0.5 * (s.world_min.x() + s.world_max.x());
+    for (const auto& r : s.robots) {
+      EXPECT_TRUE(names.insert(r.name).second);
+      EXPECT_TRUE(r.has_goal);
+      // every robot crosses from one bay to the other
+      EXPECT_LT((r.start.x - mid) * (r.goal.x() - mid), 0.0) << r.name;
+      eastward += r.start.x < mid ? 1 : 0;
+    }
+    EXPECT_EQ(eastward, (n + 1) / 2);
+  }
+  EXPECT_GE(counts.size(), 6u) << "the robot count is drawn per seed";
+}
+
+TEST(LayoutTest, FormationsKeepTheDrawnNumberOfFollowersInTheirSlots) {
+  for (const char* name : {"rooms_formation", "maze_formation"}) {
+    SCOPED_TRACE(name);
+    const Scenario base = sim::load_scenario(name);
+    std::set<std::size_t> counts;
+    for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+      const Scenario s = sim::scenario_for_seed(base, seed);
+      const std::size_t followers = s.robots.size() - 1;
+      EXPECT_GE(followers, static_cast<std::size_t>(base.layout.followers[0]));
+      EXPECT_LE(followers, static_cast<std::size_t>(base.layout.followers[1]));
+      counts.insert(followers);
+      for (std::size_t i = 1; i < s.robots.size(); ++i) {
+        const auto& f = s.robots[i];
+        const auto& l = s.robots[i - 1];  // the column: each follows the robot ahead
+        ASSERT_EQ(f.leader, l.name);
+        const Vec2d slot =
+            l.start.position() + f.slot_range * Vec2d(std::cos(l.start.theta + f.slot_bearing),
+                                                      std::sin(l.start.theta + f.slot_bearing));
+        EXPECT_NEAR((f.start.position() - slot).norm(), 0.0, 1e-9);
+      }
+    }
+    EXPECT_EQ(counts.size(), 3u) << "2, 3 and 4 followers all occur";
+  }
+}
+
+TEST(LayoutTest, ARunUsesTheSeedsOwnLayout) {
+  const Scenario base = sim::load_scenario("corridor_traffic", {{"termination.t_max", "2"}});
+  for (std::uint64_t seed : {3u, 4u}) {
+    const sim::SeedResult r = sim::run_seed(base, seed);
+    EXPECT_EQ(r.robots.size(), sim::scenario_for_seed(base, seed).robots.size());
+  }
+  const sim::Simulation sim(base, 5);
+  const Scenario s = sim::scenario_for_seed(base, 5);
+  EXPECT_EQ(sim.robot_count(), s.robots.size());
+}
+
+}  // namespace
+}  // namespace vpf
