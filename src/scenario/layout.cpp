@@ -175,6 +175,20 @@ std::vector<RobotSpec> place_group(const Scenario& sc, int followers, const Pose
   return out;
 }
 
+/// True when the segment a-b touches no shape (sampled at 2 cm: thinner than any wall drawn).
+bool segment_clear(const std::vector<StaticGeom>& geoms, const Vec2d& a, const Vec2d& b) {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.02)));
+  for (int k = 0; k <= n; ++k) {
+    const Vec2d p = a + (b - a) * (static_cast<double>(k) / n);
+    for (const auto& g : geoms) {
+      if (signed_distance(g, p) <= 0) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
 /// True when every robot stands kPlacementClearance clear of the walls, the world's walls and
 /// the other robots, inside the world.
 bool robots_fit(const Scenario& sc, const std::vector<StaticGeom>& geoms,
@@ -196,6 +210,13 @@ bool robots_fit(const Scenario& sc, const std::vector<StaticGeom>& geoms,
       if ((robots[j].start.position() - p).norm() < need) {
         return false;
       }
+    }
+    // a follower sees its leader: no wall between them (it would start in another room)
+    const auto leader = std::find_if(robots.begin(), robots.end(), [&](const RobotSpec& o) {
+      return robots[i].role == RobotSpec::Role::kFollower && o.name == robots[i].leader;
+    });
+    if (leader != robots.end() && !segment_clear(geoms, leader->start.position(), p)) {
+      return false;
     }
     if (robots[i].has_goal) {
       for (const auto& g : geoms) {

@@ -617,17 +617,46 @@ TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
 // the method still fails. The first seeds in the default suite, the bars under `full`.
 struct FamilyCell {
   const char* scenario;
+  const char* controller;
   int successes;  // of seeds 1000:1100
 };
 
 void PrintTo(const FamilyCell& c, std::ostream* os) {
-  *os << c.scenario << " " << c.successes << "/100 (seeds 1000:1100)";
+  *os << c.scenario << "/" << c.controller << " " << c.successes << "/100 (seeds 1000:1100)";
+}
+
+std::string family_name(const ::testing::TestParamInfo<FamilyCell>& i) {
+  std::string s = std::string(i.param.scenario) + "_" + i.param.controller;
+  std::replace(s.begin(), s.end(), '-', '_');
+  return s;
 }
 
 const std::vector<FamilyCell>& family_table() {
   static const std::vector<FamilyCell> cells = {
-      {"rooms", 65},           {"maze", 82},           {"corridor_traffic", 46}, {"dead_ends", 96},
-      {"rooms_formation", 38}, {"maze_formation", 47},
+      {"rooms", "vpf", 65},
+      {"rooms", "vpf-reactive", 22},
+      {"rooms", "dwa", 6},
+      {"rooms", "vfh", 44},
+      {"rooms", "orca", 1},
+      {"rooms", "amr", 100},
+      {"maze", "vpf", 82},
+      {"maze", "vpf-reactive", 33},
+      {"maze", "dwa", 10},
+      {"maze", "vfh", 25},
+      {"maze", "orca", 10},
+      {"maze", "amr", 100},
+      {"corridor_traffic", "vpf", 46},
+      {"corridor_traffic", "vpf-reactive", 23},
+      {"dead_ends", "vpf", 96},
+      {"dead_ends", "vpf-reactive", 10},
+      {"dead_ends", "dwa", 3},
+      {"dead_ends", "vfh", 56},
+      {"dead_ends", "orca", 0},
+      {"dead_ends", "amr", 100},
+      {"rooms_formation", "vpf", 38},
+      {"rooms_formation", "vpf-reactive", 42},
+      {"maze_formation", "vpf", 54},
+      {"maze_formation", "vpf-reactive", 47},
   };
   return cells;
 }
@@ -638,33 +667,29 @@ class OutcomeFamilies : public ::testing::TestWithParam<FamilyCell> {};
 
 TEST_P(OutcomeFamilies, FirstSeedsAgreeWithTheFamiliesTable) {
   const FamilyCell& c = GetParam();
-  const std::vector<Seed> seeds =
-      run_seeds(load_scenario(c.scenario), kFamilySeeds, kFamilySeeds + kFastSeeds, 1);
+  const std::vector<Seed> seeds = run_seeds(load_scenario(c.scenario, {}, c.controller),
+                                            kFamilySeeds, kFamilySeeds + kFastSeeds, 1);
   ASSERT_EQ(seeds.size(), static_cast<std::size_t>(kFastSeeds));
   EXPECT_TRUE(agrees(successes(seeds), c.successes, seeds));
   EXPECT_TRUE(safe(seeds));
 }
 
 INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeFamilies, ::testing::ValuesIn(family_table()),
-                         [](const ::testing::TestParamInfo<FamilyCell>& i) {
-                           return std::string(i.param.scenario);
-                         });
+                         family_name);
 
 class OutcomeBarsFamilies : public ::testing::TestWithParam<FamilyCell> {};
 
 TEST_P(OutcomeBarsFamilies, HundredUnseenSeedsGiveTheFamiliesTableCount) {
   const FamilyCell& c = GetParam();
-  const std::vector<Seed> seeds =
-      run_seeds(load_scenario(c.scenario), kFamilySeeds, kFamilySeeds + 100, jobs());
+  const std::vector<Seed> seeds = run_seeds(load_scenario(c.scenario, {}, c.controller),
+                                            kFamilySeeds, kFamilySeeds + 100, jobs());
   ASSERT_EQ(seeds.size(), 100u);
   EXPECT_NEAR(successes(seeds), c.successes, kBarTolerance) << outcomes(seeds);
   EXPECT_TRUE(safe(seeds));
 }
 
 INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeBarsFamilies, ::testing::ValuesIn(family_table()),
-                         [](const ::testing::TestParamInfo<FamilyCell>& i) {
-                           return std::string(i.param.scenario);
-                         });
+                         family_name);
 
 // README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with each of the scan
 // labels over seeds 0:100, the rest of the robot as it is by default (issue #19).

@@ -178,6 +178,9 @@ TEST(LayoutTest, FormationsKeepTheDrawnNumberOfFollowersInTheirSlots) {
             l.start.position() + f.slot_range * Vec2d(std::cos(l.start.theta + f.slot_bearing),
                                                       std::sin(l.start.theta + f.slot_bearing));
         EXPECT_NEAR((f.start.position() - slot).norm(), 0.0, 1e-9);
+        // no wall between a follower and its leader: both start in the same room or corridor
+        EXPECT_GE(segment_clearance(s, l.start.position(), f.start.position()), 0.0)
+            << seed << " " << f.name;
       }
     }
     EXPECT_EQ(counts.size(), 3u) << "2, 3 and 4 followers all occur";
