@@ -4,6 +4,7 @@
 // check (Params::loop_radius) and the side switch when trapped again where the last episode
 // began. Deterministic runs in the kinematic test world (no noise), float and double.
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -316,6 +317,64 @@ TYPED_TEST(EscapeTyped, TrappedWhereTheLastEpisodeLeftKeepsTheHand) {
 // T_circ; now the episode stalls, turns back with the other hand and gets out (81 s, 1 episode)
 TYPED_TEST(EscapeTyped, LargerBoxNearTheBackOfTheUIsEscaped) {
   expect_escape_needed<TypeParam>(u_with_box(5.37, -0.40, 0.34, 0.48), 150, 1);
+}
+
+// The visibility half of the leave rule (docs/method-extensions.md): a straight run toward
+// the goal is blocked by a return within radius + c_ref of its line, and ends where the disc
+// of that radius touches it; a return beside the run, or none at all, leaves it free to the
+// sensor's range; an invalid ray makes it 0 (nothing is known).
+TYPED_TEST(EscapeTyped, CorridorReachStopsAtTheFirstReturnWithinTheRobotsWidth) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  const Pose2<T> pose{T(0), T(0), T(0)};
+  const Vec2<T> goal_dir(T(1), T(0));
+  RayScan<T, 8> scan;
+  scan.range_max = T(5);
+  const T half = p.radius + p.c_ref;
+  ASSERT_TRUE(scan.push_back(T(0), T(5), HitClass::kNone));
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+              double(scan.range_max - p.radius), 1e-6);
+  // beside the run: 2 m ahead, 0.1 m more than the half width off the line
+  const T off = half + T(0.1);
+  ASSERT_TRUE(scan.push_back(std::atan2(off, T(2)), std::hypot(off, T(2)), HitClass::kStatic));
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+              double(scan.range_max - p.radius), 1e-5);
+  // in the way: 3 m ahead, 0.1 m off the line; the disc touches it that much before
+  ASSERT_TRUE(
+      scan.push_back(std::atan2(T(0.1), T(3)), std::hypot(T(0.1), T(3)), HitClass::kStatic));
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+              3.0 - std::sqrt(double(half * half) - 0.01), 1e-4);
+  // behind the robot: no matter
+  ASSERT_TRUE(scan.push_back(T(3), T(0.5), HitClass::kStatic));
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+              3.0 - std::sqrt(double(half * half) - 0.01), 1e-4);
+  ASSERT_TRUE(scan.push_back(T(-1), std::numeric_limits<T>::quiet_NaN(), HitClass::kStatic));
+  EXPECT_EQ(detail::goal_corridor_reach(pose, goal_dir, scan, p), T(0));
+}
+
+// Two rooms joined by a door at the bottom of the wall between them, the goal in the open
+// 1.5 m beyond that wall. The robot hits the wall 1.9 m from the goal and follows the
+// boundary into the other room, where every wall is farther from the goal than that: Bug2's
+// rule alone leaves only back at the dividing wall, after the whole room. The episode ends as
+// soon as the robot sees the straight way to the goal free, farther from it than the hit point.
+TYPED_TEST(EscapeTyped, AGoalInViewEndsTheEpisodeFartherFromItThanTheHitPoint) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  std::vector<Segment> world = box_walls(0, 12, 0, 8);
+  world.push_back({6, 1.6, 6, 8});
+  const Vec2<double> goal(4.5, 5);
+  const Trace tr = trace_run(p, Pose2<double>{10, 5, M_PI}, goal, world, 6, 5, 200);
+  ASSERT_GE(tr.episodes.size(), 1u);
+  const Episode& first = tr.episodes.front();
+  ASSERT_GE(first.end, 0.0) << "the first episode never ended";
+  const double d_hit = std::hypot(first.x0 - goal.x(), first.y0 - goal.y());
+  const double d_left = std::hypot(first.x1 - goal.x(), first.y1 - goal.y());
+  EXPECT_LT(first.x1, 6.0) << "it left in the goal's room";
+  // Bug2's rule alone leaves at d_hit - leave_margin, back at the dividing wall
+  EXPECT_GT(d_left, d_hit + 0.5) << "it left only once nearer (Bug2's rule)";
+  EXPECT_TRUE(tr.delivered);
+  EXPECT_FALSE(tr.failed);
+  EXPECT_GT(tr.min_clearance, 0.02);
 }
 
 }  // namespace

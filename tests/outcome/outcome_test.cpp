@@ -83,7 +83,7 @@ std::string name_of(const Cell& c) {
 // The table, row by row (README.md, "Does it work?"; docs/compare.md has the details).
 const std::vector<Cell>& readme_table() {
   static const std::vector<Cell> cells = {
-      {"wall", "vpf", 100, 33.8},
+      {"wall", "vpf", 100, 33.9},
       {"wall", "vpf-reactive", 100},
       {"wall", "vpf-paper", 0},
       {"wall", "vpf-kt0", 0},
@@ -143,7 +143,7 @@ const std::vector<Cell>& readme_table() {
       {"transfer_1", "vfh", 96},
       {"transfer_1", "amr", 99},
       {"transfer_1", "orca", 99, 40.4},
-      {"transfer_2", "vpf", 99, 17.8},
+      {"transfer_2", "vpf", 100, 17.8},
       {"transfer_2", "vpf-reactive", 100},
       {"transfer_2", "vpf-paper", 95},
       {"transfer_2", "vpf-kt0", 100},
@@ -597,18 +597,18 @@ TEST(OutcomeBarsMap, FloorPlanScenariosDeliverAHundredSeeds) {
 }
 
 // README, "Does it work?": the escape was tuned on clutter seeds 0:100; on seeds it was not
-// tuned on it still fails about 1-3 % of the time (100:300: 199/200, 300:600: 292/300, the
+// tuned on it still fails about 1-3 % of the time (100:300: 198/200, 300:600: 293/300, the
 // robot as it is by default) with zero collisions. One collision in 300:600 is what the creep
 // after a stall removed (commit 9efcc73, docs/method-extensions.md).
 TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
   const Scenario s = load_scenario("clutter", {}, "vpf");
   const std::vector<Seed> a = run_seeds(s, 100, 300, jobs());
   ASSERT_EQ(a.size(), 200u);
-  EXPECT_NEAR(successes(a), 199, kBarTolerance) << outcomes(a);
+  EXPECT_NEAR(successes(a), 198, kBarTolerance) << outcomes(a);
   EXPECT_TRUE(safe(a));
   const std::vector<Seed> b = run_seeds(s, 300, 600, jobs());
   ASSERT_EQ(b.size(), 300u);
-  EXPECT_NEAR(successes(b), 292, kBarTolerance) << outcomes(b);
+  EXPECT_NEAR(successes(b), 293, kBarTolerance) << outcomes(b);
   EXPECT_TRUE(safe(b));
 }
 
@@ -633,19 +633,19 @@ std::string family_name(const ::testing::TestParamInfo<FamilyCell>& i) {
 
 const std::vector<FamilyCell>& family_table() {
   static const std::vector<FamilyCell> cells = {
-      {"rooms", "vpf", 65},
+      {"rooms", "vpf", 72},
       {"rooms", "vpf-reactive", 22},
       {"rooms", "dwa", 6},
       {"rooms", "vfh", 44},
       {"rooms", "orca", 1},
       {"rooms", "amr", 100},
-      {"maze", "vpf", 82},
+      {"maze", "vpf", 88},
       {"maze", "vpf-reactive", 33},
       {"maze", "dwa", 10},
       {"maze", "vfh", 25},
       {"maze", "orca", 10},
       {"maze", "amr", 100},
-      {"corridor_traffic", "vpf", 46},
+      {"corridor_traffic", "vpf", 48},
       {"corridor_traffic", "vpf-reactive", 23},
       {"dead_ends", "vpf", 96},
       {"dead_ends", "vpf-reactive", 10},
@@ -653,9 +653,9 @@ const std::vector<FamilyCell>& family_table() {
       {"dead_ends", "vfh", 56},
       {"dead_ends", "orca", 0},
       {"dead_ends", "amr", 100},
-      {"rooms_formation", "vpf", 38},
+      {"rooms_formation", "vpf", 41},
       {"rooms_formation", "vpf-reactive", 42},
-      {"maze_formation", "vpf", 54},
+      {"maze_formation", "vpf", 61},
       {"maze_formation", "vpf-reactive", 47},
   };
   return cells;
@@ -729,8 +729,8 @@ const std::vector<LabelCell>& label_table() {
       {"transfer_1", "neighbours", 100, 0},
       {"transfer_1", "oracle", 100, 0},
       {"transfer_2", "none", 100, 0},
-      {"transfer_2", "neighbours", 99, 0},
-      {"transfer_2", "oracle", 99, 0},
+      {"transfer_2", "neighbours", 100, 0},
+      {"transfer_2", "oracle", 100, 0},
       {"transfer_3", "none", 100, 0},
       {"transfer_3", "neighbours", 100, 0},
       {"transfer_3", "oracle", 100, 0},
@@ -815,7 +815,7 @@ const std::vector<SweepCell>& sweep_table() {
     const char* values[] = {"0", "0.05", "0.1", "0.2", "0.4", "0.8"};
     const int wall_vpf[] = {50, 50, 50, 50, 50, 50};
     const int wall_reactive[] = {0, 50, 50, 50, 50, 50};
-    const int clutter_vpf[] = {49, 50, 49, 49, 49, 50};
+    const int clutter_vpf[] = {49, 50, 49, 49, 50, 50};
     const int clutter_reactive[] = {31, 39, 40, 44, 47, 50};
     std::vector<SweepCell> v;
     for (int k = 0; k < 6; ++k) {

@@ -51,6 +51,35 @@ bool goal_ray_free(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, const RaySca
   return !has_return || (r - p.radius) > std::min(rho_g, p.rho_or);
 }
 
+/// How far the robot can drive straight toward the goal before a disc of radius + c_ref meets
+/// a return of this scan [m] (range_max - radius when nothing is in the way; 0 when a ray is
+/// invalid). The visibility half of the leave rule: from the wall the robot sees the way to
+/// the goal free and drives there (docs/method-extensions.md).
+template <class T, int N>
+T goal_corridor_reach(const Pose2<T>& pose, const Vec2<T>& g, const RayScan<T, N>& scan,
+                      const Params<T>& p) noexcept {
+  const Vec2<T> d = unit(wrap(std::atan2(g.y(), g.x()) - pose.theta));
+  const T half = p.radius + p.c_ref;
+  T reach = scan.range_max - p.radius;
+  for (int k = 0; k < scan.count; ++k) {
+    T r;
+    bool has_return;
+    if (!ray_range(scan, k, r, has_return)) {
+      return T(0);
+    }
+    if (!has_return) {
+      continue;
+    }
+    const Vec2<T> q = r * unit(scan.angle[static_cast<std::size_t>(k)]);
+    const T along = q.dot(d);
+    const T lateral = std::abs(d.x() * q.y() - d.y() * q.x());
+    if (along > T(0) && lateral < half) {
+      reach = std::min(reach, along - std::sqrt(half * half - lateral * lateral));
+    }
+  }
+  return std::max(T(0), reach);
+}
+
 /// Trap detection and circulation state of one goal controller (§2.7). The progress history
 /// is a ring of the last T_p/T_c ticks, at most MaxHistory; breadcrumbs of the episode's path
 /// are kept at a spacing that doubles when full (bounded memory, any path length).
@@ -112,7 +141,12 @@ class TrapEscape {
       return false;
     }
     circulation_time_ += dt;
-    if ((rho_g < d_hit_ - margin_ && goal_ray_free(pose, g, rho_g, scan, p)) ||
+    // leave where the goal is nearer than the hit point, or where the scan shows the whole
+    // straight run to the goal free (Bug2's rule alone follows the walls of a room round for
+    // good when its goal stands in the open middle, farther from every wall than the hit
+    // point; a run that ends at a wall nearer the goal leads back into a U's bottom)
+    if ((goal_ray_free(pose, g, rho_g, scan, p) &&
+         (rho_g < d_hit_ - margin_ || goal_corridor_reach(pose, g, scan, p) >= rho_g)) ||
         circulation_time_ > p.circulation_timeout) {
       const bool timeout = circulation_time_ > p.circulation_timeout;
       if (timeout) {
