@@ -507,7 +507,7 @@ TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
   }
 }
 
-// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (789 of 1,000 on seed 0
+// warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (791 of 1,000 on seed 0
 // at 900 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
 // four flows to leave the docks and meet. Measured on the robot as it is (issue #19; since
@@ -889,8 +889,8 @@ TEST(OutcomeBarsRobotModel, TheIdealRobotAblationGivesTheDocumentedCounts) {
   }
 }
 
-// README, "At scale": seed 0 of warehouse_1000 delivers 789 of 1,000 within 900 s with zero
-// collisions on the robot as it is (issue #19), 37 robots circulation_failed, 69 stuck
+// README, "At scale": seed 0 of warehouse_1000 delivers 791 of 1,000 within 900 s with zero
+// collisions on the robot as it is (issue #19), 29 robots circulation_failed, 76 stuck
 // (data/scenarios/README.md); about 8.5 minutes of one core. The issue's bar is 90 %: not met.
 // The tolerance, 1 % of the robots, is for another libm.
 TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
@@ -898,11 +898,11 @@ TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
   ASSERT_EQ(r.robots.size(), 1000u);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_clearance_m, kClearanceFloor);
-  EXPECT_NEAR(r.pallets_delivered, 789, 10);
+  EXPECT_NEAR(r.pallets_delivered, 791, 10);
   const auto failed = std::count_if(r.robots.begin(), r.robots.end(), [](const RobotResult& b) {
     return b.outcome == "circulation_failed";
   });
-  EXPECT_NEAR(static_cast<double>(failed), 37, 10);
+  EXPECT_NEAR(static_cast<double>(failed), 29, 10);
 }
 
 }  // namespace
