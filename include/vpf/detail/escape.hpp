@@ -145,8 +145,11 @@ class TrapEscape {
     // straight run to the goal free (Bug2's rule alone follows the walls of a room round for
     // good when its goal stands in the open middle, farther from every wall than the hit
     // point; a run that ends at a wall nearer the goal leads back into a U's bottom)
-    if ((goal_ray_free(pose, g, rho_g, scan, p) &&
-         (rho_g < d_hit_ - margin_ || goal_corridor_reach(pose, g, scan, p) >= rho_g)) ||
+    // (cheapest test first: both scans of the rays run only where they can decide, and a goal
+    // beyond the sensor's range is never in view)
+    if (((rho_g < d_hit_ - margin_ ||
+          (rho_g <= scan.range_max - p.radius && goal_corridor_reach(pose, g, scan, p) >= rho_g)) &&
+         goal_ray_free(pose, g, rho_g, scan, p)) ||
         circulation_time_ > p.circulation_timeout) {
       const bool timeout = circulation_time_ > p.circulation_timeout;
       if (timeout) {
