@@ -161,6 +161,15 @@ if(VPF_BUILD_SIM)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/replay.cmake)
     set_tests_properties(firmware.replay_${rays} PROPERTIES LABELS firmware TIMEOUT 900)
   endforeach()
+  # the memory mode's map and wavefront on the image (64 x 64 cells), the leader only
+  add_test(NAME firmware.replay_memory COMMAND ${CMAKE_COMMAND}
+    -DVPFSIM=$<TARGET_FILE:vpfsim> -DQEMU=${VPF_QEMU_ARM} -DIMAGE=${VPF_FIRMWARE_ELF}
+    -DHOST=$<TARGET_FILE:fw_replay_host> -DCOMPARE=$<TARGET_FILE:fw_compare>
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_replay/memory -DROBOTS=L
+    -DSCENARIO=narrow_passage -DSEED=0 -DCONTROLLER=vpf-memory
+    -DTOL_V=1e-4 -DTOL_OMEGA=1e-4 -DMIN_TICKS=150
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/firmware/replay.cmake)
+  set_tests_properties(firmware.replay_memory PROPERTIES LABELS firmware TIMEOUT 900)
   # closed loop: the leader driven by the image, twice (deterministic), beside the host run
   add_test(NAME firmware.closed_loop COMMAND ${CMAKE_COMMAND} -DVPFSIM=$<TARGET_FILE:vpfsim>
     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/firmware_closed_loop -DROBOT=L -DSCENARIO=narrow_passage

@@ -29,7 +29,7 @@ namespace vpf::fw {
 
 inline constexpr char kMagic[8] = {'v', 'p', 'f', 'c', 't', 'l', '\0', '\0'};
 inline constexpr std::uint32_t kVersion =
-    4;  ///< 2: a_brake, command_latency (issue #19); 3: DWA, VFH+; 4: ORCA
+    5;  ///< 2: a_brake, command_latency (issue #19); 3: DWA, VFH+; 4: ORCA; 5: memory mode
 inline constexpr std::uint32_t kTickMarker = 0x4B434954u;   ///< "TICK"
 inline constexpr std::uint32_t kEndMarker = 0x20444E45u;    ///< "END "
 inline constexpr std::uint32_t kReplyMarker = 0x20444D43u;  ///< "CMD "
@@ -58,11 +58,12 @@ void for_each_param(P& p, F&& f) {
   f(p.dwa_clearance_cap), f(p.vfh_window), f(p.vfh_tau_low), f(p.vfh_tau_high), f(p.vfh_h_m);
   f(p.vfh_mu_goal), f(p.vfh_mu_heading), f(p.vfh_mu_previous);
   f(p.orca_horizon), f(p.orca_horizon_static), f(p.orca_margin);
+  f(p.memory), f(p.memory_cell), f(p.memory_lookahead);
 }
 
-inline constexpr std::uint32_t kParamCount = 78;
-// 78 fields with their padding: a new one changes the size (and the count: kParamCount)
-static_assert(sizeof(Params<float>) == 300, "vpf::Params changed: update for_each_param");
+inline constexpr std::uint32_t kParamCount = 81;
+// 81 fields with their padding: a new one changes the size (and the count: kParamCount)
+static_assert(sizeof(Params<float>) == 312, "vpf::Params changed: update for_each_param");
 
 /// A parameter as the f32 the stream carries.
 template <class X>

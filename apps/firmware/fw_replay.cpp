@@ -22,10 +22,15 @@
 namespace {
 
 constexpr int kRays = vpf::fw::kImageRays;
-using Goal = vpf::GoalController<float, kRays>;
+// the memory mode's map (Params::memory): 64 x 64 cells, 9.6 m a side at the default 0.15 m,
+// 4 kB, and the wavefront's 20 kB of scratch
+constexpr int kMapCells = 64;
+using Goal = vpf::GoalController<float, kRays, 32, vpf::Scratch::kOwn, 512, kMapCells>;
 using Follower = vpf::FollowerController<float, kRays>;
 
 Goal g_goal;                                // NOLINT: firmware singletons (state between ticks)
+Goal::Map g_map;                            // NOLINT
+Goal::MapWork g_map_work;                   // NOLINT
 Follower g_follower;                        // NOLINT
 vpf::RayScan<float, kRays> g_scan;          // NOLINT
 std::uint32_t g_kind = vpf::fw::kKindGoal;  // NOLINT
@@ -189,6 +194,9 @@ int replay(std::FILE* in, std::FILE* out) {
   });
   if (g_kind == vpf::fw::kKindGoal) {
     g_goal.set_params(params);
+    if (params.memory) {
+      g_goal.attach_memory(g_map, g_map_work);
+    }
   } else {
     g_follower.set_params(params);
   }

@@ -23,6 +23,7 @@
 #include <vpf/detail/robots.hpp>
 #include <vpf/detail/safety.hpp>
 #include <vpf/detail/vfh.hpp>
+#include <vpf/local_map.hpp>
 #include <vpf/neighbour_state.hpp>
 #include <vpf/params.hpp>
 #include <vpf/scan.hpp>
@@ -41,9 +42,10 @@ namespace vpf {
 /// @tparam MaxRays scan capacity; @tparam MaxClusters obstacle clusters kept per tick;
 /// @tparam S where the step's scratch lives (vpf::Scratch; kShared: every step is handed a
 /// Workspace, and the controller is its state alone, a few kilobytes);
-/// @tparam MaxHistory the longest trap-detection history, in control periods.
+/// @tparam MaxHistory the longest trap-detection history, in control periods;
+/// @tparam MapCells the side of the memory mode's map (vpf::LocalMap), in cells.
 template <class T, int MaxRays = 360, int MaxClusters = 32, Scratch S = Scratch::kOwn,
-          int MaxHistory = 512>
+          int MaxHistory = 512, int MapCells = 128>
 class GoalController {
   static_assert(std::is_floating_point_v<T>, "T must be a floating-point type");
 
@@ -53,6 +55,10 @@ class GoalController {
 
   /// Longest trap-detection history, in control periods (T_p / T_c must not exceed it).
   static constexpr int kMaxHistory = MaxHistory;
+
+  /// The memory mode's map and its scratch (Params::memory).
+  using Map = LocalMap<T, MapCells>;
+  using MapWork = typename Map::Scratch;
 
   explicit GoalController(const Params<T>& params = default_params<T>()) noexcept {
     set_params(params);
@@ -87,6 +93,23 @@ class GoalController {
     last_v_ = T(0);
     escape_.reset();
     vfh_.reset();
+    if (map_ != nullptr) {
+      map_->set_cell_size(params_.memory_cell);
+    }
+    way_progress_ = T(0);
+    has_previous_ = false;
+  }
+
+  /// Gives the memory mode (Params::memory) its map and the scratch of its wavefront, both
+  /// the caller's: they must outlive the controller's steps, and no other controller may use
+  /// them (the scratch may be shared by controllers stepped in turn). Forgets the map.
+  /// Without them the memory mode is off.
+  void attach_memory(Map& map, MapWork& scratch) noexcept {
+    map_ = &map;
+    map_work_ = &scratch;
+    map_->set_cell_size(params_.memory_cell);
+    way_progress_ = T(0);
+    has_previous_ = false;
   }
 
   /// Parameters in use.
@@ -165,7 +188,8 @@ class GoalController {
       // the raw labels: a return of a listed neighbour is that neighbour's, standing or not
       cmd = detail::orca_command(pose_W, goal_W, scan_in, neighbours, in_flight, p, mode);
     } else {
-      cmd = vp_command(pose_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow, work);
+      cmd = vp_command(pose_W, goal_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow,
+                       work);
     }
     if (final_line_) {
       cmd.omega = T(0);
@@ -220,14 +244,20 @@ class GoalController {
   }
 
   // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
-  Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& g, T rho_g,
+  Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& goal, const Vec2<T>& g, T rho_g,
                         const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot, T dt,
                         T omega_in_flight, Mode& mode, bool& overflow, Work& work) noexcept {
     const Params<T>& p = params_;
+    // §2.9: where the map says the straight line is blocked, its way round is the goal
+    // direction of the flow and of the vortices' sign rule; its length is the progress
+    Vec2<T> way = Vec2<T>::Zero();
+    const T to_go = remember(pose, goal, rho_g, scan, way);
+    const Vec2<T> g_flow = way.squaredNorm() > T(0) ? way : g;
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
-    Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g;
-    detail::ObstacleTerm<T> obs = field_.update(pose, scan, g, p, p.k_n, p.k_t, dt, work.field);
+    Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g_flow;
+    detail::ObstacleTerm<T> obs =
+        field_.update(pose, scan, g_flow, p, p.k_n, p.k_t, dt, work.field);
     overflow = obs.overflow;
     info_.clusters = obs.clusters;
     Vec2<T> o = obs.velocity;
@@ -239,8 +269,8 @@ class GoalController {
       w_o *= r * r;
     }
     const bool traffic = in_traffic(robot, dt);
-    if (p.escape && escape_.update(pose, g, rho_g, f_g, scan, field_.clusters(work.field), obs,
-                                   traffic, dt, p, info_, a, o)) {
+    if (p.escape && escape_.update(pose, g, rho_g, to_go, way, f_g, scan,
+                                   field_.clusters(work.field), obs, traffic, dt, p, info_, a, o)) {
       mode = Mode::kCirculate;
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;
@@ -258,6 +288,37 @@ class GoalController {
       cmd.v = std::min(p.v_max, v_r.norm());
     }
     return cmd;
+  }
+
+  // The memory mode's tick (§2.9): writes the scan into the map and reads the wavefront.
+  // Returns the distance whose shrinking is progress: rho_g without memory; with it, the sum
+  // of what each tick descended on that tick's map (a wall newly seen lengthens the way, but
+  // is no step back, and must not look like a trap); `way`: set to the map's direction where
+  // it sees a detour.
+  T remember(const Pose2<T>& pose, const Vec2<T>& goal, T rho_g, const RayScan<T, MaxRays>& scan,
+             Vec2<T>& way) noexcept {
+    const Params<T>& p = params_;
+    if (!p.memory || map_ == nullptr) {
+      return rho_g;
+    }
+    map_->integrate(pose, scan);
+    const Vec2<T> x = pose.position();
+    const MapGuide<T> guide = map_->guide(x, has_previous_ ? previous_ : x, goal, p.radius,
+                                          p.memory_lookahead, *map_work_);
+    if (guide.valid) {
+      way_progress_ -= has_previous_ ? guide.cost_from_previous - guide.cost : T(0);
+      if (guide.detour) {
+        way = guide.direction;
+      }
+    } else {
+      // walled in on the map (what it saw has moved on): forget it, and see afresh
+      way_progress_ -= has_previous_ ? previous_rho_ - rho_g : T(0);
+      map_->reset();
+    }
+    previous_ = x;
+    previous_rho_ = rho_g;
+    has_previous_ = true;
+    return way_progress_;
   }
 
   // A robot close ahead holds this one back: waiting in traffic is not a trap (§2.7). A moving
@@ -293,6 +354,13 @@ class GoalController {
   // trap detection and circulation (§2.7)
   detail::TrapEscape<T, MaxRays, MaxClusters, kMaxHistory> escape_{};
   detail::OwnWorkspace<Work, S> own_work_{};  ///< the scratch of Scratch::kOwn
+  // memory mode (§2.9): the caller's map and scratch, and the progress along its way
+  Map* map_ = nullptr;
+  MapWork* map_work_ = nullptr;
+  T way_progress_ = T(0);  ///< minus the way descended so far [m]
+  Vec2<T> previous_ = Vec2<T>::Zero();
+  T previous_rho_ = T(0);
+  bool has_previous_ = false;
 };
 
 }  // namespace vpf

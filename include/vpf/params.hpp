@@ -128,6 +128,12 @@ struct Params {
   T stall_time = T(20);  ///< circulating without moving c_ref for this long: stalled (a gap it
                          ///< cannot pass); the episode takes the other hand, the second time it
                          ///< ends [s]; >= 0 (0 = off)
+  // memory mode (method.md §2.9, vpf/local_map.hpp): a local map of the robot's own scans,
+  // and the wavefront on it, choose the way round what it has seen. Needs a map attached to
+  // the controller (GoalController::attach_memory); without one it is off.
+  bool memory = false;        ///< steer by the local map's wavefront where it sees a detour
+  T memory_cell = T(0.15);    ///< the map's cell size [m], > 0
+  T memory_lookahead = T(3);  ///< how far along the wavefront's way it aims [m], > 0
   // APF baseline (§6.1)
   T apf_d_star = T(1.0);  ///< conic/quadratic switch distance [m], > 0
   T apf_rho0 = T(0.8);    ///< repulsion range [m], > 0
@@ -213,9 +219,10 @@ template <class T>
       non_negative(p.leave_margin) && positive(p.c_ref) && non_negative(p.k_c) &&
       positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
       non_negative(p.traffic_clearance) && non_negative(p.traffic_patience) &&
-      non_negative(p.stationary_time) && non_negative(p.stall_time) && positive(p.apf_d_star) &&
-      positive(p.apf_rho0) && non_negative(p.apf_eta) && non_negative(p.turn_accel) &&
-      positive(p.dwa_horizon) && non_negative(p.dwa_w_heading) && non_negative(p.dwa_w_clearance) &&
+      non_negative(p.stationary_time) && non_negative(p.stall_time) && positive(p.memory_cell) &&
+      positive(p.memory_lookahead) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
+      non_negative(p.apf_eta) && non_negative(p.turn_accel) && positive(p.dwa_horizon) &&
+      non_negative(p.dwa_w_heading) && non_negative(p.dwa_w_clearance) &&
       non_negative(p.dwa_w_speed) && positive(p.dwa_clearance_cap) && positive(p.vfh_window) &&
       non_negative(p.vfh_tau_low) && non_negative(p.vfh_tau_high) &&
       p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) && non_negative(p.vfh_mu_goal) &&

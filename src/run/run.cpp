@@ -152,6 +152,8 @@ struct Bot {
   int root = -1;    ///< root leader of the group (itself for non-followers)
   vpf::Params<double> params;
   std::unique_ptr<GoalCtl> goal_ctl;
+  std::unique_ptr<GoalCtl::Map> memory;           ///< the memory mode's map (params.memory)
+  std::unique_ptr<GoalCtl::MapWork> memory_work;  ///< ... and its wavefront's scratch
   std::unique_ptr<FollowCtl> follow_ctl;
   std::unique_ptr<AgvCtl> agv_ctl;    ///< controller "agv": the route follower (issue #8)
   std::unique_ptr<AmrNavigator> amr;  ///< controller "amr": its path on the map (issue #23)
@@ -392,6 +394,11 @@ struct Simulation::Impl {
         b.follow_ctl = std::make_unique<FollowCtl>(b.params);
       } else {
         b.goal_ctl = std::make_unique<GoalCtl>(b.params);
+        if (b.params.memory) {
+          b.memory = std::make_unique<GoalCtl::Map>();
+          b.memory_work = std::make_unique<GoalCtl::MapWork>();
+          b.goal_ctl->attach_memory(*b.memory, *b.memory_work);
+        }
         if (b.spec->controller == "amr" && b.spec->has_goal) {
           if (!amr_maps) {
             amr_maps =
@@ -1292,6 +1299,9 @@ std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
     bytes += r.controller == "agv"                  ? sizeof(AgvCtl)
              : r.role == RobotSpec::Role::kFollower ? sizeof(FollowCtl)
                                                     : sizeof(GoalCtl);
+    if (r.controller == "vpf-memory" && r.role != RobotSpec::Role::kFollower) {
+      bytes += sizeof(GoalCtl::Map) + sizeof(GoalCtl::MapWork);
+    }
   }
   bytes += kPerShape * (scenario.obstacles.size() + scenario.stations.size());
   // controller "amr": up to three maps of a byte per cell, and a copy while it replans

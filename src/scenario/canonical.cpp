@@ -129,6 +129,11 @@ void emit_params(Emitter& e, const vpf::Params<double>& p) {
   e.boolean("gnron", p.gnron);
   e.boolean("gap_close", p.gap_close);
   e.boolean("escape", p.escape);
+  if (p.memory) {  // (only then: the texts, and the run identities, of all other runs stand)
+    e.boolean("memory", p.memory);
+    e.num("memory_cell", p.memory_cell);
+    e.num("memory_lookahead", p.memory_lookahead);
+  }
   e.str("obstacle_mode",
         p.obstacle_mode == vpf::ObstacleMode::kClosest ? "closest" : "all_clusters");
   e.str("vortex_sign", p.vortex_sign == vpf::VortexSign::kCounterClockwise ? "ccw"

@@ -131,6 +131,15 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   if (auto it = tab.get("gap_close")) {
     p.gap_close = it->boolean();
   }
+  for (const auto& [key, member] :
+       {std::pair{"memory_cell", &vpf::Params<double>::memory_cell},
+        std::pair{"memory_lookahead", &vpf::Params<double>::memory_lookahead}}) {
+    if (auto it = tab.get(key)) {
+      const double x = it->number();
+      it->require(std::isfinite(x) && x > 0, "must be > 0, got " + fmt(x));
+      p.*member = x;
+    }
+  }
   if (auto it = tab.get("obstacle_mode")) {
     p.obstacle_mode = it->choice({"all_clusters", "closest"}) == 0 ? vpf::ObstacleMode::kAllClusters
                                                                    : vpf::ObstacleMode::kClosest;
@@ -162,6 +171,7 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   by_name += "), not directly";
   tab.finish({{"method", by_name},
               {"escape", by_name},
+              {"memory", by_name},
               {"control_period", "is run.control_period (one period for every robot)"},
               {"safety_sector", "angles are given in degrees: use safety_sector_deg"},
               {"agv_safety_sector", "angles are given in degrees: use agv_safety_sector_deg"}});
@@ -174,6 +184,9 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
   }
   if (name == "vpf") {
     p.escape = true;
+  } else if (name == "vpf-memory") {  // the memory mode (§2.9) over the escape
+    p.escape = true;
+    p.memory = true;
   } else if (name == "vpf-reactive") {
     p.escape = false;
   } else if (name == "vpf-paper") {

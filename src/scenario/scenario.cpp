@@ -27,7 +27,8 @@ namespace vpf::sim {
 using namespace loader;  // NOLINT(google-build-using-namespace)
 
 std::vector<std::string> controller_names() {
-  return {"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv", "dwa", "vfh", "amr", "orca"};
+  return {"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf",       "agv",
+          "dwa", "vfh",          "amr",       "orca",    "vpf-memory"};
 }
 
 Scenario load_scenario(const std::string& name_or_path,

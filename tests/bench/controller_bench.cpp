@@ -4,8 +4,11 @@
 // step with a wall, a corner and a robot in view. BM_ControllerStepDwa/<rays> and
 // BM_ControllerStepVfh/<rays>: the same step of the DWA and VFH+ baselines (issue #23), and
 // BM_ControllerStepOrca/<rays> of ORCA, told of the robot in view and of four more farther off
-// by radio, to be read next to BM_ControllerStep/360. Items = controller steps.
+// by radio, to be read next to BM_ControllerStep/360. BM_ControllerStepMemory/360: the VP step
+// with the memory mode (method.md §2.9) on its 128 x 128 map, the U's bottom across the line to
+// the goal (every tick writes the scan and runs the wavefront). Items = controller steps.
 #include <array>
+#include <memory>
 
 #include <benchmark/benchmark.h>
 
@@ -16,8 +19,8 @@
 namespace {
 
 template <class T, int N>
-void controller_step(benchmark::State& state,
-                     vpf::Method method = vpf::Method::kVelocityPotential) {
+void controller_step(benchmark::State& state, vpf::Method method = vpf::Method::kVelocityPotential,
+                     bool memory = false) {
   const int rays = static_cast<int>(state.range(0));
   const auto walls = vpf::testing::trap("U3");
   const vpf::Pose2<T> pose{T(4.6), T(0.4), T(0.3)};
@@ -25,7 +28,12 @@ void controller_step(benchmark::State& state,
   vpf::testing::scan_at(pose, walls, {vpf::testing::Disc{5.2, 0.9, 0.25, 1}}, scan, rays);
   vpf::Params<T> params = vpf::default_params<T>();
   params.method = method;
+  params.memory = memory;
   vpf::GoalController<T, N> ctl(params);
+  using Ctl = vpf::GoalController<T, N>;
+  const auto map = std::make_unique<typename Ctl::Map>();
+  const auto map_work = std::make_unique<typename Ctl::MapWork>();
+  ctl.attach_memory(*map, *map_work);
   const vpf::Vec2<T> goal(T(9), T(0));
   vpf::Command<T> cmd;
   // the robot in the scan (id 1) and four more within ORCA's reach; only kOrca reads them
@@ -64,11 +72,16 @@ void BM_ControllerStepOrca(benchmark::State& state) {
   controller_step<double, 360>(state, vpf::Method::kOrca);
 }
 
+void BM_ControllerStepMemory(benchmark::State& state) {
+  controller_step<double, 360>(state, vpf::Method::kVelocityPotential, true);
+}
+
 }  // namespace
 
 BENCHMARK(BM_ControllerStep)->Arg(64)->Arg(360);
 BENCHMARK(BM_ControllerStepDwa)->Arg(360);
 BENCHMARK(BM_ControllerStepVfh)->Arg(360);
 BENCHMARK(BM_ControllerStepOrca)->Arg(360);
+BENCHMARK(BM_ControllerStepMemory)->Arg(360);
 BENCHMARK(BM_ControllerStepFloat)->Arg(64)->Arg(360);
 BENCHMARK_MAIN();

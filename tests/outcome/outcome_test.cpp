@@ -173,6 +173,16 @@ const std::vector<Cell>& readme_table() {
       {"dynamic_obstacle", "vfh", 99, 49.2},
       {"dynamic_obstacle", "amr", 100, 39},
       {"dynamic_obstacle", "orca", 100, 32.0},
+      // the memory mode (README, "Memory mode"), not in docs/compare.md
+      {"wall", "vpf-memory", 100, 27.5},
+      {"dish", "vpf-memory", 100, 28.2},
+      {"u_trap", "vpf-memory", 100, 27.6},
+      {"clutter", "vpf-memory", 99},
+      {"narrow_passage", "vpf-memory", 96},
+      {"transfer_1", "vpf-memory", 100},
+      {"transfer_2", "vpf-memory", 100},
+      {"transfer_3", "vpf-memory", 100},
+      {"dynamic_obstacle", "vpf-memory", 100},
   };
   return cells;
 }
@@ -657,6 +667,12 @@ const std::vector<FamilyCell>& family_table() {
       {"rooms_formation", "vpf-reactive", 42},
       {"maze_formation", "vpf", 61},
       {"maze_formation", "vpf-reactive", 47},
+      {"rooms", "vpf-memory", 97},
+      {"maze", "vpf-memory", 96},
+      {"corridor_traffic", "vpf-memory", 54},
+      {"dead_ends", "vpf-memory", 94},
+      {"rooms_formation", "vpf-memory", 60},
+      {"maze_formation", "vpf-memory", 62},
   };
   return cells;
 }

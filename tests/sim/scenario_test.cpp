@@ -303,7 +303,7 @@ TEST(ScenarioTest, ClutterAndDynamicObstacleAndWarehouse) {
 TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
   EXPECT_EQ(sim::controller_names(),
             (std::vector<std::string>{"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv",
-                                      "dwa", "vfh", "amr", "orca"}));
+                                      "dwa", "vfh", "amr", "orca", "vpf-memory"}));
   for (const auto& name : sim::controller_names()) {
     if (name == "agv") {
       continue;  // AgvControllerAppliesToFollowersToo
@@ -312,7 +312,8 @@ TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
     const Scenario s = sim::load_scenario("narrow_passage", {}, name);
     const auto& p = s.robots[0].params;
     EXPECT_EQ(s.robots[0].controller, name);
-    EXPECT_EQ(p.escape, name == "vpf");
+    EXPECT_EQ(p.escape, name == "vpf" || name == "vpf-memory");
+    EXPECT_EQ(p.memory, name == "vpf-memory");
     EXPECT_EQ(p.method == Method::kApf, name == "apf");
     EXPECT_EQ(p.method == Method::kDwa, name == "dwa" || name == "amr");
     EXPECT_EQ(p.method == Method::kVfh, name == "vfh");
@@ -384,7 +385,7 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size. a_brake, turn_accel and command_latency
   // are the robot's drive: they come from [actuators] (resolve_params), not from keys of their own
-  EXPECT_EQ(sizeof(Params<double>), 600u) << "vpf::Params changed: map the new field";
+  EXPECT_EQ(sizeof(Params<double>), 624u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
   for (const char* k : {"radius",
                         "v_max",
@@ -408,6 +409,13 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
                         "orca_horizon",
                         "orca_margin"}) {
     EXPECT_NE(canon.find(std::string("\n") + k + " = "), std::string::npos) << k;
+  }
+  // the memory mode's keys are written only where it is on: every other run's text stands
+  EXPECT_EQ(canon.find("memory"), std::string::npos);
+  const std::string mem = sim::canonical_text(
+      sim::load_scenario("narrow_passage", {{"controller.memory_cell", "0.2"}}, "vpf-memory"));
+  for (const char* k : {"memory = true", "memory_cell = 0.2", "memory_lookahead = 3.0"}) {
+    EXPECT_NE(mem.find(std::string("\n") + k + "\n"), std::string::npos) << k;
   }
 }
 

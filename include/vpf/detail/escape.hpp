@@ -119,8 +119,11 @@ class TrapEscape {
   /// while circulating, with the attraction `a` and obstacle term `o` replaced. `g`, `rho_g`,
   /// `f_g`: goal direction, distance and slow-down of this tick; `field`, `obs`: the obstacle
   /// clusters and term of this tick; `traffic`: a robot ahead holds this one back; `info`: the
-  /// episode count, the failure flag and the static clearance of the step.
-  bool update(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, T f_g,
+  /// episode count, the failure flag and the static clearance of the step. `to_go`: the
+  /// distance whose shrinking is progress (rho_g, or the memory mode's way along its map);
+  /// `way`: the memory mode's direction round what it has seen (zero: none), which picks a
+  /// new episode's hand.
+  bool update(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, T to_go, const Vec2<T>& way, T f_g,
               const RayScan<T, MaxRays>& scan, const Field& field, const ObstacleTerm<T>& obs,
               bool traffic, T dt, const Params<T>& p, StepInfo<T>& info, Vec2<T>& a,
               Vec2<T>& o) noexcept {
@@ -128,13 +131,13 @@ class TrapEscape {
     // missing progress is a queue, and boundary following around a station lined with
     // parked robots only blocks the queue further (the robot term is what resolves it)
     if (!traffic) {
-      push_history(rho_g, p.v_max * (T(1) - f_g) * dt);
+      push_history(to_go, p.v_max * (T(1) - f_g) * dt);
     }
     if (!circulating_ && !traffic && field.engaged() && rho_g > p.rho_gr &&
         history_count_ == history_len_) {
-      const T progress = oldest_rho() - rho_g;
+      const T progress = oldest_rho() - to_go;
       if (progress < p.trap_progress * expected_sum()) {
-        start_episode(pose, rho_g, field, obs, p, info);
+        start_episode(pose, rho_g, way, field, obs, p, info);
       }
     }
     if (!circulating_) {
@@ -204,8 +207,8 @@ class TrapEscape {
   }
 
  private:
-  void start_episode(const Pose2<T>& pose, T rho_g, const Field& field, const ObstacleTerm<T>& obs,
-                     const Params<T>& p, StepInfo<T>& info) noexcept {
+  void start_episode(const Pose2<T>& pose, T rho_g, const Vec2<T>& way, const Field& field,
+                     const ObstacleTerm<T>& obs, const Params<T>& p, StepInfo<T>& info) noexcept {
     circulating_ = true;
     d_hit_ = rho_g;
     circulation_time_ = T(0);
@@ -224,6 +227,11 @@ class TrapEscape {
       hand_ = static_cast<std::int8_t>(-hand_);
     } else if (!goes_on) {
       hand_ = obs.closest >= 0 ? field.cluster(obs.closest).sign : std::int8_t{1};
+      // the memory's way round what the robot has seen decides the side, where it has one
+      if (obs.closest >= 0 && way.squaredNorm() > T(0)) {
+        hand_ = perp(field.cluster(obs.closest).normal).dot(way) >= T(0) ? std::int8_t{1}
+                                                                         : std::int8_t{-1};
+      }
     }
     ++episodes_;
     if (!goes_on || again) {
