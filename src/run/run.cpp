@@ -60,7 +60,8 @@
 /// - Occlusion: a follower that has not seen its own leader (line of sight and leader-sensor
 ///   range) for kRetargetTicks consecutive ticks re-targets by the core's chain rule
 ///   (vpf::chain_target): among the members of its group (same root leader) that it sees and
-///   that are closer to the leader than itself, the nearest one; it then holds the column
+///   that are closer to the leader than itself and do not follow it (directly or down the
+///   group's tree), the nearest one; it then holds the column
 ///   slot (l_d = 1.0 m, psi_d = pi, directly behind that robot). The leader position used is
 ///   the follower's own estimate, or the true one if it never saw its leader (the manager
 ///   knows the group's initial layout). It returns to its leader and slot once the leader
@@ -681,6 +682,21 @@ struct Simulation::Impl {
     return scenario.robots[static_cast<std::size_t>(b.leader)].start.position();
   }
 
+  /// Robot j follows robot i, directly or down the formation's tree (the scenario's layout,
+  /// known before the run). A follower never chains onto one behind it: two followers that
+  /// had each lost their own leader took each other for the robot in front and circled each
+  /// other for good (rooms_formation seed 1004), each with its own stale leader estimate.
+  bool behind(int j, int i) const {
+    int k = j;
+    for (std::size_t hop = 0; hop <= n && k >= 0; ++hop) {
+      k = bots[static_cast<std::size_t>(k)].leader;
+      if (k == i) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   /// Formation manager for follower i: its own leader, or the chain target (see the top).
   void choose_target(Bot& b, int i, const Pose2d& pose, bool leader_seen) {
     int target = b.target;
@@ -692,7 +708,7 @@ struct Simulation::Impl {
       std::vector<vpf::ChainCandidate<double>> cands;
       for (std::size_t j = 0; j < n; ++j) {
         const int jj = static_cast<int>(j);
-        if (jj == i || bots[j].root != b.root || jj == b.leader) {
+        if (jj == i || bots[j].root != b.root || jj == b.leader || behind(jj, i)) {
           continue;
         }
         cands.push_back(chain_candidate(b, i, jj, pose));

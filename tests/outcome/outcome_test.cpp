@@ -663,16 +663,16 @@ const std::vector<FamilyCell>& family_table() {
       {"dead_ends", "vfh", 56},
       {"dead_ends", "orca", 0},
       {"dead_ends", "amr", 100},
-      {"rooms_formation", "vpf", 41},
-      {"rooms_formation", "vpf-reactive", 42},
-      {"maze_formation", "vpf", 61},
-      {"maze_formation", "vpf-reactive", 47},
+      {"rooms_formation", "vpf", 46},
+      {"rooms_formation", "vpf-reactive", 54},
+      {"maze_formation", "vpf", 63},
+      {"maze_formation", "vpf-reactive", 54},
       {"rooms", "vpf-memory", 97},
       {"maze", "vpf-memory", 96},
       {"corridor_traffic", "vpf-memory", 54},
       {"dead_ends", "vpf-memory", 94},
-      {"rooms_formation", "vpf-memory", 60},
-      {"maze_formation", "vpf-memory", 62},
+      {"rooms_formation", "vpf-memory", 69},
+      {"maze_formation", "vpf-memory", 65},
   };
   return cells;
 }

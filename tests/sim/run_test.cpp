@@ -708,3 +708,48 @@ TEST(RunTest, OccludedFollowerRetargetsTheRobotAheadAndReturns) {
 
 }  // namespace
 }  // namespace vpf::sim
+
+namespace vpf::sim {
+namespace {
+
+// The chain rule never takes a robot behind the follower (issue #20): in rooms_formation seed
+// 1004 (vpf-memory) F2 and F3 had each lost their own leader behind a wall, each took the other
+// for the robot in front by its own stale leader estimate, and they circled each other for the
+// rest of the run. No follower may follow, in any tick, one that follows it down the tree.
+TEST(RunTest, AFollowerNeverChainsOntoARobotBehindIt) {
+  const Scenario family = load_scenario("rooms_formation", {}, "vpf-memory");
+  for (const std::uint64_t seed : {1004u, 1012u}) {
+    SCOPED_TRACE(seed);
+    const Scenario s = scenario_for_seed(family, seed);
+    std::vector<int> leader(s.robots.size(), -1);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      for (std::size_t j = 0; j < s.robots.size(); ++j) {
+        if (s.robots[j].name == s.robots[i].leader) {
+          leader[i] = static_cast<int>(j);
+        }
+      }
+    }
+    auto behind = [&](int j, int i) {
+      for (int k = leader[static_cast<std::size_t>(j)], hop = 0; k >= 0 && hop < 16;
+           k = leader[static_cast<std::size_t>(k)], ++hop) {
+        if (k == i) {
+          return true;
+        }
+      }
+      return false;
+    };
+    const SeedResult r = run_seed(family, seed);
+    int chained = 0;
+    for (const TrajectorySample& p : r.trajectory) {
+      if (p.target >= 0 && p.target != leader[static_cast<std::size_t>(p.robot)]) {
+        ++chained;
+        ASSERT_FALSE(behind(p.target, p.robot))
+            << "t=" << p.time_s << " robot " << p.robot << " follows " << p.target;
+      }
+    }
+    EXPECT_GT(chained, 0) << "the seed no longer exercises the chain rule";
+  }
+}
+
+}  // namespace
+}  // namespace vpf::sim
