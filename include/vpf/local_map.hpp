@@ -146,17 +146,20 @@ class LocalMap {
     const int lgx = gx - ox_;
     const int lgy = gy - oy_;
     inflate(inflation, lrx, lry, goal_inside, lgx, lgy, s);
-    wavefront(goal, goal_inside, lgx, lgy, s);
+    int px = 0;
+    int py = 0;
+    const bool previous_inside = to_cell(previous, px, py) && inside(px, py);
+    const std::size_t r_index = index(lrx, lry);
+    wavefront(goal, goal_inside, lgx, lgy, r_index,
+              previous_inside ? index(px - ox_, py - oy_) : r_index, s);
     const std::uint16_t here = s.cost[index(lrx, lry)];
     if (here == kUnreached) {
       return out;
     }
     out.valid = true;
     out.cost = T(here) * cell_;
-    int px = 0;
-    int py = 0;
     out.cost_from_previous = out.cost;
-    if (to_cell(previous, px, py) && inside(px, py)) {
+    if (previous_inside) {
       const std::uint16_t c = s.cost[index(px - ox_, py - oy_)];
       if (c != kUnreached) {
         out.cost_from_previous = T(c) * cell_;
@@ -283,9 +286,11 @@ class LocalMap {
     const T rc = std::max(T(0), inflation / cell_);
     const int reach = static_cast<int>(std::ceil(rc));
     const T r2 = rc * rc;
+    const int col0 = ring(ox_);
     for (int ly = 0; ly < Cells; ++ly) {
-      for (int lx = 0; lx < Cells; ++lx) {
-        if (at(ox_ + lx, oy_ + ly) < kOccupied) {
+      const std::int8_t* row = &cells_[index(0, ring(oy_ + ly))];
+      for (int lx = 0, col = col0; lx < Cells; ++lx, col = col + 1 == Cells ? 0 : col + 1) {
+        if (row[col] < kOccupied) {
           continue;
         }
         s.blocked[index(lx, ly)] = kWall;
@@ -324,8 +329,11 @@ class LocalMap {
   // Unit-cost 4-connected wavefront from the goal cell, or from every open edge cell seeded
   // with its straight distance to the goal in cells (sorted, each entering the queue when the
   // front reaches its cost, so every cell is queued once and the costs are exact).
-  void wavefront(const Vec2<T>& goal, bool goal_inside, int lgx, int lgy,
-                 Scratch& s) const noexcept {
+  // (the cells the guide reads: the robot's, the previous position's, and those around the way
+  // down from the robot, all within 2 of the larger of the first two: once those are settled
+  // the rest of the map is not needed)
+  void wavefront(const Vec2<T>& goal, bool goal_inside, int lgx, int lgy, std::size_t robot,
+                 std::size_t previous, Scratch& s) const noexcept {
     s.cost.fill(kUnreached);
     int head = 0;
     int tail = 0;
@@ -334,7 +342,7 @@ class LocalMap {
         s.cost[index(lgx, lgy)] = 0;
         s.queue[static_cast<std::size_t>(tail++)] = static_cast<std::uint16_t>(index(lgx, lgy));
       }
-      expand(s, head, tail, nullptr, 0);
+      expand(s, head, tail, nullptr, 0, robot, previous);
       return;
     }
     // edge seeds: the first 4 (Cells - 1) slots of the queue's tail end hold them sorted
@@ -354,7 +362,7 @@ class LocalMap {
                                              static_cast<std::uint32_t>(index(lx, ly));
     }
     std::sort(seeds.begin(), seeds.begin() + n);
-    expand(s, head, tail, seeds.data(), n);
+    expand(s, head, tail, seeds.data(), n, robot, previous);
   }
 
   static void edge_cell(int k, int& lx, int& ly) noexcept {
@@ -374,8 +382,10 @@ class LocalMap {
     }
   }
 
-  static void expand(Scratch& s, int head, int tail, const std::uint32_t* seeds, int n) noexcept {
+  static void expand(Scratch& s, int head, int tail, const std::uint32_t* seeds, int n,
+                     std::size_t robot, std::size_t previous) noexcept {
     int next = 0;
+    std::uint16_t limit = kUnreached;
     auto seed_cost = [&](int k) {
       return static_cast<std::uint16_t>(seeds[k] >> 16);
     };
@@ -401,6 +411,13 @@ class LocalMap {
       const std::uint16_t cu = s.cost[u];
       if (cu >= kUnreached - 1) {
         return;  // (a way longer than a uint16 counts: never on a map below 256 cells a side)
+      }
+      if (limit == kUnreached && s.cost[robot] != kUnreached && s.cost[previous] != kUnreached) {
+        limit = static_cast<std::uint16_t>(
+            std::min<int>(kUnreached - 1, std::max(s.cost[robot], s.cost[previous]) + 2));
+      }
+      if (cu > limit) {
+        return;
       }
       while (next < n && seed_cost(next) <= cu + 1) {
         push_seed(next++);
