@@ -52,8 +52,9 @@ void add_run_args(CLI::App& app, RunArgs& a) {
                  "Controller of every robot: vpf (the method, with escape mode), vpf-reactive, "
                  "vpf-paper, vpf-kt0, apf, agv (every robot, followers too, drives its own "
                  "route and stops while anything is close ahead), dwa (dynamic window), vfh "
-                 "(VFH+), amr (an A* path on the scenario's map, followed by dwa), or orca "
-                 "(reciprocal avoidance of the neighbours its radio heard) (default: "
+                 "(VFH+), amr (an A* path on the scenario's map, followed by dwa), orca "
+                 "(reciprocal avoidance of the neighbours its radio heard), or vpf-memory (vpf "
+                 "steering round what its own map of its scans has seen) (default: "
                  "each robot's from the scenario, normally vpf)")
       ->type_name("C");
   app.add_option("--set", a.sets,

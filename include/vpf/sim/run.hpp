@@ -46,7 +46,8 @@ struct ScenarioInfo {
 /// "vpf" (escape on), "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv" (the route follower
 /// of vpf/agv.hpp; issue #8), "dwa" and "vfh" (the local planners of issue #23), "amr" (a path
 /// planned on the plant's map, followed by the DWA; src/run/amr.hpp), "orca" (reciprocal
-/// avoidance of the neighbours in the robot's radio table).
+/// avoidance of the neighbours in the robot's radio table), "vpf-memory" (vpf with the memory
+/// mode of method.md §2.9: vpf/local_map.hpp; issue #20).
 std::vector<std::string> controller_names();
 
 /// Built-in scenarios, sorted by name.
