@@ -130,6 +130,7 @@ class LocalMap {
   /// farthest point along it within `lookahead` [m] the robot sees straight, and its length.
   /// A robot or goal within inflation of a wall (the robot may stand closer to one than its
   /// inflation, a goal may lie by one) has the cells around it count unless occupied.
+  /// `previous`: the robot's position at the last tick, for MapGuide::cost_from_previous.
   MapGuide<T> guide(const Vec2<T>& position, const Vec2<T>& previous, const Vec2<T>& goal,
                     T inflation, T lookahead, Scratch& s) const noexcept {
     MapGuide<T> out;
@@ -345,7 +346,7 @@ class LocalMap {
       expand(s, head, tail, nullptr, 0, robot, previous);
       return;
     }
-    // edge seeds: the first 4 (Cells - 1) slots of the queue's tail end hold them sorted
+    // edge seeds, (cost << 16) | cell, sorted by cost: on the stack (4 (Cells - 1) words)
     constexpr int kEdge = 4 * (Cells - 1);
     std::array<std::uint32_t, kEdge> seeds{};
     int n = 0;
