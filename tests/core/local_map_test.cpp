@@ -46,7 +46,7 @@ TYPED_TEST(LocalMapTyped, AScanWritesItsWallsAndNotTheRobotsItSees) {
   using T = TypeParam;
   auto m = std::make_unique<Memory<T>>();
   const std::vector<Segment> room = box_walls(-2, 2, -2, 2);
-  look(m->map, Pose2<T>{T(0), T(0), T(0)}, room, {{T(1), T(0), T(0.25), 7}});
+  look(m->map, Pose2<T>{T(0), T(0), T(0)}, room, {{1.0, 0.0, 0.25, 7}});
   // the cell a return falls in is occupied (the wall's surface is its edge)
   EXPECT_TRUE(m->map.occupied(Vec2<T>(T(2.0), T(0.5))));
   EXPECT_TRUE(m->map.occupied(Vec2<T>(T(-0.5), T(-2.0))));
