@@ -35,12 +35,16 @@ if(VPF_BUILD_SIM)
   gtest_discover_tests(outcome_tests TEST_FILTER "-*OutcomeBars*"
     PROPERTIES LABELS outcome DISCOVERY_TIMEOUT 60)
   add_test(NAME full.outcome_bars COMMAND outcome_tests
-    --gtest_filter=*OutcomeBars*:-*OutcomeBarsFamilies*)
+    --gtest_filter=*OutcomeBars*:-*OutcomeBarsFamilies*:*OutcomeBarsHall*)
   set_tests_properties(full.outcome_bars PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # the procedural families' 100-seed bars (issue #20, seeds 1000:1100): 24 cells, about 20
   # minutes on 2 cores, apart so neither outgrows its timeout
   add_test(NAME full.outcome_families COMMAND outcome_tests --gtest_filter=*OutcomeBarsFamilies*)
   set_tests_properties(full.outcome_families PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
+  # the hall family's five seeds of up to 1,000 robots, one pallet each and as a 1,200 s loop
+  # (issue #20): about 25 minutes on 2 cores
+  add_test(NAME full.outcome_hall COMMAND outcome_tests --gtest_filter=*OutcomeBarsHall*)
+  set_tests_properties(full.outcome_hall PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)

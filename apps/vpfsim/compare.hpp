@@ -68,6 +68,10 @@ struct PairStats {
   /// Successful seeds that are not still_runs: the success count under §5.3's stuck rule.
   int successes_method_stuck = 0;
   double method_stuck_low = 0, method_stuck_high = 0;  ///< its 95 % Wilson interval
+  /// Mean over the non-crashed seeds of summary.csv's deliveries_per_hour (issue #20).
+  double deliveries_per_hour_mean = std::numeric_limits<double>::quiet_NaN();
+  /// The scenario is a continuous mission (compare.md then shows deliveries per hour).
+  bool continuous = false;
 };
 
 /// 95 % Wilson score interval of k successes in n trials (z = 1.96); [0, 0] for n = 0.
@@ -145,6 +149,8 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
   std::vector<double> times;
   double path_sum = 0;
   int path_n = 0;
+  double per_hour_sum = 0;
+  int per_hour_n = 0;
   for (const auto& r : rows) {
     ++s.seeds;
     const std::string& outcome = r.at(1);
@@ -171,6 +177,14 @@ inline PairStats pair_stats(const std::string& scenario, const std::string& cont
     }
     s.pallets_delivered += parse_int(r.at(6)).value_or(0);
     s.blocked_runs += parse_int(r.at(15)).value_or(0) > 0 ? 1 : 0;
+    const double per_hour = detail::num_or_nan(r.at(18));
+    if (std::isfinite(per_hour)) {
+      per_hour_sum += per_hour;
+      ++per_hour_n;
+    }
+  }
+  if (per_hour_n > 0) {
+    s.deliveries_per_hour_mean = per_hour_sum / per_hour_n;
   }
   // every robot carries one pallet in the missions
   s.pallets = static_cast<int>(robots.size());
@@ -217,6 +231,7 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
   }
   h.str("still_runs").str("successes_method_stuck");
   h.str("method_stuck_low95").str("method_stuck_high95");
+  h.str("deliveries_per_hour_mean");  // issue #20
   // with --sweep: one more column per swept key, named by the key (issue #26)
   if (!pairs.empty()) {
     for (const auto& kv : pairs.front().sweep) {
@@ -239,6 +254,7 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
     }
     r.integer(p.still_runs).integer(p.successes_method_stuck);
     r.num(p.method_stuck_low).num(p.method_stuck_high);
+    r.num(p.deliveries_per_hour_mean);
     for (const auto& kv : p.sweep) {
       r.str(kv.second);
     }
@@ -251,7 +267,7 @@ inline std::string compare_csv(const std::vector<PairStats>& pairs) {
 /// time stopped while not done (an AGV's safety stop; |v| < 0.02 m/s for every controller);
 /// blocked runs: seeds where a robot stopped for stuck_time at once or ended stopped; success
 /// with §5.3 stuck: the seeds that also pass method.md's stricter stuck rule (10 s still, in any
-/// mode).
+/// mode). Where a pair is a continuous mission, a last column has its mean deliveries per hour.
 inline std::string compare_md(const std::vector<PairStats>& pairs, const std::string& seeds_note) {
   auto f = [](const char* spec, double x) {
     return std::isfinite(x) ? fmt(spec, x) : std::string("–");
@@ -264,11 +280,16 @@ inline std::string compare_md(const std::vector<PairStats>& pairs, const std::st
       rule += "---|";
     }
   }
+  const bool per_hour = std::any_of(pairs.begin(), pairs.end(), [](const PairStats& p) {
+    return p.continuous;
+  });
   std::string t = "| scenario | controller |" + keys +
                   " success (95 % CI) | outcomes | time median / p95 [s] | "
                   "min clearance [m] | collisions | pallets | waiting / robot [s] | blocked runs | "
-                  "success with §5.3 stuck (95 % CI) |\n";
-  t += "|---|---|" + rule + "---|---|---|---|---|---|---|---|---|\n";
+                  "success with §5.3 stuck (95 % CI) |" +
+                  (per_hour ? " deliveries / h |" : "") + "\n";
+  t +=
+      "|---|---|" + rule + "---|---|---|---|---|---|---|---|---|" + (per_hour ? "---|" : "") + "\n";
   for (const auto& p : pairs) {
     std::string values;
     for (const auto& kv : p.sweep) {
@@ -289,7 +310,7 @@ inline std::string compare_md(const std::vector<PairStats>& pairs, const std::st
          f("%.1f", p.waiting_mean_s) + " | " + std::to_string(p.blocked_runs) + " | " +
          std::to_string(p.successes_method_stuck) + "/" + std::to_string(p.seeds) + " (" +
          fmt("%.0f", 100 * p.method_stuck_low) + "–" + fmt("%.0f", 100 * p.method_stuck_high) +
-         " %) |\n";
+         " %) |" + (per_hour ? " " + f("%.0f", p.deliveries_per_hour_mean) + " |" : "") + "\n";
   }
   t += "\n" + seeds_note + "\n";
   return t;

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -187,11 +188,15 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
   // is written; agv runs only where some robot has a route or a goal (else it would "succeed"
   // doing nothing)
   std::vector<std::string> no_agv;
+  std::set<std::string> continuous;  // scenarios that are continuous missions (issue #20)
   for (const auto& sc : scenarios) {
     for (const auto& point : grid) {
       auto with_point = overrides;
       with_point.insert(with_point.end(), point.begin(), point.end());
       const auto loaded = vpf::sim::load_scenario(sc, with_point, controllers.front());
+      if (loaded.termination.mode == vpf::sim::Termination::Mode::kContinuous) {
+        continuous.insert(sc);
+      }
       const auto& robots = loaded.robots;
       if (std::none_of(robots.begin(), robots.end(), [](const vpf::sim::RobotSpec& r) {
             return r.has_goal || r.route.size() >= 2;
@@ -283,6 +288,7 @@ int compare_command(const CompareArgs& c, const std::vector<std::string>& argv) 
     }
     pairs.push_back(vpfsim::pair_stats(job.scenario, job.controller, *summary, *robots));
     pairs.back().sweep = job.point;
+    pairs.back().continuous = continuous.count(job.scenario) > 0;
   }
   const std::string note = "Seeds " + c.seeds + " for every pair" +
                            (c.sets.empty() ? std::string() : ", with --set overrides") +

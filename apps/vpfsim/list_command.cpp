@@ -61,6 +61,17 @@ std::string layout_parameters(const vpf::sim::LayoutSpec& L) {
       o << " pockets " << range_text(L.pockets) << ", pocket_size "
         << range_text(L.pocket_size, "m");
       break;
+    case F::kHall: {
+      o << " robots " << range_text(L.robots) << ", flows";
+      const char* sep = " ";
+      for (const char* name : vpf::sim::hall_flow_names(L.flows)) {
+        o << sep << name;
+        sep = "|";
+      }
+      o << ", station_size " << range_text(L.station_size, "m") << ", aisle_width "
+        << range_text(L.aisle_width, "m") << ", station_gaps " << L.station_gaps;
+      break;
+    }
     case F::kNone:
       break;
   }

@@ -144,7 +144,7 @@ inline std::string make_crash_record(const RecordKeys& keys, std::uint64_t seed,
                                      const std::string& reason) {
   CsvRow s;
   s.integer(seed).str("crashed").empty().empty().empty().empty().empty().integer(robots.size());
-  s.empty().empty().empty().empty().empty().str(reason).empty().empty().empty().empty();
+  s.empty().empty().empty().empty().empty().str(reason).empty().empty().empty().empty().empty();
   std::string out = record_head(keys);
   out.append("\n");
   out.append(kSummaryHeader).append("\n").append(s.line()).append("\n");

@@ -171,6 +171,10 @@ struct Bot {
   vpf::Mode mode = vpf::Mode::kStopped;
   vpf::Status status = vpf::Status::kOk;
   // state of the mission
+  Vec2d goal{0, 0};       ///< where it heads now: its goal, or its dock on a loop's way back
+  Vec2d dock{0, 0};       ///< a continuous mission's dock: where it started
+  bool homeward = false;  ///< continuous mission: on the way back to its dock
+  int deliveries = 0;     ///< continuous mission: arrivals at its goal
   bool done = false;
   std::string outcome;
   double done_time = 0;
@@ -378,6 +382,8 @@ struct Simulation::Impl {
       Bot& b = bots[i];
       b.spec = &scenario.robots[i];
       b.params = resolve_params(*b.spec, tc);
+      b.goal = b.spec->goal;
+      b.dock = starts[i].position();
       const std::uint64_t key = robot_key(b.spec->name.c_str());
       b.laser_rng = Rng(seed, key, Purpose::kLaser);
       b.leader_rng = Rng(seed, key, Purpose::kLeader);
@@ -615,7 +621,7 @@ struct Simulation::Impl {
       st = b.agv_ctl->step(pose, scan, tc, b.cmd);
       b.mode = b.agv_ctl->info().mode;
     } else {
-      const Vec2d goal = b.amr ? b.amr->waypoint(pose, t, scan) : b.spec->goal;
+      const Vec2d goal = b.amr ? b.amr->waypoint(pose, t, scan) : b.goal;
       st = b.goal_ctl->step(pose, goal, scan, neighbours, tc, b.cmd, ws);
       const auto& info = b.goal_ctl->info();
       if (info.mode == vpf::Mode::kCirculate && b.mode != vpf::Mode::kCirculate) {
@@ -627,10 +633,14 @@ struct Simulation::Impl {
     settle_goal_seeker(b, st, b.goal_ctl && b.goal_ctl->info().circulation_failed);
   }
 
-  /// A goal seeker's outcome from its step: delivered, or failed by an escape's timeout.
+  /// A goal seeker's outcome from its step: delivered, or failed by an escape's timeout. In a
+  /// continuous mission an arrival is not an end: the robot turns to its next leg.
   void settle_goal_seeker(Bot& b, vpf::Status st, bool circulation_failed) {
     b.status = st;
-    if (st == vpf::Status::kDelivered) {
+    if (st == vpf::Status::kDelivered &&
+        scenario.termination.mode == Termination::Mode::kContinuous && b.goal_ctl) {
+      next_leg(b);
+    } else if (st == vpf::Status::kDelivered) {
       finish_robot(b, "success", t);
       goal_delivered_now = true;
     } else if (circulation_failed) {
@@ -638,6 +648,18 @@ struct Simulation::Impl {
       finish_robot(b, "circulation_failed", t);
       lose(b);
     }
+  }
+
+  /// Continuous mission: an arrival at the goal delivers a pallet and sends the robot back to
+  /// its dock; an arrival at the dock loads the next pallet for the same goal. The controller
+  /// starts the leg afresh (its trap history and escape belong to the leg's goal).
+  static void next_leg(Bot& b) {
+    if (!b.homeward) {
+      ++b.deliveries;
+    }
+    b.homeward = !b.homeward;
+    b.goal = b.homeward ? b.dock : b.spec->goal;
+    b.goal_ctl->reset();
   }
 
   bool sees(int from, int to, const LeaderSensorSpec& ls) const {
@@ -850,7 +872,7 @@ struct Simulation::Impl {
       in.leader = o.leader;
       in.slot = b.target == b.leader ? own_slot(b) : vpf::column_slot<double>();
     } else {
-      in.goal = b.spec->goal;
+      in.goal = b.goal;
     }
     ControllerOutput out;
     if (tap.replaces()) {
@@ -883,12 +905,11 @@ struct Simulation::Impl {
   /// with its localised pose (an AGV's goal is the end of its route). Its mode is `free`.
   void control_external(Bot& b, const Observation& o, const vpf::Command<double>& c) {
     if (b.goal_ctl || b.agv_ctl) {
-      const Vec2d goal = b.agv_ctl ? b.route_end : b.spec->goal;
+      const Vec2d goal = b.agv_ctl ? b.route_end : b.goal;
       if ((goal - o.pose.position()).norm() < b.params.eps_goal) {
-        b.status = vpf::Status::kDelivered;
         b.mode = vpf::Mode::kDelivered;
-        finish_robot(b, "success", t);
-        goal_delivered_now = true;
+        b.cmd = {};
+        settle_goal_seeker(b, vpf::Status::kDelivered, false);
         return;
       }
     }
@@ -1152,9 +1173,11 @@ struct Simulation::Impl {
     r.role = to_string(b.spec->role);
     r.outcome = b.outcome;
     r.time_s = b.done_time;
+    const bool continuous = scenario.termination.mode == Termination::Mode::kContinuous;
     if (!b.done) {
       r.time_s = t;
-      r.outcome = "timeout";
+      // a loop's robot still working at the end succeeded if it delivered at all
+      r.outcome = continuous && b.deliveries > 0 ? "success" : "timeout";
       if (paper_stop && b.leader >= 0) {
         // paper mode: a follower within 0.5 m of its slot when the run stops succeeded
         double el = 0, ep = 0, sd = 0;
@@ -1185,7 +1208,10 @@ struct Simulation::Impl {
         static_cast<double>(b.longest_stop) * tc >= scenario.termination.stuck_time - 1e-9 ||
         (!b.done && b.stop_ticks > 0);
     const bool has_task = b.spec->has_goal || b.leader >= 0 || b.agv_ctl != nullptr;
-    r.pallets_delivered = r.outcome == "success" && b.spec->carries_pallet && has_task ? 1 : 0;
+    r.pallets_delivered = !b.spec->carries_pallet              ? 0
+                          : continuous                         ? b.deliveries
+                          : r.outcome == "success" && has_task ? 1
+                                                               : 0;
     return r;
   }
 
@@ -1306,7 +1332,18 @@ std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
     return r.sensor.labels == SensorSpec::Labels::kNeighbours;
   });
   const double on_air = std::ceil(scenario.comms.latency_s / scenario.control_period) + 1;
+  // a family that copies its template robot holds up to robots[1] of it, and a hall a station
+  // for every 6.4 of them (layout.cpp)
+  const LayoutSpec::Family family = scenario.layout.family;
+  const bool copies =
+      family == LayoutSpec::Family::kCorridorTraffic || family == LayoutSpec::Family::kHall;
+  const std::uint64_t copies_of_each =
+      copies ? static_cast<std::uint64_t>(std::max(1, scenario.layout.robots[1])) : 1;
+  if (family == LayoutSpec::Family::kHall) {
+    bytes += kPerShape * (copies_of_each / 6 + 2);
+  }
   for (const RobotSpec& r : scenario.robots) {
+    const std::uint64_t before = bytes;
     bytes += sizeof(Bot) + kPerRobotRest;
     if (radio && on_air < 1e7) {
       bytes += sizeof(NeighbourTableD) + sizeof(RadioState) +
@@ -1318,6 +1355,7 @@ std::uint64_t estimate_seed_memory_bytes(const Scenario& scenario) {
     if (r.controller == "vpf-memory" && r.role != RobotSpec::Role::kFollower) {
       bytes += sizeof(GoalCtl::Map) + sizeof(GoalCtl::MapWork);
     }
+    bytes += (bytes - before) * (copies_of_each - 1);
   }
   bytes += kPerShape * (scenario.obstacles.size() + scenario.stations.size());
   // controller "amr": up to three maps of a byte per cell, and a copy while it replans

@@ -98,6 +98,7 @@ struct Builder {
   void read_termination(Tab& top);
 
   std::optional<Item> t_max_item;
+  std::optional<Item> mode_item;  ///< [termination] mode, when the file sets it
 
   /// ticks_per_seed() <= kMaxTicksPerSeed, blamed on the period if the file sets it (a tiny
   /// period is the usual cause), else on t_max.
@@ -157,6 +158,9 @@ struct Builder {
   std::optional<Item> route_inflation_item;
 
   /// With clutter: a route on the bare geometry at the nominal starts, else every draw fails.
+  /// A continuous mission (issue #20) loops goal seekers of the VP, APF, DWA, VFH and ORCA
+  /// laws only: a follower's pallet and an AGV's or AMR's route have no return leg yet.
+  void check_continuous_mission() const;
   void check_clutter_route() const;
 
   /// The robot-to-robot radio (issue #19).

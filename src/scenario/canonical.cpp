@@ -328,6 +328,16 @@ std::string render(const Scenario& sc) {
     e.num("bay_depth", L.bay_depth);
     ints("pockets", L.pockets);
     reals("pocket_size", L.pocket_size);
+    if (L.family == LayoutSpec::Family::kHall) {  // the other families' texts stay as they were
+      std::string flows;
+      for (const char* name : hall_flow_names(L.flows)) {
+        flows += std::string(flows.empty() ? "" : ", ") + "\"" + name + "\"";
+      }
+      e.raw("flows = [" + flows + "]\n");
+      reals("station_size", L.station_size);
+      reals("aisle_width", L.aisle_width);
+      e.num("station_gaps", L.station_gaps);
+    }
   }
   const Randomization& z = sc.randomization;
   e.section("[randomization]");
@@ -338,7 +348,9 @@ std::string render(const Scenario& sc) {
   e.num("y_hi", z.y_hi);
   const Termination& t = sc.termination;
   e.section("[termination]");
-  e.str("mode", t.mode == Termination::Mode::kPaper ? "paper" : "all");
+  e.str("mode", t.mode == Termination::Mode::kPaper        ? "paper"
+                : t.mode == Termination::Mode::kContinuous ? "continuous"
+                                                           : "all");
   e.num("t_max", t.t_max);
   e.num("stuck_time", t.stuck_time);
   e.num("stuck_distance", t.stuck_distance);

@@ -181,6 +181,20 @@ void Builder::check_clutter_route() const {
   }
 }
 
+void Builder::check_continuous_mission() const {
+  if (sc.termination.mode != Termination::Mode::kContinuous || !mode_item) {
+    return;
+  }
+  for (const RobotSpec& r : sc.robots) {
+    mode_item->require(r.role != RobotSpec::Role::kFollower,
+                       "a continuous mission loops single robots and leaders only, and robot '" +
+                           r.name + "' is a follower (formations on a loop are not built)");
+    mode_item->require(r.controller != "agv" && r.controller != "amr",
+                       "a continuous mission has no return route for controller '" + r.controller +
+                           "' (robot '" + r.name + "'); use a reactive one");
+  }
+}
+
 void Builder::choose_substeps() {
   int need = 1;
   std::string who;

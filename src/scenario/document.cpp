@@ -93,6 +93,11 @@ void Builder::build() {
         check_clutter_route();
       });
     }
+    if (robots_ok && termination_ok) {
+      attempt([&] {
+        check_continuous_mission();
+      });
+    }
     const bool layout_ok = robots_ok && clutter_ok && attempt([&] {
                              read_layout(top);
                            });
@@ -198,8 +203,10 @@ void Builder::read_termination(Tab& top) {
   }
   Tab t(ctx, it->table(), "termination");
   if (auto m = t.get("mode")) {
-    sc.termination.mode =
-        m->choice({"all", "paper"}) == 0 ? Termination::Mode::kAll : Termination::Mode::kPaper;
+    constexpr Termination::Mode kModes[] = {Termination::Mode::kAll, Termination::Mode::kPaper,
+                                            Termination::Mode::kContinuous};
+    sc.termination.mode = kModes[m->choice({"all", "paper", "continuous"})];
+    mode_item = m;
   }
   if (auto m = t.get("t_max")) {
     sc.termination.t_max = positive(*m);
@@ -464,8 +471,9 @@ void Builder::read_layout(Tab& top) {
   Tab t(ctx, it->table(), "layout");
   LayoutSpec& L = sc.layout;
   using F = LayoutSpec::Family;
-  const F families[] = {F::kRooms, F::kMaze, F::kCorridorTraffic, F::kDeadEnds};
-  L.family = families[t.need("family").choice({"rooms", "maze", "corridor_traffic", "dead_ends"})];
+  const F families[] = {F::kRooms, F::kMaze, F::kCorridorTraffic, F::kDeadEnds, F::kHall};
+  L.family =
+      families[t.need("family").choice({"rooms", "maze", "corridor_traffic", "dead_ends", "hall"})];
   if (auto d = t.get("wall_thickness")) {
     L.wall_thickness = positive(*d);
     d->require(L.wall_thickness >= 0.02 && L.wall_thickness <= 1,
@@ -545,10 +553,37 @@ void Builder::read_layout(Tab& top) {
         L.pocket_size = real_range(*d, 0.5, 20);
       }
       break;
+    case F::kHall:
+      L.robots = {100, 1000};
+      if (auto d = t.get("robots")) {
+        L.robots = int_range(*d, 1, 4000);
+      }
+      if (auto d = t.get("flows")) {
+        const toml::array& a = d->array();
+        d->require(!a.empty(), "expected a list of flows, got an empty array");
+        L.flows = 0;
+        constexpr std::uint8_t kFlows[] = {LayoutSpec::kCrossing, LayoutSpec::kOneWay,
+                                           LayoutSpec::kMixed};
+        for (std::size_t k = 0; k < a.size(); ++k) {
+          L.flows |= kFlows[d->at(k).choice({"crossing", "one_way", "mixed"})];
+        }
+      }
+      if (auto d = t.get("station_size")) {
+        L.station_size = real_range(*d, 0.5, 20);
+      }
+      if (auto d = t.get("aisle_width")) {
+        // two robots standing at facing delivery points (0.6 m off each face) must fit
+        L.aisle_width = real_range(*d, 2.0, 20);
+      }
+      if (auto d = t.get("station_gaps")) {
+        L.station_gaps = chance(*d);
+        d->require(L.station_gaps <= 0.5, "must be at most 0.5, got " + fmt(L.station_gaps));
+      }
+      break;
     case F::kNone:
       break;
   }
-  if (L.family != F::kCorridorTraffic) {
+  if (L.family != F::kCorridorTraffic && L.family != F::kHall) {
     if (auto d = t.get("followers")) {
       L.followers = int_range(*d, 0, followers);
     }

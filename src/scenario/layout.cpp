@@ -32,10 +32,13 @@ constexpr double kPlacementClearance = 0.15;
 /// Wall pieces shorter than this are left out (a door next to a corner) [m].
 constexpr double kShortestWall = 0.05;
 
-/// One draw of a family: its walls and where each kept robot starts and goes.
+/// One draw of a family: its walls and where each kept robot starts and goes; a hall also
+/// draws its stations and the size of its world.
 struct Draw {
   std::vector<Shape> walls;
   std::vector<RobotSpec> robots;
+  std::vector<Station> stations;
+  std::optional<Vec2d> world_max;
 };
 
 int draw_int(Rng& rng, const std::array<int, 2>& r) {
@@ -676,6 +679,168 @@ std::optional<Draw> draw_dead_ends(const Scenario& sc, Rng& rng) {
   return out;
 }
 
+// ---- hall ----
+
+/// Dock robots' spacing, as warehouse_1000's [m].
+constexpr double kDockPitch = 1.5;
+/// Between the world's wall and a dock, and between a dock and the station field [m].
+constexpr double kWallMargin = 1.0, kDockGap = 3.0;
+
+/// One dock: its robots' start poses, front row first (the row nearest the field leaves first).
+struct Dock {
+  char name;
+  std::vector<Pose2d> poses;
+};
+
+/// `count` poses in rows of `across` places at kDockPitch, spanning [a0, a0 + across pitch) on
+/// the axis along the wall, rows stepping from the front (`front`, nearest the field) back by
+/// `back_step` (+-kDockPitch) on the other axis; `along_x`: the wall runs along x.
+std::vector<Pose2d> dock_poses(int count, int across, double a0, double front, double back_step,
+                               bool along_x, double heading) {
+  std::vector<Pose2d> out;
+  for (int k = 0; k < count; ++k) {
+    const double a = a0 + kDockPitch * (0.5 + k % across);
+    const double b = front + back_step * (k / across);
+    out.push_back(along_x ? Pose2d{a, b, heading} : Pose2d{b, a, heading});
+  }
+  return out;
+}
+
+std::optional<Draw> draw_hall(const Scenario& sc, Rng& rng) {
+  const LayoutSpec& L = sc.layout;
+  const auto tmpl = std::find_if(sc.robots.begin(), sc.robots.end(), [](const RobotSpec& r) {
+    return r.role != RobotSpec::Role::kFollower;
+  });
+  const int n = draw_int(rng, L.robots);
+  const std::vector<const char*> flows = hall_flow_names(L.flows);
+  const std::string flow = flows[rng.bounded(flows.size())];
+  const double a = draw_real(rng, L.station_size);  // long side, along x
+  const double b = 0.5 * a;
+  const double aisle = draw_real(rng, L.aisle_width);
+  const double px = a + aisle, py = b + aisle;
+  const double standoff = tmpl->params.radius + 0.35;
+  // stations for 1.25 delivery points a robot (8 a station) in the half a robot delivers to
+  // (twice as many for one_way, where everyone delivers to the east half), more places for
+  // the gaps
+  const bool one_way = flow == "one_way";
+  const int stations = one_way ? (n * 5 + 15) / 16 : (n * 5 + 31) / 32;
+  const int places = static_cast<int>(std::ceil(stations / (1.0 - L.station_gaps))) + 1;  // >= 2
+  // a field about 1.4 times as wide as deep
+  const int rows = std::max(2, static_cast<int>(std::ceil(std::sqrt(places * px / (1.4 * py)))));
+  const int cols = std::max(2, (places + rows - 1) / rows);
+  const double field_w = cols * px, field_h = rows * py;
+  // docks: four (west, east, south, north) or, for one_way, the west one holding everyone
+  const int docks = one_way ? 1 : 4;
+  std::array<int, 4> per_dock{};
+  for (int k = 0; k < n; ++k) {
+    ++per_dock[static_cast<std::size_t>(k % docks)];
+  }
+  const int across_we = std::max(1, static_cast<int>(std::floor(field_h / kDockPitch)));
+  const int across_sn = std::max(1, static_cast<int>(std::floor(field_w / kDockPitch)));
+  const auto depth = [&](int count, int across) {
+    return count == 0 ? 0.0 : kDockPitch * ((count + across - 1) / across) + kDockGap;
+  };
+  const double west = depth(per_dock[0], across_we), east = depth(per_dock[1], across_we);
+  const double south = depth(per_dock[2], across_sn), north = depth(per_dock[3], across_sn);
+  const Vec2d lo = sc.world_min;
+  const Vec2d f0 = lo + Vec2d(kWallMargin + west, kWallMargin + south);  // the field's corner
+  const Vec2d f1 = f0 + Vec2d(field_w, field_h);
+  Draw out;
+  out.world_max = f1 + Vec2d(east + kWallMargin, north + kWallMargin);
+  // stations: a jittered grid with gaps, 8 delivery points each (3 on a long face, 1 on a
+  // short one), as in warehouse_1000; the jitter leaves two robots on facing points of an
+  // aisle 0.2 m apart
+  const double jitter =
+      std::clamp(0.5 * (aisle - 2 * standoff - 2 * tmpl->params.radius - 0.2), 0.0, 0.1 * aisle);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      if (rng.uniform(0.0, 1.0) < L.station_gaps) {
+        continue;
+      }
+      const Vec2d centre = f0 + Vec2d(px * (c + 0.5) + rng.uniform(-jitter, jitter),
+                                      py * (r + 0.5) + rng.uniform(-jitter, jitter));
+      Station s;
+      s.name = "S" + std::to_string(r) + "_" + std::to_string(c);
+      s.shape.kind = Shape::Kind::kBox;
+      s.shape.center = centre;
+      s.shape.half_extents = Vec2d(0.5 * a, 0.5 * b);
+      for (const double dx : {-a / 3, 0.0, a / 3}) {
+        s.delivery_points.push_back(centre + Vec2d(dx, -0.5 * b - standoff));
+        s.delivery_points.push_back(centre + Vec2d(dx, 0.5 * b + standoff));
+      }
+      s.delivery_points.push_back(centre + Vec2d(-0.5 * a - standoff, 0));
+      s.delivery_points.push_back(centre + Vec2d(0.5 * a + standoff, 0));
+      out.stations.push_back(std::move(s));
+    }
+  }
+  const Vec2d mid = 0.5 * (f0 + f1);
+  std::vector<Dock> dock_list;
+  dock_list.push_back(
+      {'W', dock_poses(per_dock[0], across_we, f0.y(), f0.x() - kDockGap - 0.5 * kDockPitch,
+                       -kDockPitch, false, 0.0)});
+  dock_list.push_back(
+      {'E', dock_poses(per_dock[1], across_we, f0.y(), f1.x() + kDockGap + 0.5 * kDockPitch,
+                       kDockPitch, false, kPi)});
+  dock_list.push_back(
+      {'S', dock_poses(per_dock[2], across_sn, f0.x(), f0.y() - kDockGap - 0.5 * kDockPitch,
+                       -kDockPitch, true, 0.5 * kPi)});
+  dock_list.push_back(
+      {'N', dock_poses(per_dock[3], across_sn, f0.x(), f1.y() + kDockGap + 0.5 * kDockPitch,
+                       kDockPitch, true, -0.5 * kPi)});
+  std::vector<std::vector<int>> free(out.stations.size());
+  for (std::size_t s = 0; s < out.stations.size(); ++s) {
+    free[s] = {0, 1, 2, 3, 4, 5, 6, 7};
+  }
+  for (const Dock& d : dock_list) {
+    // the stations this dock delivers to: the far half (crossing), the east half (one_way),
+    // or all (mixed); when those are full, any with a free point
+    const auto wanted = [&](const Station& s) {
+      const Vec2d c = s.shape.center;
+      if (flow == "mixed") {
+        return true;
+      }
+      switch (d.name) {
+        case 'W':
+          return c.x() > mid.x();
+        case 'E':
+          return c.x() < mid.x();
+        case 'S':
+          return c.y() > mid.y();
+        default:
+          return c.y() < mid.y();
+      }
+    };
+    for (std::size_t k = 0; k < d.poses.size(); ++k) {
+      const int ns = static_cast<int>(out.stations.size());
+      int s = pick(rng, ns, [&](int i) {
+        return !free[static_cast<std::size_t>(i)].empty() &&
+               wanted(out.stations[static_cast<std::size_t>(i)]);
+      });
+      if (s < 0) {
+        s = pick(rng, ns, [&](int i) {
+          return !free[static_cast<std::size_t>(i)].empty();
+        });
+      }
+      if (s < 0) {
+        return std::nullopt;  // too many gaps for the robots: draw again
+      }
+      std::vector<int>& pts = free[static_cast<std::size_t>(s)];
+      const std::size_t which = rng.bounded(pts.size());
+      const int point = pts[which];
+      pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(which));
+      const Station& st = out.stations[static_cast<std::size_t>(s)];
+      RobotSpec r = *tmpl;
+      r.name = std::string(1, d.name) + std::to_string(k);
+      r.start = d.poses[k];
+      r.station = st.name;
+      r.goal = st.delivery_points[static_cast<std::size_t>(point)];
+      r.has_goal = true;
+      out.robots.push_back(std::move(r));
+    }
+  }
+  return out;
+}
+
 std::optional<Draw> draw_family(const Scenario& sc, Rng& rng) {
   switch (sc.layout.family) {
     case LayoutSpec::Family::kRooms:
@@ -686,6 +851,8 @@ std::optional<Draw> draw_family(const Scenario& sc, Rng& rng) {
       return draw_corridor_traffic(sc, rng);
     case LayoutSpec::Family::kDeadEnds:
       return draw_dead_ends(sc, rng);
+    case LayoutSpec::Family::kHall:
+      return draw_hall(sc, rng);
     case LayoutSpec::Family::kNone:
       break;
   }
@@ -711,8 +878,16 @@ Scenario scenario_for_seed(const Scenario& scenario, std::uint64_t seed) {
     }
     out.robots = std::move(d->robots);
     std::vector<StaticGeom> geoms = base;
+    if (d->world_max) {  // a hall sizes its own world: the file's walls are not its walls
+      out.world_max = *d->world_max;
+      geoms = scenario_geoms(out);
+    }
     for (const Shape& w : d->walls) {
       geoms.push_back(make_geom(w));
+    }
+    for (Station& s : d->stations) {
+      geoms.push_back(make_geom(s.shape));
+      out.stations.push_back(std::move(s));
     }
     if (!robots_fit(out, geoms, out.robots)) {
       continue;

@@ -106,11 +106,14 @@ TEST_F(VpfsimE2E, TrajectoriesNameTheSeedTheRobotAndTheTick) {
   // the summary's delivery fraction is robots_succeeded / robots
   const auto summary = lines_of(slurp(dir_ / "a" / "summary.csv"));
   ASSERT_EQ(summary.size(), 3U);
-  EXPECT_EQ(fields_of(summary[0]).back(), "robots_delivered_fraction");
+  EXPECT_EQ(fields_of(summary[0])[17], "robots_delivered_fraction");
+  EXPECT_EQ(fields_of(summary[0]).back(), "deliveries_per_hour");
   for (std::size_t i = 1; i < summary.size(); ++i) {
     const auto f = fields_of(summary[i] + ",");  // getline drops a last empty field
     const double want = std::stod(f[8]) / std::stod(f[7]);
     EXPECT_DOUBLE_EQ(std::stod(f[17]), want) << summary[i];
+    // and its deliveries per hour are pallets_delivered over the run's time
+    EXPECT_DOUBLE_EQ(std::stod(f[18]), std::stod(f[6]) * 3600.0 / std::stod(f[2])) << summary[i];
     EXPECT_TRUE(whole_ticks(f[2])) << summary[i];   // time_s
     EXPECT_TRUE(whole_ticks(f[14])) << summary[i];  // waiting_time_s
   }

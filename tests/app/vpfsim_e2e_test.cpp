@@ -137,7 +137,7 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
             "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,"
             "robots,robots_succeeded,robots_stuck,robots_collided,robots_timed_out,"
             "circulation_episodes,crash_reason,waiting_time_s,robots_blocked,"
-            "robots_circulation_failed,robots_delivered_fraction");
+            "robots_circulation_failed,robots_delivered_fraction,deliveries_per_hour");
 
   // compare: the AGV waits at the station that appears on its trace; vpf goes around it
   const Result c = run({"compare", "--scenarios", "dynamic_obstacle", "--controllers", "vpf,agv",
@@ -155,7 +155,8 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
       row[f[1]][h[k]] = f[k];
     }
   }
-  ASSERT_EQ(h.size(), 27U) << table[0];  // issue #17 appended 5
+  ASSERT_EQ(h.size(), 28U) << table[0];  // issue #17 appended 5, issue #20 1
+  EXPECT_EQ(h[27], "deliveries_per_hour_mean");
   EXPECT_EQ(h[19], "waiting_mean_s");
   EXPECT_EQ(h[20], "blocked_runs");
   EXPECT_EQ(h[21], "blocked_robots");
@@ -525,7 +526,7 @@ TEST_F(VpfsimE2E, CrashingSeedCostsOnlyThatSeed) {
   for (const std::size_t i : {0U, 1U, 2U, 4U}) {
     EXPECT_EQ(got[i], ref[i]);  // header and the other seeds untouched
   }
-  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,,,");
+  EXPECT_EQ(got[3], "2,crashed,,,,,,3,,,,,,SIGSEGV,,,,,");
   EXPECT_FALSE(fs::exists(dir_ / "run" / "trajectories" / "seed_000002.csv"));
   const std::string robots = slurp(dir_ / "run" / "robots.csv");
   EXPECT_NE(robots.find("\n2,0,"), std::string::npos);

@@ -475,13 +475,16 @@ TEST(RecordTest, RoundTripsAndHasExactHeaders) {
   // a leader has no slot: its formation columns are empty, not 0; a follower's are numbers
   EXPECT_NE(rec->robot_lines[0].find(",0,,,,,0,"), std::string::npos) << rec->robot_lines[0];
   EXPECT_NE(rec->robot_lines[1].find(",0,0,0,0,0,0,"), std::string::npos) << rec->robot_lines[1];
-  // robots_delivered_fraction: both robots succeeded
-  EXPECT_EQ(rec->summary_line.substr(rec->summary_line.rfind(',')), ",1");
+  // robots_delivered_fraction: both robots succeeded; deliveries_per_hour: 1 pallet in 14.2 s
+  const auto fields = *vpfsim::split_csv_line(rec->summary_line);
+  ASSERT_EQ(fields.size(), vpfsim::kSummaryColumns);
+  EXPECT_EQ(fields[17], "1");
+  EXPECT_DOUBLE_EQ(std::stod(fields[18]), 3600.0 / 14.2);
   EXPECT_EQ(rec->robots, 2);
   EXPECT_EQ(rec->robots_succeeded, 2);
   const auto half = vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, fake_result(1)));
   ASSERT_TRUE(half.has_value());
-  EXPECT_EQ(half->summary_line.substr(half->summary_line.rfind(',')), ",0.5");
+  EXPECT_EQ((*vpfsim::split_csv_line(half->summary_line))[17], "0.5");
   // the headers are the public contract
   EXPECT_EQ(
       std::string(vpfsim::kSummaryHeader)
@@ -496,7 +499,8 @@ TEST(RecordTest, RoundTripsAndHasExactHeaders) {
             "formation_error_m,formation_error_rad,target,seed,name,tick");
   EXPECT_EQ(std::string(vpfsim::kSummaryHeader)
                 .substr(vpfsim::kSummaryHeader.rfind(",robots_blocked,") + 1),
-            "robots_blocked,robots_circulation_failed,robots_delivered_fraction");
+            "robots_blocked,robots_circulation_failed,robots_delivered_fraction,"
+            "deliveries_per_hour");
 }
 
 TEST(RecordTest, EveryTruncationIsRejected) {
@@ -545,8 +549,9 @@ TEST(RecordTest, CrashRecordIsCompleteAndMarksEveryRobot) {
   EXPECT_EQ(rec->crash_reason, "SIGSEGV");
   EXPECT_FALSE(rec->time_s.has_value());
   // the columns appended after crash_reason (waiting_time_s, robots_blocked,
-  // robots_circulation_failed, robots_delivered_fraction / blocked, longest_still_s) stay empty
-  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,,,");
+  // robots_circulation_failed, robots_delivered_fraction, deliveries_per_hour / blocked,
+  // longest_still_s) stay empty
+  EXPECT_EQ(rec->summary_line, "5,crashed,,,,,,2,,,,,,SIGSEGV,,,,,");
   ASSERT_EQ(rec->robot_lines.size(), 2U);
   EXPECT_EQ(rec->robot_lines[1], "5,1,F,follower,crashed,,,,,,,,,,,,,,");
 }

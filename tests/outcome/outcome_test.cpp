@@ -28,6 +28,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
 #include <limits>
 #include <ostream>
 #include <sstream>
@@ -211,6 +212,8 @@ struct Seed {
   double waiting_time_s = 0;  // sum over robots
   int robots = 0;
   int still_10s = 0;  // 1: a robot stood still for 10 s while not done (method.md §5.3's stuck)
+  int robots_succeeded = 0;
+  int pallets_delivered = 0;
 };
 
 constexpr double kMethodStuckTime_s = 10.0;  // method.md §5.3
@@ -227,7 +230,9 @@ Seed summarize(const SeedResult& r) {
   s.robots = static_cast<int>(r.robots.size());
   for (const RobotResult& b : r.robots) {
     s.still_10s = b.longest_still_s >= kMethodStuckTime_s - 1e-9 ? 1 : s.still_10s;
+    s.robots_succeeded += b.outcome == "success" ? 1 : 0;
   }
+  s.pallets_delivered = r.pallets_delivered;
   return s;
 }
 
@@ -256,10 +261,10 @@ std::vector<Seed> run_seeds(const Scenario& scenario, std::uint64_t first, std::
       for (std::uint64_t s = first + static_cast<std::uint64_t>(j); s < last;
            s += static_cast<std::uint64_t>(jobs)) {
         const Seed r = summarize(run_seed(scenario, s, no_trajectory()));
-        std::fprintf(out, "%llu %s %.17g %d %.17g %d %.17g %d %d\n",
+        std::fprintf(out, "%llu %s %.17g %d %.17g %d %.17g %d %d %d %d\n",
                      static_cast<unsigned long long>(r.seed), r.outcome.c_str(), r.time_s,
                      r.collisions, r.min_clearance_m, r.robots_blocked, r.waiting_time_s, r.robots,
-                     r.still_10s);
+                     r.still_10s, r.robots_succeeded, r.pallets_delivered);
       }
       std::fclose(out);
       ::_exit(0);
@@ -282,7 +287,8 @@ std::vector<Seed> run_seeds(const Scenario& scenario, std::uint64_t first, std::
     unsigned long long seed = 0;
     Seed s;
     while (in >> seed >> s.outcome >> s.time_s >> s.collisions >> s.min_clearance_m >>
-           s.robots_blocked >> s.waiting_time_s >> s.robots >> s.still_10s) {
+           s.robots_blocked >> s.waiting_time_s >> s.robots >> s.still_10s >> s.robots_succeeded >>
+           s.pallets_delivered) {
       s.seed = seed;
       all.push_back(s);
     }
@@ -706,6 +712,68 @@ TEST_P(OutcomeBarsFamilies, HundredUnseenSeedsGiveTheFamiliesTableCount) {
 
 INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeBarsFamilies, ::testing::ValuesIn(family_table()),
                          family_name);
+
+// README, "Unseen layouts": the hall family (issue #20), vpf with the defaults on seeds
+// 1000:1005, seeds nothing was shaped on. `hall`: one pallet a robot within 900 s; `hall_loop`:
+// the same halls as a continuous mission of 1,200 s (deliveries). The tolerance, 1 % of the
+// robots (of the deliveries for a loop), is for another libm: a hall of 1,000 robots is chaotic.
+struct HallSeed {
+  std::uint64_t seed;
+  int robots;
+  int delivered;  // hall: robots that delivered; hall_loop: pallets delivered
+};
+
+constexpr HallSeed kHallSeeds[] = {
+    {1000, 176, 175}, {1001, 861, 847}, {1002, 654, 622}, {1003, 806, 797}, {1004, 975, 847}};
+constexpr HallSeed kHallLoopSeeds[] = {
+    {1000, 176, 0}, {1001, 861, 0}, {1002, 654, 0}, {1003, 806, 0}, {1004, 975, 0}};
+// hall_loop seed 1000 cut at 300 s: the fast suite's prefix of the same run
+constexpr HallSeed kHallLoopPrefix = {1000, 176, 203};
+
+void expect_hall(const Seed& got, const HallSeed& want, bool loop) {
+  SCOPED_TRACE(want.seed);
+  EXPECT_EQ(got.robots, want.robots);
+  const int delivered = loop ? got.pallets_delivered : got.robots_succeeded;
+  const double tolerance = std::max(2.0, 0.01 * (loop ? want.delivered : want.robots));
+  EXPECT_NEAR(delivered, want.delivered, tolerance);
+  EXPECT_EQ(got.collisions, 0);
+  EXPECT_GE(got.min_clearance_m, kClearanceFloor);
+}
+
+TEST(OutcomeHall, TheSmallestReportedHallDeliversWhatTheReadmeSays) {
+  const HallSeed& h = kHallSeeds[0];
+  const std::vector<Seed> seeds = run_seeds(load_scenario("hall"), h.seed, h.seed + 1, 1);
+  ASSERT_EQ(seeds.size(), 1u);
+  expect_hall(seeds[0], h, false);
+}
+
+TEST(OutcomeHall, TheSmallestReportedLoopDeliversWhatTheReadmeSaysInItsFirstFiveMinutes) {
+  const std::vector<Seed> seeds =
+      run_seeds(load_scenario("hall_loop", {{"termination.t_max", "300"}}), kHallLoopPrefix.seed,
+                kHallLoopPrefix.seed + 1, 1);
+  ASSERT_EQ(seeds.size(), 1u);
+  expect_hall(seeds[0], kHallLoopPrefix, true);
+  // a loop runs its whole duration, and a robot still working that delivered succeeded
+  EXPECT_EQ(seeds[0].time_s, 300);
+  EXPECT_GT(seeds[0].pallets_delivered, seeds[0].robots);
+}
+
+TEST(OutcomeBarsHall, FiveUnseenHallsDeliverWhatTheReadmeSays) {
+  const std::vector<Seed> seeds = run_seeds(load_scenario("hall"), 1000, 1005, jobs());
+  ASSERT_EQ(seeds.size(), std::size(kHallSeeds));
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    expect_hall(seeds[k], kHallSeeds[k], false);
+  }
+}
+
+TEST(OutcomeBarsHall, FiveUnseenLoopsDeliverWhatTheReadmeSays) {
+  const std::vector<Seed> seeds = run_seeds(load_scenario("hall_loop"), 1000, 1005, jobs());
+  ASSERT_EQ(seeds.size(), std::size(kHallLoopSeeds));
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    expect_hall(seeds[k], kHallLoopSeeds[k], true);
+    EXPECT_EQ(seeds[k].time_s, 1200);
+  }
+}
 
 // README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with each of the scan
 // labels over seeds 0:100, the rest of the robot as it is by default (issue #19).

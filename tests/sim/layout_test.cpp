@@ -52,16 +52,17 @@ double segment_clearance(const Scenario& s, const Vec2d& a, const Vec2d& b) {
 }
 
 /// The invariants every family promises, on seeds 0..kSeeds.
-void expect_layout_invariants(const std::string& name) {
+void expect_layout_invariants(const std::string& name,
+                              const std::vector<std::pair<std::string, std::string>>& sets = {}) {
   SCOPED_TRACE(name);
-  const Scenario base = sim::load_scenario(name);
+  const Scenario base = sim::load_scenario(name, sets);
   ASSERT_NE(base.layout.family, LayoutSpec::Family::kNone);
   std::set<std::string> distinct;
   for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
     SCOPED_TRACE(seed);
     const Scenario s = sim::scenario_for_seed(base, seed);
     ASSERT_FALSE(s.robots.empty());
-    EXPECT_GT(s.obstacles.size(), base.obstacles.size());
+    EXPECT_GT(s.obstacles.size() + s.stations.size(), base.obstacles.size() + base.stations.size());
     const auto geoms = geoms_of(s);
     std::vector<std::pair<Vec2d, Vec2d>> pairs;
     const std::vector<Vec2d> targets = sim::route_targets(s);
@@ -94,6 +95,9 @@ void expect_layout_invariants(const std::string& name) {
     for (const auto& o : s.obstacles) {
       key += std::to_string(o.shape.center.x()) + "," + std::to_string(o.shape.center.y()) + ";";
     }
+    for (const auto& o : s.stations) {
+      key += std::to_string(o.shape.center.x()) + "," + std::to_string(o.shape.center.y()) + ";";
+    }
     distinct.insert(key + std::to_string(s.robots.front().start.x));
   }
   EXPECT_EQ(distinct.size(), kSeeds) << "every seed draws its own layout";
@@ -104,6 +108,86 @@ TEST(LayoutTest, EveryFamilyKeepsItsInvariantsOnEverySeed) {
        {"rooms", "maze", "corridor_traffic", "dead_ends", "rooms_formation", "maze_formation"}) {
     expect_layout_invariants(name);
   }
+  // halls of up to 120 robots (the route check of 40 halls of 1,000 would take a minute)
+  expect_layout_invariants("hall", {{"layout.robots", "[10, 120]"}});
+}
+
+TEST(LayoutTest, AHallGivesEveryRobotItsOwnDeliveryPointInTheDrawnFlow) {
+  const Scenario base = sim::load_scenario("hall", {{"layout.robots", "[40, 400]"}});
+  std::set<std::string> flows;
+  std::set<std::size_t> counts;
+  for (std::uint64_t seed = 0; seed < 24; ++seed) {
+    SCOPED_TRACE(seed);
+    const Scenario s = sim::scenario_for_seed(base, seed);
+    const std::size_t n = s.robots.size();
+    ASSERT_GE(n, 40u);
+    ASSERT_LE(n, 400u);
+    counts.insert(n);
+    // the hall is sized for its fleet: the world holds every station and every robot
+    double field_x0 = 1e9, field_x1 = -1e9, field_y0 = 1e9, field_y1 = -1e9;
+    for (const auto& st : s.stations) {
+      EXPECT_EQ(st.delivery_points.size(), 8u);
+      field_x0 = std::min(field_x0, st.shape.center.x());
+      field_x1 = std::max(field_x1, st.shape.center.x());
+      field_y0 = std::min(field_y0, st.shape.center.y());
+      field_y1 = std::max(field_y1, st.shape.center.y());
+    }
+    const Vec2d mid(0.5 * (field_x0 + field_x1), 0.5 * (field_y0 + field_y1));
+    std::set<std::pair<double, double>> points;
+    std::set<std::string> names;
+    int west = 0, far = 0;  // robots from the west dock; robots delivering to their far half
+    for (const auto& r : s.robots) {
+      EXPECT_TRUE(names.insert(r.name).second);
+      ASSERT_TRUE(r.has_goal);
+      const auto st = std::find_if(s.stations.begin(), s.stations.end(), [&](const auto& x) {
+        return x.name == r.station;
+      });
+      ASSERT_NE(st, s.stations.end()) << r.name;
+      EXPECT_NE(std::find(st->delivery_points.begin(), st->delivery_points.end(), r.goal),
+                st->delivery_points.end())
+          << r.name << ": its goal is a delivery point of its station";
+      EXPECT_TRUE(points.insert({r.goal.x(), r.goal.y()}).second) << r.name << " shares a point";
+      EXPECT_GT(r.start.x, s.world_min.x());
+      EXPECT_LT(r.start.x, s.world_max.x());
+      EXPECT_GT(r.start.y, s.world_min.y());
+      EXPECT_LT(r.start.y, s.world_max.y());
+      // docks are outside the station field
+      EXPECT_TRUE(r.start.x < field_x0 || r.start.x > field_x1 || r.start.y < field_y0 ||
+                  r.start.y > field_y1)
+          << r.name;
+      west += r.name[0] == 'W' ? 1 : 0;
+      switch (r.name[0]) {
+        case 'W':
+          far += r.goal.x() > mid.x() ? 1 : 0;
+          break;
+        case 'E':
+          far += r.goal.x() < mid.x() ? 1 : 0;
+          break;
+        case 'S':
+          far += r.goal.y() > mid.y() ? 1 : 0;
+          break;
+        default:
+          ASSERT_EQ(r.name[0], 'N') << r.name;
+          far += r.goal.y() < mid.y() ? 1 : 0;
+          break;
+      }
+    }
+    // the field's middle by its stations is not quite the generator's: a few points off
+    const double far_share = static_cast<double>(far) / static_cast<double>(n);
+    if (static_cast<std::size_t>(west) == n) {
+      flows.insert("one_way");  // one dock: everyone from the west, to the east half
+      EXPECT_GE(far_share, 0.85);
+    } else if (far_share > 0.85) {
+      flows.insert("crossing");  // every dock to its far half
+      EXPECT_GE(static_cast<std::size_t>(west), n / 4);
+    } else {
+      flows.insert("mixed");  // a station anywhere: about half in the far half
+      EXPECT_GT(far_share, 0.3);
+      EXPECT_LT(far_share, 0.7);
+    }
+  }
+  EXPECT_EQ(flows.size(), 3u) << "crossing, one_way and mixed all occur";
+  EXPECT_GE(counts.size(), 20u) << "the robot count is drawn per seed";
 }
 
 TEST(LayoutTest, AFixedLayoutIsItsOwnScenarioOfEverySeed) {

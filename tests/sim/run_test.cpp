@@ -606,6 +606,69 @@ TEST(RunTest, PaperTerminationStopsAllAtTheFirstDelivery) {
   EXPECT_GT(all.time_s, r.time_s + 10);
 }
 
+TEST(RunTest, AContinuousMissionLoopsDockStationDockUntilTheEnd) {
+  Scenario s = base();
+  s.termination.mode = Termination::Mode::kContinuous;
+  s.termination.t_max = 120;
+  s.robots.push_back(single("loop", 2, 2, 0, 8, 2));  // 6 m legs: a few round trips
+  s.robots.push_back(single("idle", 1, 7, 0, 0, 0));
+  s.robots.back().has_goal = false;  // nothing to carry
+  const SeedResult r = run_seed(s, 0);
+  // the run lasts its duration: an arrival is not an end
+  EXPECT_NEAR(r.time_s, 120.0, 1e-9);
+  const RobotResult& loop = r.robots[0];
+  EXPECT_EQ(loop.outcome, "success");
+  EXPECT_NEAR(loop.time_s, 120.0, 1e-9);
+  // 6 m at <= 0.4 m/s is >= 15 s a leg: at most 4 deliveries in 120 s, and it makes several
+  EXPECT_GE(loop.pallets_delivered, 3);
+  EXPECT_LE(loop.pallets_delivered, 4);
+  EXPECT_EQ(r.pallets_delivered, loop.pallets_delivered);
+  EXPECT_GT(loop.path_length_m, 6.0 * (2 * loop.pallets_delivered - 1) - 0.5);
+  // it stood at its station and back at its dock in turn
+  int at_station = 0, at_dock = 0;
+  bool last_at_station = false;
+  for (const auto& smp : r.trajectory) {
+    if (smp.robot != 0 || smp.status != "delivered") {
+      continue;
+    }
+    const bool station = std::hypot(smp.x_m - 8, smp.y_m - 2) < kLocalisedArrival;
+    const bool dock = std::hypot(smp.x_m - 2, smp.y_m - 2) < kLocalisedArrival;  // its start
+    EXPECT_TRUE(station || dock) << smp.time_s;
+    // station first, then dock and station in turn
+    EXPECT_TRUE(at_station + at_dock == 0 ? station : station != last_at_station) << smp.time_s;
+    at_station += station ? 1 : 0;
+    at_dock += dock ? 1 : 0;
+    last_at_station = station;
+  }
+  EXPECT_EQ(at_station, loop.pallets_delivered);
+  EXPECT_GE(at_dock, loop.pallets_delivered - 1);
+  // a robot without a task succeeds at once, as in every mission, and carries nothing
+  EXPECT_EQ(r.robots[1].outcome, "success");
+  EXPECT_EQ(r.robots[1].pallets_delivered, 0);
+  // a loop's robot that never arrives has delivered nothing: a timeout
+  s.robots.resize(1);
+  s.robots[0].goal = Vec2d(11.5, 7.5);
+  s.termination.t_max = 5;
+  const SeedResult none = run_seed(s, 0);
+  EXPECT_EQ(none.robots[0].outcome, "timeout");
+  EXPECT_EQ(none.pallets_delivered, 0);
+}
+
+TEST(RunTest, AContinuousMissionIsRefusedForFormationsAndRoutes) {
+  const auto message = [](const std::string& scenario, const std::string& controller) {
+    try {
+      (void)load_scenario(scenario, {{"termination.mode", "\"continuous\""}}, controller);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("transfer_1", "").find("termination.mode"), std::string::npos);
+  EXPECT_NE(message("transfer_1", "").find("is a follower"), std::string::npos);
+  EXPECT_NE(message("wall", "agv").find("no return route for controller 'agv'"), std::string::npos);
+  EXPECT_EQ(message("wall", "vpf"), "");
+}
+
 TEST(RunTest, FollowerInItsSlotBehindADeliveredLeaderSucceeds) {
   Scenario s = base();
   RobotSpec l = single("L", 6, 4, 0, 6, 4);  // starts on its goal

@@ -19,13 +19,15 @@ namespace vpf::sim::csv {
 // The columns of issues #5/#6 are a public contract: new ones are only ever appended
 // (waiting_time_s, robots_blocked / blocked: issue #8, see vpf::sim::RobotResult;
 // robots_circulation_failed / longest_still_s: issue #17; robots_delivered_fraction =
-// robots_succeeded / robots, empty without robots or for a crashed seed: issue #26).
+// robots_succeeded / robots, empty without robots or for a crashed seed: issue #26;
+// deliveries_per_hour = pallets_delivered x 3600 / time_s, a continuous mission's metric,
+// empty for a crashed seed or a run of no time: issue #20).
 inline constexpr std::string_view kSummaryCsvHeader =
     "seed,outcome,time_s,collisions,min_clearance_m,path_length_m,pallets_delivered,robots,"
     "robots_succeeded,robots_stuck,robots_collided,robots_timed_out,circulation_episodes,"
     "crash_reason,waiting_time_s,robots_blocked,robots_circulation_failed,"
-    "robots_delivered_fraction";
-inline constexpr std::size_t kSummaryCsvColumns = 18;
+    "robots_delivered_fraction,deliveries_per_hour";
+inline constexpr std::size_t kSummaryCsvColumns = 19;
 inline constexpr std::size_t kRobotsCsvColumns = 19;
 
 /// The summary row of a finished seed (without the newline). Times in whole ticks of `period`
@@ -64,6 +66,11 @@ inline std::string summary_row(const SeedResult& r, double period = 0) {
     row.empty();
   } else {
     row.num(static_cast<double>(succeeded) / static_cast<double>(r.robots.size()));
+  }
+  if (r.time_s > 0) {
+    row.num(static_cast<double>(r.pallets_delivered) * 3600.0 / r.time_s);
+  } else {
+    row.empty();
   }
   return row.line();
 }

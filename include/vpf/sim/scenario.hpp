@@ -224,7 +224,15 @@ struct ClutterSpec {
 /// walls, starts and goals inside the world; the scenario's robots are templates. A scenario
 /// of a family is named after it (`vpfsim --scenario rooms --seeds 1000:1100`).
 struct LayoutSpec {
-  enum class Family : std::uint8_t { kNone, kRooms, kMaze, kCorridorTraffic, kDeadEnds };
+  enum class Family : std::uint8_t { kNone, kRooms, kMaze, kCorridorTraffic, kDeadEnds, kHall };
+
+  /// hall: how robots' stations are chosen (a bit each in `flows`)
+  enum Flow : std::uint8_t {
+    kCrossing = 1,  ///< four docks, each delivering to the far half of the field
+    kOneWay = 2,    ///< one dock on the west wall, delivering to the east half
+    kMixed = 4,     ///< four docks, a station anywhere
+  };
+
   Family family = Family::kNone;
   double wall_thickness = 0.15;        ///< every drawn wall [m]
   double route_inflation = 0.3;        ///< a disc this size joins every start to its goal [m]
@@ -245,9 +253,14 @@ struct LayoutSpec {
   // dead_ends
   std::array<int, 2> pockets{1, 3};             ///< traps between start and goal
   std::array<double, 2> pocket_size{1.5, 3.5};  ///< width and depth of a trap [m]
+  // hall (robots: copies of the template, [100, 1000] unless the file says)
+  std::uint8_t flows = kCrossing | kOneWay | kMixed;  ///< the flows a seed draws from
+  std::array<double, 2> station_size{2.0, 4.0};       ///< a station's long side (short: half) [m]
+  std::array<double, 2> aisle_width{2.5, 4.0};        ///< between neighbouring stations [m]
+  double station_gaps = 0.15;                         ///< chance a station's place stays empty
 };
 
-/// "rooms", "maze", "corridor_traffic", "dead_ends" ("" for none).
+/// "rooms", "maze", "corridor_traffic", "dead_ends", "hall" ("" for none).
 inline const char* to_string(LayoutSpec::Family f) noexcept {
   switch (f) {
     case LayoutSpec::Family::kRooms:
@@ -258,10 +271,27 @@ inline const char* to_string(LayoutSpec::Family f) noexcept {
       return "corridor_traffic";
     case LayoutSpec::Family::kDeadEnds:
       return "dead_ends";
+    case LayoutSpec::Family::kHall:
+      return "hall";
     case LayoutSpec::Family::kNone:
       return "";
   }
   return "";
+}
+
+/// The names of the hall flows in `flows` (LayoutSpec::Flow bits), in the loader's order.
+inline std::vector<const char*> hall_flow_names(std::uint8_t flows) {
+  std::vector<const char*> out;
+  if ((flows & LayoutSpec::kCrossing) != 0) {
+    out.push_back("crossing");
+  }
+  if ((flows & LayoutSpec::kOneWay) != 0) {
+    out.push_back("one_way");
+  }
+  if ((flows & LayoutSpec::kMixed) != 0) {
+    out.push_back("mixed");
+  }
+  return out;
 }
 
 /// Per-seed randomization (method.md §5, issue #5).
@@ -273,8 +303,11 @@ struct Randomization {
 };
 
 /// How a run ends (method.md §5.3).
+/// kContinuous (issue #20): the run lasts t_max; each goal-seeking robot loops dock -> station
+/// -> dock, its dock being where it started: every arrival at its goal is one pallet delivered,
+/// every arrival back at its dock takes the next pallet to the same goal.
 struct Termination {
-  enum class Mode : std::uint8_t { kAll, kPaper };
+  enum class Mode : std::uint8_t { kAll, kPaper, kContinuous };
   Mode mode = Mode::kAll;
   double t_max = 200;            ///< [s], > 0
   double stuck_time = 20;        ///< still (< stuck_distance) this long and not done = stuck [s]
