@@ -42,7 +42,7 @@ if(VPF_BUILD_SIM)
   add_test(NAME full.outcome_families COMMAND outcome_tests --gtest_filter=*OutcomeBarsFamilies*)
   set_tests_properties(full.outcome_families PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # the hall family's five seeds of up to 1,000 robots, one pallet each and as a 1,200 s loop
-  # (issue #20): about 25 minutes on 2 cores
+  # (issue #20): about 36 minutes on 2 cores
   add_test(NAME full.outcome_hall COMMAND outcome_tests --gtest_filter=*OutcomeBarsHall*)
   set_tests_properties(full.outcome_hall PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)

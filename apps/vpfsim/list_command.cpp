@@ -72,6 +72,11 @@ std::string layout_parameters(const vpf::sim::LayoutSpec& L) {
         << range_text(L.aisle_width, "m") << ", station_gaps " << L.station_gaps;
       break;
     }
+    case F::kPeople:
+      o << " robots " << range_text(L.robots) << ", pedestrians " << range_text(L.pedestrians)
+        << ", walk_speed " << range_text(L.walk_speed, "m/s") << ", turn_time " << L.turn_time
+        << " s, turn_deg " << L.turn_deg;
+      break;
     case F::kNone:
       break;
   }

@@ -31,6 +31,7 @@ enum class Purpose : std::uint64_t {
   kChain = 8,         ///< a follower's measurements of chain candidates (issue #19)
   kPlacement = 9,     ///< load-time placement of free starts and goals on a map (issue #22)
   kLayout = 10,       ///< a procedural family's layout of a seed (issue #20)
+  kPedestrian = 11,   ///< a pedestrian's turns (the people family, issue #20)
 };
 
 /// Robot index used for streams that belong to the world rather than a robot.

@@ -96,6 +96,7 @@
 #include "common/rng.hpp"
 #include "run/amr.hpp"
 #include "run/mission.hpp"
+#include "run/people.hpp"
 #include "run/radio.hpp"
 #include "run/robot_model.hpp"
 #include "run/workers.hpp"
@@ -244,6 +245,7 @@ struct Simulation::Impl {
   long max_ticks = 0;
   std::vector<Pose2d> starts;
   std::unique_ptr<World> world;
+  std::unique_ptr<People> people;     ///< the pedestrians (the people family), else empty
   std::unique_ptr<AmrMaps> amr_maps;  ///< the plant's map for controller "amr" (issue #23)
   std::vector<Bot> bots;
   std::vector<std::unique_ptr<Manager>> managers;
@@ -336,6 +338,7 @@ struct Simulation::Impl {
       placed.robots[i].start = starts[i];
     }
     world = std::make_unique<World>(placed, clutter);
+    people = std::make_unique<People>(scenario, seed);
   }
 
   /// Index of the robot called `name` other than `self`, or -1.
@@ -408,8 +411,9 @@ struct Simulation::Impl {
         }
         if (b.spec->controller == "amr" && b.spec->has_goal) {
           if (!amr_maps) {
-            amr_maps =
-                std::make_unique<AmrMaps>(world->geoms(), scenario.world_min, scenario.world_max);
+            // the plant's map is its floor: pedestrians are not on it
+            amr_maps = std::make_unique<AmrMaps>(people->empty() ? world->geoms() : people->walls(),
+                                                 scenario.world_min, scenario.world_max);
           }
           const double r = b.params.radius, stop = b.params.c_stop;
           b.amr = std::make_unique<AmrNavigator>(
@@ -931,6 +935,7 @@ struct Simulation::Impl {
     }
     t = static_cast<double>(tick) * tc;
     apply_events();
+    people->walk(*world, t, tc);
     goal_delivered_now = false;
     tick_radio();
     for (auto& b : bots) {

@@ -338,6 +338,12 @@ std::string render(const Scenario& sc) {
       reals("aisle_width", L.aisle_width);
       e.num("station_gaps", L.station_gaps);
     }
+    if (L.family == LayoutSpec::Family::kPeople) {
+      ints("pedestrians", L.pedestrians);
+      reals("walk_speed", L.walk_speed);
+      e.num("turn_time", L.turn_time);
+      e.num("turn_deg", L.turn_deg);
+    }
   }
   const Randomization& z = sc.randomization;
   e.section("[randomization]");

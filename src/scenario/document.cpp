@@ -471,9 +471,10 @@ void Builder::read_layout(Tab& top) {
   Tab t(ctx, it->table(), "layout");
   LayoutSpec& L = sc.layout;
   using F = LayoutSpec::Family;
-  const F families[] = {F::kRooms, F::kMaze, F::kCorridorTraffic, F::kDeadEnds, F::kHall};
-  L.family =
-      families[t.need("family").choice({"rooms", "maze", "corridor_traffic", "dead_ends", "hall"})];
+  const F families[] = {F::kRooms,    F::kMaze, F::kCorridorTraffic,
+                        F::kDeadEnds, F::kHall, F::kPeople};
+  L.family = families[t.need("family").choice(
+      {"rooms", "maze", "corridor_traffic", "dead_ends", "hall", "people"})];
   if (auto d = t.get("wall_thickness")) {
     L.wall_thickness = positive(*d);
     d->require(L.wall_thickness >= 0.02 && L.wall_thickness <= 1,
@@ -580,10 +581,29 @@ void Builder::read_layout(Tab& top) {
         d->require(L.station_gaps <= 0.5, "must be at most 0.5, got " + fmt(L.station_gaps));
       }
       break;
+    case F::kPeople:
+      L.robots = {1, 6};
+      if (auto d = t.get("robots")) {
+        L.robots = int_range(*d, 1, 40);
+      }
+      if (auto d = t.get("pedestrians")) {
+        L.pedestrians = int_range(*d, 0, 100);
+      }
+      if (auto d = t.get("walk_speed")) {
+        L.walk_speed = real_range(*d, 0, 3);
+      }
+      if (auto d = t.get("turn_time")) {
+        L.turn_time = positive(*d);
+      }
+      if (auto d = t.get("turn_deg")) {
+        L.turn_deg = non_negative(*d);
+        d->require(L.turn_deg <= 180, "must be in [0, 180] deg, got " + fmt(L.turn_deg));
+      }
+      break;
     case F::kNone:
       break;
   }
-  if (L.family != F::kCorridorTraffic && L.family != F::kHall) {
+  if (L.family != F::kCorridorTraffic && L.family != F::kHall && L.family != F::kPeople) {
     if (auto d = t.get("followers")) {
       L.followers = int_range(*d, 0, followers);
     }

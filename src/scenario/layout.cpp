@@ -39,6 +39,7 @@ struct Draw {
   std::vector<RobotSpec> robots;
   std::vector<Station> stations;
   std::optional<Vec2d> world_max;
+  std::vector<Pedestrian> pedestrians;
 };
 
 int draw_int(Rng& rng, const std::array<int, 2>& r) {
@@ -127,6 +128,23 @@ std::vector<int> bfs(const std::vector<std::vector<int>>& adj, int from) {
     }
   }
   return d;
+}
+
+/// The file's first robot that is not a follower: the template a family copies (nullptr when
+/// there is none; the loader requires one).
+const RobotSpec* template_robot(const Scenario& sc) {
+  const auto t = std::find_if(sc.robots.begin(), sc.robots.end(), [](const RobotSpec& r) {
+    return r.role != RobotSpec::Role::kFollower;
+  });
+  return t == sc.robots.end() ? nullptr : &*t;
+}
+
+/// Fisher-Yates shuffle from `rng`.
+template <class T>
+void shuffle(std::vector<T>& v, Rng& rng) {
+  for (std::size_t k = v.size(); k > 1; --k) {
+    std::swap(v[k - 1], v[rng.bounded(k)]);
+  }
 }
 
 /// Picks uniformly among the indices where `ok` holds; -1 when none does.
@@ -287,9 +305,7 @@ std::optional<Draw> draw_rooms(const Scenario& sc, Rng& rng) {
   };
   std::vector<std::size_t> order(pairs.size());
   std::iota(order.begin(), order.end(), 0);
-  for (std::size_t k = order.size(); k > 1; --k) {
-    std::swap(order[k - 1], order[rng.bounded(k)]);
-  }
+  shuffle(order, rng);
   std::vector<bool> door(pairs.size(), false);
   std::vector<std::vector<int>> adj(static_cast<std::size_t>(n));
   for (std::size_t k : order) {
@@ -535,13 +551,7 @@ std::optional<Draw> draw_corridor_traffic(const Scenario& sc, Rng& rng) {
   }
   // robots: half start in the west bay and park in the east one, half the other way; a bay's
   // places are a grid, none in front of the corridor's mouth
-  const RobotSpec* tmpl = nullptr;
-  for (const RobotSpec& r : sc.robots) {
-    if (r.role != RobotSpec::Role::kFollower) {
-      tmpl = &r;
-      break;
-    }
-  }
+  const RobotSpec* tmpl = template_robot(sc);
   if (tmpl == nullptr) {
     return std::nullopt;
   }
@@ -558,9 +568,7 @@ std::optional<Draw> draw_corridor_traffic(const Scenario& sc, Rng& rng) {
         }
       }
     }
-    for (std::size_t k = p.size(); k > 1; --k) {
-      std::swap(p[k - 1], p[rng.bounded(k)]);
-    }
+    shuffle(p, rng);
     return p;
   };
   std::vector<Vec2d> west = places(lo.x(), x0, line.front().y());
@@ -708,9 +716,10 @@ std::vector<Pose2d> dock_poses(int count, int across, double a0, double front, d
 
 std::optional<Draw> draw_hall(const Scenario& sc, Rng& rng) {
   const LayoutSpec& L = sc.layout;
-  const auto tmpl = std::find_if(sc.robots.begin(), sc.robots.end(), [](const RobotSpec& r) {
-    return r.role != RobotSpec::Role::kFollower;
-  });
+  const RobotSpec* tmpl = template_robot(sc);
+  if (tmpl == nullptr) {
+    return std::nullopt;
+  }
   const int n = draw_int(rng, L.robots);
   const std::vector<const char*> flows = hall_flow_names(L.flows);
   const std::string flow = flows[rng.bounded(flows.size())];
@@ -841,6 +850,86 @@ std::optional<Draw> draw_hall(const Scenario& sc, Rng& rng) {
   return out;
 }
 
+// ---- people ----
+
+/// Robots' places across the hall from its walls: starts 1.0 m, goals 1.8 m in [m].
+constexpr double kStartInset = 1.0, kGoalInset = 1.8;
+/// Pedestrians start this far from the west and east walls, clear of the robots' places [m].
+constexpr double kPeopleInset = 2.6;
+
+std::optional<Draw> draw_people(const Scenario& sc, Rng& rng) {
+  const LayoutSpec& L = sc.layout;
+  const Vec2d lo = sc.world_min;
+  const Vec2d hi = sc.world_max;
+  const RobotSpec* tmpl = template_robot(sc);
+  if (tmpl == nullptr) {
+    return std::nullopt;
+  }
+  // robots: half from each side to the other, on distinct places of a 1 m grid along y
+  const int n = draw_int(rng, L.robots);
+  const int n_west = (n + 1) / 2;
+  const int slots = static_cast<int>(std::floor((hi.y() - lo.y() - 2.0) / 1.0)) + 1;
+  if (slots < n) {
+    return std::nullopt;
+  }
+  const auto shuffled = [&] {
+    std::vector<int> s(static_cast<std::size_t>(slots));
+    std::iota(s.begin(), s.end(), 0);
+    shuffle(s, rng);
+    return s;
+  };
+  const std::vector<int> west_starts = shuffled(), east_starts = shuffled();
+  const std::vector<int> west_goals = shuffled(), east_goals = shuffled();
+  Draw out;
+  for (int k = 0; k < n; ++k) {
+    const bool from_west = k < n_west;
+    const auto i = static_cast<std::size_t>(from_west ? k : k - n_west);
+    const double ys = lo.y() + 1.0 + (from_west ? west_starts[i] : east_starts[i]);
+    const double yg = lo.y() + 1.0 + (from_west ? east_goals[i] : west_goals[i]);
+    RobotSpec r = *tmpl;
+    r.name = "R" + std::to_string(k);
+    r.station.clear();
+    r.has_goal = true;
+    r.start =
+        from_west ? Pose2d{lo.x() + kStartInset, ys, 0.0} : Pose2d{hi.x() - kStartInset, ys, kPi};
+    r.goal = from_west ? Vec2d(hi.x() - kGoalInset, yg) : Vec2d(lo.x() + kGoalInset, yg);
+    out.robots.push_back(r);
+  }
+  // pedestrians: anywhere between the robots' places, clear of the file's obstacles and of
+  // each other, each with its own heading and speed
+  const std::vector<StaticGeom> geoms = scenario_geoms(sc);
+  const int people = draw_int(rng, L.pedestrians);
+  constexpr double kRadius = 0.25;
+  for (int k = 0; k < people; ++k) {
+    bool placed = false;
+    for (int attempt = 0; attempt < 100 && !placed; ++attempt) {
+      const Vec2d p =
+          point_in(rng, lo + Vec2d(kPeopleInset, 0), hi - Vec2d(kPeopleInset, 0), kRadius + 0.35);
+      placed =
+          std::all_of(geoms.begin(), geoms.end(),
+                      [&](const StaticGeom& g) {
+                        return disc_clearance(g, p, kRadius) >= 0.2;
+                      }) &&
+          std::all_of(out.pedestrians.begin(), out.pedestrians.end(), [&](const Pedestrian& o) {
+            return (o.start - p).norm() >= o.radius + kRadius + 0.3;
+          });
+      if (placed) {
+        Pedestrian q;
+        q.name = "layout_person_" + std::to_string(k);
+        q.start = p;
+        q.heading = rng.uniform(-kPi, kPi);
+        q.speed = draw_real(rng, L.walk_speed);
+        q.radius = kRadius;
+        out.pedestrians.push_back(q);
+      }
+    }
+    if (!placed) {
+      return std::nullopt;
+    }
+  }
+  return out;
+}
+
 std::optional<Draw> draw_family(const Scenario& sc, Rng& rng) {
   switch (sc.layout.family) {
     case LayoutSpec::Family::kRooms:
@@ -853,6 +942,8 @@ std::optional<Draw> draw_family(const Scenario& sc, Rng& rng) {
       return draw_dead_ends(sc, rng);
     case LayoutSpec::Family::kHall:
       return draw_hall(sc, rng);
+    case LayoutSpec::Family::kPeople:
+      return draw_people(sc, rng);
     case LayoutSpec::Family::kNone:
       break;
   }
@@ -889,6 +980,15 @@ Scenario scenario_for_seed(const Scenario& scenario, std::uint64_t seed) {
       geoms.push_back(make_geom(s.shape));
       out.stations.push_back(std::move(s));
     }
+    for (const Pedestrian& q : d->pedestrians) {  // where each stands at the start
+      Shape c;
+      c.kind = Shape::Kind::kCircle;
+      c.center = q.start;
+      c.radius = q.radius;
+      out.obstacles.push_back({q.name, c});
+      geoms.push_back(make_geom(c));
+    }
+    out.pedestrians = std::move(d->pedestrians);
     if (!robots_fit(out, geoms, out.robots)) {
       continue;
     }

@@ -296,6 +296,25 @@ bool World::move_obstacle(const std::string& name, const Vec2d& to) {
   return true;
 }
 
+void World::move_obstacles(const std::vector<std::pair<std::string, Vec2d>>& moves) {
+  if (moves.empty()) {
+    return;
+  }
+  for (const auto& [name, to] : moves) {
+    const int k = find(name);
+    if (k < 0 || named_[static_cast<std::size_t>(k)].body == nullptr) {
+      continue;
+    }
+    auto& o = named_[static_cast<std::size_t>(k)];
+    o.shape = moved(o.shape, to);
+    o.body->SetTransform(to_b2(body_origin(o.shape)), o.body->GetAngle());
+    geoms_[static_cast<std::size_t>(o.geom)] = make_geom(o.shape);
+    update_scanners(o.geom);
+  }
+  index_.build(geoms_);
+  sync();
+}
+
 bool World::remove_obstacle(const std::string& name) {
   const int k = find(name);
   if (k < 0 || named_[static_cast<std::size_t>(k)].body == nullptr) {

@@ -14,6 +14,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <vpf/scan.hpp>
@@ -102,6 +103,10 @@ class World {
   /// Moves a named obstacle so that its centre (box/circle centre, vertex mean of a polygon
   /// or segment) is at `to`; false if unknown.
   bool move_obstacle(const std::string& name, const Vec2d& to);
+
+  /// Moves several named obstacles at once (one index rebuild): the pedestrians of a tick.
+  /// Unknown names are skipped.
+  void move_obstacles(const std::vector<std::pair<std::string, Vec2d>>& moves);
 
   /// Removes a named obstacle; false if unknown.
   bool remove_obstacle(const std::string& name);

@@ -592,9 +592,15 @@ TEST(CompareTest, CountsCirculationFailuresAndTheMethodsStuckRule) {
     }
     recs.push_back(*vpfsim::parse_record(vpfsim::make_record({"h", "", ""}, r)));
   }
-  const vpfsim::PairStats p =
+  vpfsim::PairStats p =
       vpfsim::pair_stats("s", "c", vpfsim::assemble_summary(recs), vpfsim::assemble_robots(recs));
   EXPECT_EQ(p.seeds, 4);
+  // one pallet in 10 + 0.1 k s in seed k
+  double per_hour = 0;
+  for (int k = 0; k < 4; ++k) {
+    per_hour += 3600.0 / (10.0 + 0.1 * k) / 4;
+  }
+  EXPECT_NEAR(p.deliveries_per_hour_mean, per_hour, 1e-9);
   EXPECT_EQ(p.successes, 3);
   EXPECT_EQ(p.outcomes.at("circulation_failed"), 1);
   EXPECT_EQ(p.still_runs, 1);
@@ -612,6 +618,13 @@ TEST(CompareTest, CountsCirculationFailuresAndTheMethodsStuckRule) {
                           "successes_method_stuck,method_stuck_low95,method_stuck_high95"),
             std::string::npos);
   EXPECT_NE(vpfsim::compare_md({p}, "").find("circulation_failed 1"), std::string::npos);
+  // deliveries per hour: always in the CSV, in the Markdown only for a continuous mission
+  EXPECT_NE(lines[0].find(",method_stuck_high95,deliveries_per_hour_mean"), std::string::npos);
+  EXPECT_EQ(vpfsim::compare_md({p}, "").find("deliveries / h"), std::string::npos);
+  p.continuous = true;
+  const std::string md = vpfsim::compare_md({p}, "");
+  EXPECT_NE(md.find("| deliveries / h |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find(" | 355 |\n"), std::string::npos) << md;
 }
 
 TEST(HashTest, Fnv1a64KnownVectors) {

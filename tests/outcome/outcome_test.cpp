@@ -679,6 +679,13 @@ const std::vector<FamilyCell>& family_table() {
       {"dead_ends", "vpf-memory", 94},
       {"rooms_formation", "vpf-memory", 69},
       {"maze_formation", "vpf-memory", 65},
+      {"people", "vpf", 100},
+      {"people", "vpf-memory", 100},
+      {"people", "vpf-reactive", 100},
+      {"people", "dwa", 100},
+      {"people", "vfh", 100},
+      {"people", "orca", 100},
+      {"people", "amr", 100},
   };
   return cells;
 }
@@ -726,7 +733,7 @@ struct HallSeed {
 constexpr HallSeed kHallSeeds[] = {
     {1000, 176, 175}, {1001, 861, 847}, {1002, 654, 622}, {1003, 806, 797}, {1004, 975, 847}};
 constexpr HallSeed kHallLoopSeeds[] = {
-    {1000, 176, 0}, {1001, 861, 0}, {1002, 654, 0}, {1003, 806, 0}, {1004, 975, 0}};
+    {1000, 176, 850}, {1001, 861, 3458}, {1002, 654, 1011}, {1003, 806, 1322}, {1004, 975, 1342}};
 // hall_loop seed 1000 cut at 300 s: the fast suite's prefix of the same run
 constexpr HallSeed kHallLoopPrefix = {1000, 176, 203};
 

@@ -19,6 +19,7 @@
 #include <vpf/sim/scenario.hpp>
 
 #include "run/mission.hpp"
+#include "run/people.hpp"
 #include "scenario/clutter.hpp"
 #include "world/clearance.hpp"
 
@@ -110,6 +111,94 @@ TEST(LayoutTest, EveryFamilyKeepsItsInvariantsOnEverySeed) {
   }
   // halls of up to 120 robots (the route check of 40 halls of 1,000 would take a minute)
   expect_layout_invariants("hall", {{"layout.robots", "[10, 120]"}});
+  expect_layout_invariants("people");
+}
+
+TEST(LayoutTest, PeopleWalkWithoutSteppingIntoAnythingAndTheLaserSeesThem) {
+  const Scenario base = sim::load_scenario("people");
+  std::set<std::size_t> counts;
+  for (std::uint64_t seed = 0; seed < kSeeds; ++seed) {
+    const Scenario s = sim::scenario_for_seed(base, seed);
+    counts.insert(s.pedestrians.size());
+    EXPECT_GE(s.pedestrians.size(), 4u);
+    EXPECT_LE(s.pedestrians.size(), 12u);
+    for (const auto& q : s.pedestrians) {
+      EXPECT_GE(q.speed, 0.8);
+      EXPECT_LE(q.speed, 1.4);
+      // each is the obstacle of its name
+      EXPECT_EQ(std::count_if(s.obstacles.begin(), s.obstacles.end(),
+                              [&](const sim::Obstacle& o) {
+                                return o.name == q.name && o.shape.center == q.start;
+                              }),
+                1);
+    }
+  }
+  EXPECT_GE(counts.size(), 6u) << "the number of pedestrians is drawn per seed";
+
+  // seed 3 stepped: every pedestrian walks, never within the margin of a wall, a robot or
+  // another pedestrian (robots may close in after the pedestrians' step: half a tick of
+  // v_max), and the robots' lasers return from them
+  const Scenario s = sim::scenario_for_seed(base, 3);
+  sim::Simulation sim(base, 3);
+  Scenario walls = s;
+  walls.obstacles.erase(std::remove_if(walls.obstacles.begin(), walls.obstacles.end(),
+                                       [](const sim::Obstacle& o) {
+                                         return o.name.rfind("layout_person_", 0) == 0;
+                                       }),
+                        walls.obstacles.end());
+  const auto wall_geoms = geoms_of(walls);
+  std::vector<double> walked(s.pedestrians.size(), 0.0);
+  std::vector<Vec2d> last;
+  for (const auto& q : s.pedestrians) {
+    last.push_back(q.start);
+  }
+  int returns_from_people = 0;
+  for (int tick = 0; tick < 300 && !sim.finished(); ++tick) {
+    const auto& obs = sim.observe();
+    const sim::World& w = sim.world();
+    for (std::size_t k = 0; k < s.pedestrians.size(); ++k) {
+      const sim::Shape* shape = w.obstacle_shape(s.pedestrians[k].name);
+      ASSERT_NE(shape, nullptr);
+      const Vec2d p = shape->center;
+      const double r = shape->radius;
+      walked[k] += (p - last[k]).norm();
+      EXPECT_LE((p - last[k]).norm(), s.pedestrians[k].speed * 0.1 + 1e-9);
+      last[k] = p;
+      for (const auto& g : wall_geoms) {
+        EXPECT_GE(sim::disc_clearance(g, p, r), sim::kPedestrianMargin - 1e-9) << tick;
+      }
+      for (std::size_t j = 0; j < k; ++j) {
+        EXPECT_GE((w.obstacle_shape(s.pedestrians[j].name)->center - p).norm(),
+                  2 * r + sim::kPedestrianMargin - 1e-9);
+      }
+      for (int i = 0; i < w.robot_count(); ++i) {
+        EXPECT_GT((w.robot_pose(i).position() - p).norm(), r + w.robot_radius(i)) << tick;
+      }
+    }
+    for (const auto& o : obs) {
+      if (o.done) {
+        continue;
+      }
+      const sim::Pose2d& pose = w.robot_pose(o.robot);
+      for (int k = 0; k < o.scan.count; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        if (!(o.scan.range[ku] < o.scan.range_max)) {
+          continue;
+        }
+        const double a = pose.theta + o.scan.angle[ku];
+        const Vec2d hit = pose.position() + o.scan.range[ku] * Vec2d(std::cos(a), std::sin(a));
+        for (const auto& q : s.pedestrians) {
+          const double d = (w.obstacle_shape(q.name)->center - hit).norm() - q.radius;
+          returns_from_people += std::abs(d) < 0.15 ? 1 : 0;  // noise and localisation
+        }
+      }
+    }
+    sim.step();
+  }
+  for (std::size_t k = 0; k < walked.size(); ++k) {
+    EXPECT_GT(walked[k], 2.0) << s.pedestrians[k].name << " walks";
+  }
+  EXPECT_GT(returns_from_people, 100);
 }
 
 TEST(LayoutTest, AHallGivesEveryRobotItsOwnDeliveryPointInTheDrawnFlow) {

@@ -65,6 +65,19 @@ struct Obstacle {
   Shape shape;
 };
 
+/// A pedestrian of the `people` family (issue #20): a disc walking at a constant speed with
+/// random turns (LayoutSpec::turn_time, turn_deg). The world holds it as the circle obstacle
+/// `name`, moved every control tick, so a robot senses it with its laser like anything else
+/// and a contact is a collision. It never steps within 0.1 m of a robot, another pedestrian or
+/// a wall: blocked, it stands and turns to a new random heading.
+struct Pedestrian {
+  std::string name;      ///< its obstacle's name (layout_person_N)
+  Vec2d start{0, 0};     ///< [m]
+  double heading = 0;    ///< at the start [rad]
+  double speed = 1.0;    ///< [m/s]
+  double radius = 0.25;  ///< [m]
+};
+
 /// An assembly station: an obstacle with delivery points next to it.
 struct Station {
   std::string name;
@@ -224,7 +237,15 @@ struct ClutterSpec {
 /// walls, starts and goals inside the world; the scenario's robots are templates. A scenario
 /// of a family is named after it (`vpfsim --scenario rooms --seeds 1000:1100`).
 struct LayoutSpec {
-  enum class Family : std::uint8_t { kNone, kRooms, kMaze, kCorridorTraffic, kDeadEnds, kHall };
+  enum class Family : std::uint8_t {
+    kNone,
+    kRooms,
+    kMaze,
+    kCorridorTraffic,
+    kDeadEnds,
+    kHall,
+    kPeople
+  };
 
   /// hall: how robots' stations are chosen (a bit each in `flows`)
   enum Flow : std::uint8_t {
@@ -258,9 +279,14 @@ struct LayoutSpec {
   std::array<double, 2> station_size{2.0, 4.0};       ///< a station's long side (short: half) [m]
   std::array<double, 2> aisle_width{2.5, 4.0};        ///< between neighbouring stations [m]
   double station_gaps = 0.15;                         ///< chance a station's place stays empty
+  // people (robots: copies of the template, [1, 6] unless the file says)
+  std::array<int, 2> pedestrians{4, 12};       ///< people walking in the hall
+  std::array<double, 2> walk_speed{0.8, 1.4};  ///< a pedestrian's constant speed [m/s]
+  double turn_time = 2.0;                      ///< mean time between turns (exponential) [s]
+  double turn_deg = 45;                        ///< standard deviation of a turn [deg]
 };
 
-/// "rooms", "maze", "corridor_traffic", "dead_ends", "hall" ("" for none).
+/// "rooms", "maze", "corridor_traffic", "dead_ends", "hall", "people" ("" for none).
 inline const char* to_string(LayoutSpec::Family f) noexcept {
   switch (f) {
     case LayoutSpec::Family::kRooms:
@@ -273,6 +299,8 @@ inline const char* to_string(LayoutSpec::Family f) noexcept {
       return "dead_ends";
     case LayoutSpec::Family::kHall:
       return "hall";
+    case LayoutSpec::Family::kPeople:
+      return "people";
     case LayoutSpec::Family::kNone:
       return "";
   }
@@ -399,6 +427,8 @@ struct Scenario {
   MapSpec map;  ///< a floor plan (issue #22), traced into static geometry
   std::vector<Obstacle> obstacles;
   std::vector<Station> stations;
+  /// walking obstacles (the `people` family): each is also the obstacle of its name
+  std::vector<Pedestrian> pedestrians;
   std::vector<RobotSpec> robots;   ///< leaders before their followers
   std::vector<WorldEvent> events;  ///< sorted by time
   ClutterSpec clutter;
