@@ -269,8 +269,9 @@ class GoalController {
       w_o *= r * r;
     }
     const bool traffic = in_traffic(robot, dt);
-    if (p.escape && escape_.update(pose, g, rho_g, to_go, way, f_g, scan,
-                                   field_.clusters(work.field), obs, traffic, dt, p, info_, a, o)) {
+    if (p.escape &&
+        escape_.update(pose, g, rho_g, to_go, way, f_g, scan, field_.clusters(work.field), obs,
+                       traffic, dt, p, info_, a, o, work.directions)) {
       mode = Mode::kCirculate;
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;

@@ -10,6 +10,7 @@
 
 #include <vpf/detail/dwa.hpp>
 #include <vpf/detail/obstacles.hpp>
+#include <vpf/detail/rays.hpp>
 #include <vpf/detail/robots.hpp>
 
 namespace vpf {
@@ -29,7 +30,8 @@ template <class T, int MaxRays, int MaxClusters = 32>
 struct Workspace {
   detail::FieldScratch<T, MaxRays, MaxClusters> field{};
   detail::StationaryScratch<T, MaxRays> stationary{};
-  detail::ScanPoints<T, MaxRays> points;  ///< DWA's returns in reach (filled by each step)
+  detail::ScanPoints<T, MaxRays> points;           ///< DWA's returns in reach (filled by each step)
+  detail::RayDirections<T, MaxRays> directions{};  ///< the rays' unit vectors, robot frame
 };
 
 /// Where a controller's Workspace lives.

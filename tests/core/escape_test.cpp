@@ -323,6 +323,37 @@ TYPED_TEST(EscapeTyped, LargerBoxNearTheBackOfTheUIsEscaped) {
 // the goal is blocked by a return within radius + c_ref of its line, and ends where the disc
 // of that radius touches it; a return beside the run, or none at all, leaves it free to the
 // sensor's range; an invalid ray makes it 0 (nothing is known).
+// The directions a workspace keeps between scans are unit(angle) bit for bit, for whatever
+// scan comes: the same laser again, another one, fewer rays and more (issue #21).
+TYPED_TEST(EscapeTyped, RayDirectionsAreThoseOfEachScansOwnAngles) {
+  using T = TypeParam;
+  detail::RayDirections<T, 8> dirs;
+  const auto expect_exact = [&](const RayScan<T, 8>& scan) {
+    const Vec2<T>* d = dirs.of(scan);
+    for (int k = 0; k < scan.count; ++k) {
+      const Vec2<T> want = unit(scan.angle[static_cast<std::size_t>(k)]);
+      EXPECT_EQ(d[k].x(), want.x()) << k;
+      EXPECT_EQ(d[k].y(), want.y()) << k;
+    }
+  };
+  RayScan<T, 8> a;
+  for (int k = 0; k < 6; ++k) {
+    ASSERT_TRUE(a.push_back(T(0.5) * T(k) - T(1), T(1), HitClass::kStatic));
+  }
+  expect_exact(a);
+  expect_exact(a);
+  RayScan<T, 8> b;  // other angles, fewer rays
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(b.push_back(T(0.3) * T(k) + T(2), T(1), HitClass::kStatic));
+  }
+  expect_exact(b);
+  RayScan<T, 8> c = a;  // back to more rays; one angle nudged by an ulp, one to -0
+  c.angle[2] = std::nextafter(c.angle[2], T(10));
+  c.angle[4] = -T(0);
+  expect_exact(c);
+  expect_exact(a);
+}
+
 TYPED_TEST(EscapeTyped, CorridorReachStopsAtTheFirstReturnWithinTheRobotsWidth) {
   using T = TypeParam;
   const Params<T> p = default_params<T>();
@@ -330,26 +361,27 @@ TYPED_TEST(EscapeTyped, CorridorReachStopsAtTheFirstReturnWithinTheRobotsWidth) 
   const Vec2<T> goal_dir(T(1), T(0));
   RayScan<T, 8> scan;
   scan.range_max = T(5);
+  detail::RayDirections<T, 8> dirs;  // as the controller's workspace has them
   const T half = p.radius + p.c_ref;
   ASSERT_TRUE(scan.push_back(T(0), T(5), HitClass::kNone));
-  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, dirs.of(scan), p)),
               double(scan.range_max - p.radius), 1e-6);
   // beside the run: 2 m ahead, 0.1 m more than the half width off the line
   const T off = half + T(0.1);
   ASSERT_TRUE(scan.push_back(std::atan2(off, T(2)), std::hypot(off, T(2)), HitClass::kStatic));
-  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, dirs.of(scan), p)),
               double(scan.range_max - p.radius), 1e-5);
   // in the way: 3 m ahead, 0.1 m off the line; the disc touches it that much before
   ASSERT_TRUE(
       scan.push_back(std::atan2(T(0.1), T(3)), std::hypot(T(0.1), T(3)), HitClass::kStatic));
-  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, dirs.of(scan), p)),
               3.0 - std::sqrt(double(half * half) - 0.01), 1e-4);
   // behind the robot: no matter
   ASSERT_TRUE(scan.push_back(T(3), T(0.5), HitClass::kStatic));
-  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, p)),
+  EXPECT_NEAR(double(detail::goal_corridor_reach(pose, goal_dir, scan, dirs.of(scan), p)),
               3.0 - std::sqrt(double(half * half) - 0.01), 1e-4);
   ASSERT_TRUE(scan.push_back(T(-1), std::numeric_limits<T>::quiet_NaN(), HitClass::kStatic));
-  EXPECT_EQ(detail::goal_corridor_reach(pose, goal_dir, scan, p), T(0));
+  EXPECT_EQ(detail::goal_corridor_reach(pose, goal_dir, scan, dirs.of(scan), p), T(0));
 }
 
 // Two rooms joined by a door at the bottom of the wall between them, the goal in the open

@@ -10,3 +10,5 @@ template bool vpf::detail::ray_range(const vpf::RayScan<double, 360>&, int, doub
                                      bool&) noexcept;
 template vpf::Status vpf::detail::check_scan(const vpf::RayScan<float, 64>&) noexcept;
 template vpf::Status vpf::detail::check_scan(const vpf::RayScan<double, 360>&) noexcept;
+template class vpf::detail::RayDirections<float, 64>;
+template class vpf::detail::RayDirections<double, 360>;

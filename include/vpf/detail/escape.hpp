@@ -54,10 +54,11 @@ bool goal_ray_free(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, const RaySca
 /// How far the robot can drive straight toward the goal before a disc of radius + c_ref meets
 /// a return of this scan [m] (range_max - radius when nothing is in the way; 0 when a ray is
 /// invalid). The visibility half of the leave rule: from the wall the robot sees the way to
-/// the goal free and drives there (docs/method-extensions.md).
+/// the goal free and drives there (docs/method-extensions.md). `dir`: the rays' directions in
+/// the robot frame (RayDirections::of(scan)).
 template <class T, int N>
 T goal_corridor_reach(const Pose2<T>& pose, const Vec2<T>& g, const RayScan<T, N>& scan,
-                      const Params<T>& p) noexcept {
+                      const Vec2<T>* dir, const Params<T>& p) noexcept {
   const Vec2<T> d = unit(wrap(std::atan2(g.y(), g.x()) - pose.theta));
   const T half = p.radius + p.c_ref;
   T reach = scan.range_max - p.radius;
@@ -70,7 +71,7 @@ T goal_corridor_reach(const Pose2<T>& pose, const Vec2<T>& g, const RayScan<T, N
     if (!has_return) {
       continue;
     }
-    const Vec2<T> q = r * unit(scan.angle[static_cast<std::size_t>(k)]);
+    const Vec2<T> q = r * dir[k];
     const T along = q.dot(d);
     const T lateral = std::abs(d.x() * q.y() - d.y() * q.x());
     if (along > T(0) && lateral < half) {
@@ -125,8 +126,8 @@ class TrapEscape {
   /// new episode's hand.
   bool update(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, T to_go, const Vec2<T>& way, T f_g,
               const RayScan<T, MaxRays>& scan, const Field& field, const ObstacleTerm<T>& obs,
-              bool traffic, T dt, const Params<T>& p, StepInfo<T>& info, Vec2<T>& a,
-              Vec2<T>& o) noexcept {
+              bool traffic, T dt, const Params<T>& p, StepInfo<T>& info, Vec2<T>& a, Vec2<T>& o,
+              RayDirections<T, MaxRays>& directions) noexcept {
     // ticks spent behind another robot are left out of the progress window: in a crowd the
     // missing progress is a queue, and boundary following around a station lined with
     // parked robots only blocks the queue further (the robot term is what resolves it)
@@ -151,7 +152,8 @@ class TrapEscape {
     // (cheapest test first: both scans of the rays run only where they can decide, and a goal
     // beyond the sensor's range is never in view)
     if (((rho_g < d_hit_ - margin_ ||
-          (rho_g <= scan.range_max - p.radius && goal_corridor_reach(pose, g, scan, p) >= rho_g)) &&
+          (rho_g <= scan.range_max - p.radius &&
+           goal_corridor_reach(pose, g, scan, directions.of(scan), p) >= rho_g)) &&
          goal_ray_free(pose, g, rho_g, scan, p)) ||
         circulation_time_ > p.circulation_timeout) {
       const bool timeout = circulation_time_ > p.circulation_timeout;

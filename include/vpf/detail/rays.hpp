@@ -6,13 +6,17 @@
 /// values), the structure check of a scan, and the window weight w(rho; R) every term uses.
 /// Not API: may change without notice.
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
 #include <vpf/config.hpp>
 #include <vpf/scan.hpp>
 #include <vpf/status.hpp>
+#include <vpf/types.hpp>
 
 namespace vpf::detail {
 
@@ -27,6 +31,33 @@ T window_weight(T rho, T window) noexcept {
   const T r = rho < T(0) ? T(0) : rho;
   return (std::exp(-r / window) - e1) / (T(1) - e1);
 }
+
+/// The unit directions unit(angle[k]) of a scan's rays in the robot frame, kept from one scan
+/// to the next and recomputed only for a ray whose angle changed bit for bit. A laser's angles
+/// are the same in every scan, so a step pays a comparison a ray instead of a sin and a cos,
+/// and gets the very same directions (issue #21). Scratch (vpf::Workspace): whichever one a
+/// step uses, the directions are those of its scan.
+template <class T, int N>
+class RayDirections {
+ public:
+  /// unit(scan.angle[k]) for k < scan.count; valid until the next call.
+  const Vec2<T>* of(const RayScan<T, N>& scan) noexcept {
+    for (int k = 0; k < scan.count; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      if (k >= known_ || std::memcmp(&angle_[ku], &scan.angle[ku], sizeof(T)) != 0) {
+        angle_[ku] = scan.angle[ku];
+        unit_[ku] = unit(angle_[ku]);
+      }
+    }
+    known_ = std::max(known_, scan.count);
+    return unit_.data();
+  }
+
+ private:
+  std::array<T, static_cast<std::size_t>(N)> angle_{};
+  std::array<Vec2<T>, static_cast<std::size_t>(N)> unit_{};
+  int known_ = 0;  ///< entries below this hold unit(angle_) of the angle they keep
+};
 
 /// Usable range of ray k: -inf (too close) is 0, NaN (invalid) returns false, +inf or a
 /// kNone hit is "no return" (returns true with `has_return` false).
