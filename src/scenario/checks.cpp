@@ -192,6 +192,12 @@ void Builder::check_continuous_mission() const {
     mode_item->require(r.controller != "agv" && r.controller != "amr",
                        "a continuous mission has no return route for controller '" + r.controller +
                            "' (robot '" + r.name + "'); use a reactive one");
+    // a goal its jittered start can lie within eps_goal of would deliver every other tick
+    const double need = r.params.eps_goal + std::sqrt(2.0) * sc.randomization.start_xy;
+    mode_item->require(!r.has_goal || (r.goal - r.start.position()).norm() > need,
+                       "robot '" + r.name + "' has its goal within " + fmt(need) +
+                           " m of its start (eps_goal and the start jitter): a loop between "
+                           "them would deliver without moving");
   }
 }
 

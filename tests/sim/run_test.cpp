@@ -667,6 +667,14 @@ TEST(RunTest, AContinuousMissionIsRefusedForFormationsAndRoutes) {
   EXPECT_NE(message("transfer_1", "").find("is a follower"), std::string::npos);
   EXPECT_NE(message("wall", "agv").find("no return route for controller 'agv'"), std::string::npos);
   EXPECT_EQ(message("wall", "vpf"), "");
+  // a goal at the dock would loop without moving
+  try {
+    (void)load_scenario(
+        "wall", {{"termination.mode", "\"continuous\""}, {"robots[0].goal", "[1.05, 0.05]"}});
+    ADD_FAILURE() << "a goal at the start was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("has its goal within"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RunTest, FollowerInItsSlotBehindADeliveredLeaderSucceeds) {
