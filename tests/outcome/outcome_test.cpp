@@ -722,27 +722,33 @@ INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeBarsFamilies, ::testing::ValuesIn
 
 // README, "Unseen layouts": the hall family (issue #20), vpf with the defaults on seeds
 // 1000:1005, seeds nothing was shaped on. `hall`: one pallet a robot within 900 s; `hall_loop`:
-// the same halls as a continuous mission of 1,200 s (deliveries). The tolerance, 1 % of the
-// robots (of the deliveries for a loop), is for another libm: a hall of 1,000 robots is chaotic.
+// the same halls as a continuous mission of 1,200 s (deliveries). The tolerances, 1 % of the
+// robots and of the pallets, are for another libm: a hall of 1,000 robots is chaotic.
 struct HallSeed {
   std::uint64_t seed;
   int robots;
-  int delivered;  // hall: robots that delivered; hall_loop: pallets delivered
+  int succeeded;  // robots that delivered (hall_loop: and were still working at the end)
+  int pallets;    // pallets delivered
 };
 
-constexpr HallSeed kHallSeeds[] = {
-    {1000, 176, 175}, {1001, 861, 847}, {1002, 654, 622}, {1003, 806, 797}, {1004, 975, 847}};
-constexpr HallSeed kHallLoopSeeds[] = {
-    {1000, 176, 850}, {1001, 861, 3458}, {1002, 654, 1011}, {1003, 806, 1322}, {1004, 975, 1342}};
+constexpr HallSeed kHallSeeds[] = {{1000, 176, 175, 175},
+                                   {1001, 861, 847, 847},
+                                   {1002, 654, 622, 622},
+                                   {1003, 806, 797, 797},
+                                   {1004, 975, 847, 847}};
+constexpr HallSeed kHallLoopSeeds[] = {{1000, 176, 167, 850},
+                                       {1001, 861, 841, 3458},
+                                       {1002, 654, 632, 1011},
+                                       {1003, 806, 795, 1322},
+                                       {1004, 975, 944, 1342}};
 // hall_loop seed 1000 cut at 300 s: the fast suite's prefix of the same run
-constexpr HallSeed kHallLoopPrefix = {1000, 176, 203};
+constexpr HallSeed kHallLoopPrefix = {1000, 176, 176, 203};
 
-void expect_hall(const Seed& got, const HallSeed& want, bool loop) {
+void expect_hall(const Seed& got, const HallSeed& want) {
   SCOPED_TRACE(want.seed);
   EXPECT_EQ(got.robots, want.robots);
-  const int delivered = loop ? got.pallets_delivered : got.robots_succeeded;
-  const double tolerance = std::max(2.0, 0.01 * (loop ? want.delivered : want.robots));
-  EXPECT_NEAR(delivered, want.delivered, tolerance);
+  EXPECT_NEAR(got.robots_succeeded, want.succeeded, std::max(2.0, 0.01 * want.robots));
+  EXPECT_NEAR(got.pallets_delivered, want.pallets, std::max(2.0, 0.01 * want.pallets));
   EXPECT_EQ(got.collisions, 0);
   EXPECT_GE(got.min_clearance_m, kClearanceFloor);
 }
@@ -751,7 +757,7 @@ TEST(OutcomeHall, TheSmallestReportedHallDeliversWhatTheReadmeSays) {
   const HallSeed& h = kHallSeeds[0];
   const std::vector<Seed> seeds = run_seeds(load_scenario("hall"), h.seed, h.seed + 1, 1);
   ASSERT_EQ(seeds.size(), 1u);
-  expect_hall(seeds[0], h, false);
+  expect_hall(seeds[0], h);
 }
 
 TEST(OutcomeHall, TheSmallestReportedLoopDeliversWhatTheReadmeSaysInItsFirstFiveMinutes) {
@@ -759,7 +765,7 @@ TEST(OutcomeHall, TheSmallestReportedLoopDeliversWhatTheReadmeSaysInItsFirstFive
       run_seeds(load_scenario("hall_loop", {{"termination.t_max", "300"}}), kHallLoopPrefix.seed,
                 kHallLoopPrefix.seed + 1, 1);
   ASSERT_EQ(seeds.size(), 1u);
-  expect_hall(seeds[0], kHallLoopPrefix, true);
+  expect_hall(seeds[0], kHallLoopPrefix);
   // a loop runs its whole duration, and a robot still working that delivered succeeded
   EXPECT_EQ(seeds[0].time_s, 300);
   EXPECT_GT(seeds[0].pallets_delivered, seeds[0].robots);
@@ -769,7 +775,7 @@ TEST(OutcomeBarsHall, FiveUnseenHallsDeliverWhatTheReadmeSays) {
   const std::vector<Seed> seeds = run_seeds(load_scenario("hall"), 1000, 1005, jobs());
   ASSERT_EQ(seeds.size(), std::size(kHallSeeds));
   for (std::size_t k = 0; k < seeds.size(); ++k) {
-    expect_hall(seeds[k], kHallSeeds[k], false);
+    expect_hall(seeds[k], kHallSeeds[k]);
   }
 }
 
@@ -777,7 +783,7 @@ TEST(OutcomeBarsHall, FiveUnseenLoopsDeliverWhatTheReadmeSays) {
   const std::vector<Seed> seeds = run_seeds(load_scenario("hall_loop"), 1000, 1005, jobs());
   ASSERT_EQ(seeds.size(), std::size(kHallLoopSeeds));
   for (std::size_t k = 0; k < seeds.size(); ++k) {
-    expect_hall(seeds[k], kHallLoopSeeds[k], true);
+    expect_hall(seeds[k], kHallLoopSeeds[k]);
     EXPECT_EQ(seeds[k].time_s, 1200);
   }
 }
