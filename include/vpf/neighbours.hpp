@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include <vpf/config.hpp>
@@ -242,6 +243,7 @@ class NeighbourTable {
     // the rays that can hit j's reach disc lie within half_width[j] of bearing[j] (robot frame)
     std::array<T, Capacity> bearing{};
     std::array<T, Capacity> half_width{};
+    std::array<T, Capacity> distance{};  // of j's predicted centre from `self` [m]
     int n = 0;
     const T horizon = std::isfinite(scan.range_max) ? scan.range_max : kInf<T>;
     for (const Entry& e : entries_) {
@@ -257,6 +259,7 @@ class NeighbourTable {
       const Vec2<T> d = centre[nu] - self.position();
       const T dist = d.norm();
       if (dist <= horizon + reach[nu]) {
+        distance[nu] = dist;
         bearing[nu] = wrap(std::atan2(d.y(), d.x()) - self.theta);
         // a ray farther than asin(reach / dist) from the bearing passes the disc by; the slack
         // covers the rounding of the hit point, so skipping such rays never changes a label
@@ -282,7 +285,7 @@ class NeighbourTable {
         const auto qu = static_cast<std::size_t>(q);
         for (int k = ranges.k0[qu]; k < ranges.k1[qu]; ++k) {
           T excess;
-          if (!excess_over_reach(self, scan, k, centre[ju], reach[ju], excess)) {
+          if (!excess_over_reach(self, scan, k, centre[ju], distance[ju], reach[ju], excess)) {
             continue;
           }
           const auto ku = static_cast<std::size_t>(k);
@@ -358,10 +361,11 @@ class NeighbourTable {
   }
 
   // how far the hit point of return k (range along its ray from `self`; -inf counts as 0) lies
-  // beyond `reach` of `centre` [m, <= 0]; false for a ray without a return or outside reach
+  // beyond `reach` of `centre`, `distance` from `self` [m, <= 0]; false for a ray without a
+  // return or outside reach
   template <int MaxRays>
   static bool excess_over_reach(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
-                                const Vec2<T>& centre, T reach, T& excess) noexcept {
+                                const Vec2<T>& centre, T distance, T reach, T& excess) noexcept {
     const auto ku = static_cast<std::size_t>(k);
     T r = scan.range[ku];
     if (scan.hit[ku] == HitClass::kNone || !std::isfinite(scan.angle[ku]) || std::isnan(r) ||
@@ -370,6 +374,16 @@ class NeighbourTable {
     }
     if (!(r > T(0))) {
       r = T(0);  // -inf: too close to measure
+    }
+    // the hit point is at least |r - distance| from the centre (triangle inequality): a return
+    // well short of the disc or beyond it (a wall behind, a nearer robot) is outside reach
+    // without its sine and cosine, which were most of a crowd's step (issue #21). The slack
+    // (1 mm, and 32 ulps of the coordinates for a float far out) exceeds the rounding of the
+    // exact test below, so no label changes.
+    const T slack = T(1e-3) + T(32) * std::numeric_limits<T>::epsilon() *
+                                  (std::abs(self.x) + std::abs(self.y) + r + distance);
+    if (std::abs(r - distance) > reach + slack) {
+      return false;
     }
     const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
     const T d2 = (hit - centre).squaredNorm();

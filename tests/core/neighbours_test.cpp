@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The neighbour table and the scan classifier (method.md §3, issue #19): one test per
 // classification rule, in float and double.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -321,11 +322,13 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
     NeighbourTable<T, 16> table;
     const Pose2<T> self{T(u01() * 4 - 2), T(u01() * 4 - 2), T(u01() * 6.2 - 3.1)};
     const int neighbours = 1 + static_cast<int>(u01() * 15);
+    std::vector<double> distance;  // of each neighbour as sent [m]
     for (int j = 0; j < neighbours; ++j) {
       // mostly near (0.2 .. 3 m), some overlapping the robot, some behind it across the seam
       const double d = trial % 7 == 0 && j == 0 ? u01() * 0.3 : 0.2 + u01() * 6;
       const double a = double(self.theta) +
                        (j % 3 == 0 ? 3.14159 + (u01() - 0.5) * 0.2 : (u01() * 2 - 1) * 3.14159);
+      distance.push_back(d);
       (void)table.receive(
           message<T>(j, double(self.x) + d * std::cos(a), double(self.y) + d * std::sin(a), u01(),
                      u01(), u01() - 0.5, 0.0),
@@ -338,9 +341,14 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
     for (int k = 0; k < rays; ++k) {
       const double angle = shuffled ? (u01() * 2 - 1) * 6.2 : -3.14159 + (k + 0.5) * 6.28318 / rays;
       const double pick = u01();
+      // a third of the returns at a neighbour's distance +- its reach and a little more: the
+      // edges of the range band a return must lie in to be that neighbour's
+      const double band =
+          distance[static_cast<std::size_t>(u01() * neighbours)] + (u01() * 2 - 1) * 0.4;
       const T range = pick < 0.05   ? -std::numeric_limits<T>::infinity()
                       : pick < 0.1  ? std::numeric_limits<T>::quiet_NaN()
                       : pick < 0.15 ? std::numeric_limits<T>::infinity()
+                      : pick < 0.5  ? T(std::max(0.0, band))
                                     : T(u01() * 5.5);
       const HitClass hit = std::isinf(range) && range > 0 ? HitClass::kNone : HitClass::kStatic;
       ASSERT_TRUE(scan.push_back(T(angle), range, hit));
