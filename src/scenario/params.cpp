@@ -179,8 +179,11 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
 
 void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
   p.method = vpf::Method::kVelocityPotential;
-  if (name != "vpf") {
-    p.stationary_time = 0;  // the paper's laws and the baselines: every robot keeps right (§3)
+  // the paper's laws and the baselines: every robot keeps right (§3). vpf-memory is vpf with a
+  // map, and keeps the standing-robot rule: without it, 39 of hall seed 1000's 176 robots
+  // ended stuck (134 delivered, 175 with it)
+  if (name != "vpf" && name != "vpf-memory") {
+    p.stationary_time = 0;
   }
   if (name == "vpf") {
     p.escape = true;

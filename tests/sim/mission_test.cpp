@@ -11,6 +11,7 @@
 
 #include <vpf/sim/run.hpp>
 
+#include "scenario/params.hpp"
 #include "shapes.hpp"
 
 namespace vpf::sim {
@@ -55,6 +56,39 @@ TEST(MissionTest, ControllerNamesSetTheirSwitches) {
   r.controller = "apf";
   EXPECT_EQ(resolve_params(r, 0.2).method, vpf::Method::kApf);
   EXPECT_EQ(resolve_params(r, 0.2).control_period, 0.2);
+}
+
+// vpf-memory is vpf with a map: every robot, leader or follower, runs with vpf's parameters
+// but `memory`, the standing-robot rule included (every other name but vpf turns it off); it
+// used to lose the rule, while the run's recorded parameters said it kept it.
+TEST(MissionTest, TheMemoryModeIsVpfWithAMap) {
+  const Scenario memory = load_scenario("narrow_passage", {}, "vpf-memory");
+  const Scenario vpf = load_scenario("narrow_passage", {}, "vpf");
+  ASSERT_EQ(memory.robots.size(), 3u);
+  for (std::size_t i = 0; i < memory.robots.size(); ++i) {
+    const RobotSpec& r = memory.robots[i];
+    SCOPED_TRACE(r.name);
+    vpf::Params<double> p = resolve_params(r, 0.1);
+    const vpf::Params<double> q = resolve_params(vpf.robots[i], 0.1);
+    EXPECT_TRUE(p.memory);
+    EXPECT_FALSE(q.memory);
+    EXPECT_GT(p.stationary_time, 0.0);
+    EXPECT_EQ(p.stationary_time, r.params.stationary_time);  // as recorded
+    for (const loader::ParamField& f : loader::param_fields()) {
+      EXPECT_EQ(p.*f.member, q.*f.member) << f.key;
+    }
+    EXPECT_EQ(p.method, q.method);
+    EXPECT_EQ(p.escape, q.escape);
+    EXPECT_EQ(p.gnron, q.gnron);
+    EXPECT_EQ(p.gap_close, q.gap_close);
+    EXPECT_EQ(p.obstacle_mode, q.obstacle_mode);
+    EXPECT_EQ(p.vortex_sign, q.vortex_sign);
+    EXPECT_EQ(p.omega_mode, q.omega_mode);
+    EXPECT_EQ(p.speed_mode, q.speed_mode);
+  }
+  RobotSpec r = vpf.robots.back();
+  r.controller = "vpf-reactive";  // the other names still turn the rule off
+  EXPECT_EQ(resolve_params(r, 0.1).stationary_time, 0.0);
 }
 
 TEST(MissionTest, StartJitterStaysInItsBoundsAndTrapsDrawY) {

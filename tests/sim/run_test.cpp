@@ -784,12 +784,13 @@ namespace vpf::sim {
 namespace {
 
 // The chain rule never takes a robot behind the follower (issue #20): in rooms_formation seed
-// 1004 (vpf-memory) F2 and F3 had each lost their own leader behind a wall, each took the other
-// for the robot in front by its own stale leader estimate, and they circled each other for the
-// rest of the run. No follower may follow, in any tick, one that follows it down the tree.
+// 1004 (vpf-memory, before it kept the standing-robot rule) F2 and F3 had each lost their own
+// leader behind a wall, each took the other for the robot in front by its own stale leader
+// estimate, and they circled each other for the rest of the run. No follower may follow, in any
+// tick, one that follows it down the tree; seeds 1005 and 1012 chain often.
 TEST(RunTest, AFollowerNeverChainsOntoARobotBehindIt) {
   const Scenario family = load_scenario("rooms_formation", {}, "vpf-memory");
-  for (const std::uint64_t seed : {1004u, 1012u}) {
+  for (const std::uint64_t seed : {1005u, 1012u}) {
     SCOPED_TRACE(seed);
     const Scenario s = scenario_for_seed(family, seed);
     std::vector<int> leader(s.robots.size(), -1);
