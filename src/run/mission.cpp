@@ -23,7 +23,8 @@ vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period)
   p.command_latency = spec.actuators.latency;
   p.turn_accel = spec.actuators.alpha_max;
   if (!spec.controller.empty()) {
-    loader::apply_controller_name(spec.controller, p);  // followers too: the loader skips them
+    // as the loader does (for followers too); a RobotSpec built in code has only the name
+    loader::apply_controller_name(spec.controller, p);
   }
   return p;
 }

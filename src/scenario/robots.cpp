@@ -136,9 +136,9 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
   s.params.control_period = sc.control_period;
   s.controller =
       controller_arg.empty() ? own_name.value_or(def_name.value_or("vpf")) : controller_arg;
-  if (!follower) {
-    apply_controller_name(s.controller, s.params);
-  }
+  // followers too: a follower's slot seeking runs with the switches of its formation's name
+  // (resolve_params), and the canonical text must say what ran
+  apply_controller_name(s.controller, s.params);
 
   // sensors
   Origins sensor_origins;

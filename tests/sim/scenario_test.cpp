@@ -19,6 +19,7 @@
 #include <vpf/sim/run.hpp>
 #include <vpf/sim/scenario.hpp>
 
+#include "run/mission.hpp"
 #include "scenario/geometry.hpp"
 
 #include <unistd.h>
@@ -300,7 +301,7 @@ TEST(ScenarioTest, ClutterAndDynamicObstacleAndWarehouse) {
 
 // ---- controllers ----
 
-TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
+TEST(ScenarioTest, ControllerNamesMapOntoEveryRobotsRecordedParams) {
   EXPECT_EQ(sim::controller_names(),
             (std::vector<std::string>{"vpf", "vpf-reactive", "vpf-paper", "vpf-kt0", "apf", "agv",
                                       "dwa", "vfh", "amr", "orca", "vpf-memory"}));
@@ -320,11 +321,23 @@ TEST(ScenarioTest, ControllerNamesMapOntoParamsAndLeaveFollowersAlone) {
     EXPECT_EQ(p.method == Method::kOrca, name == "orca");
     EXPECT_EQ(p.omega_mode == OmegaMode::kPaperSum, name == "vpf-paper");
     EXPECT_EQ(p.k_t == 0.0, name == "vpf-kt0");
-    // followers keep the follower law and its parameters
-    const auto& f = s.robots[1].params;
-    EXPECT_EQ(f.method, Method::kVelocityPotential);
-    EXPECT_DOUBLE_EQ(f.k_t, 0.2);
-    EXPECT_EQ(f.omega_mode, OmegaMode::kResultant);
+    // a follower's slot seeking runs with the name's switches too, and its recorded parameters
+    // (the canonical text) say so: they are what runs, as resolve_params gives them
+    const sim::RobotSpec& follower = s.robots[1];
+    ASSERT_EQ(follower.role, sim::RobotSpec::Role::kFollower);
+    const auto& f = follower.params;
+    EXPECT_EQ(f.escape, p.escape);
+    EXPECT_EQ(f.memory, p.memory);
+    EXPECT_EQ(f.method, p.method);
+    EXPECT_EQ(f.omega_mode, p.omega_mode);
+    EXPECT_EQ(f.stationary_time > 0.0, name == "vpf" || name == "vpf-memory");
+    EXPECT_EQ(f.k_t == 0.0, name == "vpf-kt0");
+    const vpf::Params<double> ran = sim::resolve_params(follower, s.control_period);
+    EXPECT_EQ(ran.escape, f.escape);
+    EXPECT_EQ(ran.method, f.method);
+    EXPECT_EQ(ran.omega_mode, f.omega_mode);
+    EXPECT_EQ(ran.stationary_time, f.stationary_time);
+    EXPECT_EQ(ran.k_t, f.k_t);
   }
   TempDir dir;
   const std::string msg = error_of(dir, kMinimal, {}, "rrt");
