@@ -2,6 +2,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -368,6 +369,58 @@ TEST(ControllerRobots, StandingRobotIsStaticMovingOneIsNot) {
     const auto& b = moving.classify(me, scan, p, 0.1, *ws);
     EXPECT_EQ(count(b, HitClass::kStatic), 0) << t;
   }
+}
+
+// The standing-robot check's quick "none near" (issue #21): never a no where a point lies
+// within tol in both axes, whatever the offsets within cells, the signs or the distance from
+// the origin; and a no for most points farther off, or it would spare nothing.
+TYPED_TEST(ControllerTyped, CentreGridNeverDeniesAPointWithinTol) {
+  using T = TypeParam;
+  std::uint64_t state = 99;
+  const auto u01 = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  };
+  const T tol = T(0.1);
+  int denied_far = 0;
+  int far = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    // around the origin, and out where a float has centimetres left
+    const double scale = trial % 4 == 3 ? 2000.0 : 30.0;
+    detail::CentreGrid<T> grid;
+    grid.clear(tol);
+    std::vector<Vec2<T>> points;
+    const int n = 1 + static_cast<int>(u01() * 190);
+    for (int i = 0; i < n; ++i) {
+      points.emplace_back(T((u01() * 2 - 1) * scale), T((u01() * 2 - 1) * scale));
+      grid.insert(points.back());
+    }
+    for (int q = 0; q < 200; ++q) {
+      const Vec2<T>& p = points[static_cast<std::size_t>(u01() * n)];
+      // near a point: up to 1.2 tol off in each axis, so both sides of tol are asked
+      const Vec2<T> c = q % 2 == 0
+                            ? Vec2<T>(p.x() + T((u01() * 2 - 1) * 1.2 * double(tol)),
+                                      p.y() + T((u01() * 2 - 1) * 1.2 * double(tol)))
+                            : Vec2<T>(T((u01() * 2 - 1) * scale), T((u01() * 2 - 1) * scale));
+      bool near = false;
+      for (const Vec2<T>& o : points) {
+        const Vec2<T> e = o - c;
+        near = near || (std::abs(e.x()) < tol && std::abs(e.y()) < tol);
+      }
+      const bool may = grid.may_hold(c, tol);
+      if (near) {
+        ASSERT_TRUE(may) << "trial " << trial << " query " << q;
+      } else if (q % 2 == 1) {
+        ++far;
+        denied_far += may ? 0 : 1;
+      }
+    }
+    EXPECT_TRUE(grid.may_hold(points[0], T(0.2))) << "another tol: no answer but yes";
+  }
+  EXPECT_GT(denied_far, far * 8 / 10);
+  detail::CentreGrid<T> off;
+  off.clear(T(0));
+  EXPECT_TRUE(off.may_hold(Vec2<T>(T(1), T(1)), T(0)));
 }
 
 // First tick in circulation of a robot held in place before a wall at x = 1 (clearance 0.75 m,

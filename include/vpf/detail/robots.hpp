@@ -66,6 +66,80 @@ RobotTerm<T> robot_term(const Pose2<T>& pose, const RayScan<T, N>& scan,
   return out;
 }
 
+/// A bit set of hashed grid cells a little over 2 tol wide that hold a point: a point within
+/// tol of c (|dx|, |dy| < tol) lies in c's cell or in the neighbour on the side of c's offset,
+/// in each axis, so four clear bits prove that none is near c. StationaryRobots asks it before
+/// the atan2, search and window of its exact test: in a moving crowd that spares almost every
+/// robot return (issue #21); a set bit (a point near, or another cell hashed onto the same bit)
+/// leaves the exact test to decide, so the answers are the same.
+template <class T>
+class CentreGrid {
+ public:
+  static constexpr int kWords = 32;  ///< 2,048 bits: 256 bytes
+
+  /// Empties the grid, for points within `tol` [m] (> 0 and finite, else the grid is off and
+  /// may_hold() always true).
+  void clear(T tol) noexcept {
+    bits_.fill(0);
+    tol_ = tol > T(0) && std::isfinite(tol) ? tol : T(0);
+    // cells of 2.02 tol: |x_o - x_c| < tol is under 0.495 cells, and the 0.005 covers the
+    // rounding of the divisions
+    cell_ = T(2.02) * tol_;
+  }
+
+  void insert(const Vec2<T>& c) noexcept {
+    T gx;
+    T gy;
+    if (!(tol_ > T(0))) {
+      return;
+    }
+    if (!coords(c, gx, gy)) {
+      tol_ = T(0);  // a point too far out to index: the grid is off until clear()
+      return;
+    }
+    set(bit(static_cast<std::int64_t>(std::floor(gx)), static_cast<std::int64_t>(std::floor(gy))));
+  }
+
+  /// False only when no inserted point lies within `tol` of c in both axes; `tol` must be the
+  /// one the grid was cleared for (else true).
+  bool may_hold(const Vec2<T>& c, T tol) const noexcept {
+    T gx;
+    T gy;
+    if (!(tol_ > T(0)) || tol != tol_ || !coords(c, gx, gy)) {
+      return true;
+    }
+    const T fx = std::floor(gx);
+    const T fy = std::floor(gy);
+    const auto ix = static_cast<std::int64_t>(fx);
+    const auto iy = static_cast<std::int64_t>(fy);
+    const std::int64_t nx = gx - fx < T(0.5) ? ix - 1 : ix + 1;
+    const std::int64_t ny = gy - fy < T(0.5) ? iy - 1 : iy + 1;
+    return test(bit(ix, iy)) || test(bit(nx, iy)) || test(bit(ix, ny)) || test(bit(nx, ny));
+  }
+
+ private:
+  static std::size_t bit(std::int64_t ix, std::int64_t iy) noexcept {
+    const std::uint64_t h = static_cast<std::uint64_t>(ix) * 0x9E3779B97F4A7C15ULL ^
+                            static_cast<std::uint64_t>(iy) * 0xC2B2AE3D27D4EB4FULL;
+    return static_cast<std::size_t>(h >> 53);  // the top 11 bits
+  }
+
+  void set(std::size_t b) noexcept { bits_[b >> 6] |= std::uint64_t{1} << (b & 63U); }
+
+  bool test(std::size_t b) const noexcept { return ((bits_[b >> 6] >> (b & 63U)) & 1U) != 0; }
+
+  // c in cells; false where it is too far out (or not finite) to index
+  bool coords(const Vec2<T>& c, T& gx, T& gy) const noexcept {
+    gx = c.x() / cell_;
+    gy = c.y() / cell_;
+    return std::abs(gx) < T(1e9) && std::abs(gy) < T(1e9);
+  }
+
+  std::array<std::uint64_t, kWords> bits_{};
+  T tol_ = T(0);
+  T cell_ = T(0);
+};
+
 /// Reclassifies the returns of robots that stand still as static geometry.
 ///
 /// The class separation of §3 gives every robot the fixed "keep right" tangent, which is
@@ -174,7 +248,7 @@ class StationaryRobots {
     }
     if (!new_.valid || clock_ - new_.time >= p.stationary_time) {
       old_ = new_;
-      take_snapshot(pose, scan, ws);
+      take_snapshot(pose, scan, tol, ws);
     }
     return copied ? ws.out : scan;
   }
@@ -197,9 +271,10 @@ class StationaryRobots {
     int returns = 0;                                    ///< robot returns kept, in ray order
     std::array<std::uint16_t, kSnapshotReturns> ray{};  ///< the ray of each
     std::array<Vec2<T>, kSnapshotReturns> centre{};     ///< the robot centre it implied [m]
+    CentreGrid<T> grid{};  ///< where the kept centres are, for a quick "none near"
   };
 
-  void take_snapshot(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
+  void take_snapshot(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan, T tol,
                      StationaryScratch<T, MaxRays>& ws) noexcept {
     new_.valid = true;
     new_.time = clock_;
@@ -240,6 +315,10 @@ class StationaryRobots {
         new_.ray[n] = static_cast<std::uint16_t>(j);
         new_.centre[n] = ws.centre[ju];
       }
+    }
+    new_.grid.clear(tol);
+    for (int n = 0; n < new_.returns; ++n) {
+      new_.grid.insert(new_.centre[static_cast<std::size_t>(n)]);
     }
   }
 
@@ -325,6 +404,9 @@ class StationaryRobots {
   bool seen_before(const Vec2<T>& c, T tol, const RayScan<T, MaxRays>* angles) const noexcept {
     const Snapshot& o = old_;
     if (o.count <= 0 || o.returns == 0) {
+      return false;
+    }
+    if (!o.grid.may_hold(c, tol)) {
       return false;
     }
     const Vec2<T> d = c - o.pose.position();
