@@ -43,8 +43,13 @@ if(VPF_BUILD_SIM)
   set_tests_properties(full.outcome_families PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # the hall family's five seeds of up to 1,000 robots, one pallet each and as a 1,200 s loop
   # (issue #20): about 36 minutes on 2 cores
-  add_test(NAME full.outcome_hall COMMAND outcome_tests --gtest_filter=*OutcomeBarsHall*)
+  add_test(NAME full.outcome_hall COMMAND outcome_tests --gtest_filter=*OutcomeBarsHall.*)
   set_tests_properties(full.outcome_hall PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
+  # the same five halls under the memory mode (README, "Memory mode"): about 37 minutes
+  add_test(NAME full.outcome_hall_memory COMMAND outcome_tests
+    --gtest_filter=*OutcomeBarsHallMemory.*)
+  set_tests_properties(full.outcome_hall_memory PROPERTIES LABELS full RUN_SERIAL TRUE
+    TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)

@@ -741,6 +741,12 @@ constexpr HallSeed kHallLoopSeeds[] = {{1000, 176, 167, 850},
                                        {1002, 654, 632, 1011},
                                        {1003, 806, 795, 1322},
                                        {1004, 975, 944, 1342}};
+// The same halls under the memory mode (README, "Memory mode"): vpf-memory, the defaults else.
+constexpr HallSeed kHallMemorySeeds[] = {{1000, 176, 175, 175},
+                                         {1001, 861, 859, 859},
+                                         {1002, 654, 639, 639},
+                                         {1003, 806, 797, 797},
+                                         {1004, 975, 885, 885}};
 // hall_loop seed 1000 cut at 300 s: the fast suite's prefix of the same run
 constexpr HallSeed kHallLoopPrefix = {1000, 176, 176, 203};
 
@@ -756,6 +762,14 @@ void expect_hall(const Seed& got, const HallSeed& want) {
 TEST(OutcomeHall, TheSmallestReportedHallDeliversWhatTheReadmeSays) {
   const HallSeed& h = kHallSeeds[0];
   const std::vector<Seed> seeds = run_seeds(load_scenario("hall"), h.seed, h.seed + 1, 1);
+  ASSERT_EQ(seeds.size(), 1u);
+  expect_hall(seeds[0], h);
+}
+
+TEST(OutcomeHall, TheSmallestReportedHallDeliversWhatTheReadmeSaysUnderTheMemoryMode) {
+  const HallSeed& h = kHallMemorySeeds[0];
+  const std::vector<Seed> seeds =
+      run_seeds(load_scenario("hall", {}, "vpf-memory"), h.seed, h.seed + 1, 1);
   ASSERT_EQ(seeds.size(), 1u);
   expect_hall(seeds[0], h);
 }
@@ -785,6 +799,15 @@ TEST(OutcomeBarsHall, FiveUnseenLoopsDeliverWhatTheReadmeSays) {
   for (std::size_t k = 0; k < seeds.size(); ++k) {
     expect_hall(seeds[k], kHallLoopSeeds[k]);
     EXPECT_EQ(seeds[k].time_s, 1200);
+  }
+}
+
+TEST(OutcomeBarsHallMemory, FiveUnseenHallsDeliverWhatTheReadmeSaysUnderTheMemoryMode) {
+  const std::vector<Seed> seeds =
+      run_seeds(load_scenario("hall", {}, "vpf-memory"), 1000, 1005, jobs());
+  ASSERT_EQ(seeds.size(), std::size(kHallMemorySeeds));
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    expect_hall(seeds[k], kHallMemorySeeds[k]);
   }
 }
 
