@@ -376,10 +376,9 @@ TEST(ControllerRobots, StandingRobotIsStaticMovingOneIsNot) {
 // the origin; and a no for most points farther off, or it would spare nothing.
 TYPED_TEST(ControllerTyped, CentreGridNeverDeniesAPointWithinTol) {
   using T = TypeParam;
-  std::uint64_t state = 99;
-  const auto u01 = [&state] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(state >> 11) * 0x1p-53;
+  testing::Lcg rng{99};
+  const auto u01 = [&rng] {
+    return rng.u01();
   };
   const T tol = T(0.1);
   int denied_far = 0;

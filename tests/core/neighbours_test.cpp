@@ -312,10 +312,9 @@ TYPED_TEST(NeighboursTyped, OwnEchoIsIgnored) {
 // rays; sorted and unsorted angles), every label is the same, in float and double.
 TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
   using T = TypeParam;
-  std::uint64_t state = 12345;
-  const auto u01 = [&state] {
-    state = state * 6364136223846793005ull + 1442695040888963407ull;
-    return static_cast<double>(state >> 11) * 0x1p-53;
+  testing::Lcg rng{12345};
+  const auto u01 = [&rng] {
+    return rng.u01();
   };
   int labelled = 0;
   for (int trial = 0; trial < 300; ++trial) {

@@ -6,6 +6,7 @@
 // all, integrate all). No Box2D, so the core is tested on its own.
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -14,6 +15,17 @@
 #include <vpf/kinematics.hpp>
 
 namespace vpf::testing {
+
+/// Uniform draws in [0, 1) from a fixed 64-bit LCG: the property tests' cases are the same on
+/// every platform and standard library.
+struct Lcg {
+  std::uint64_t state;
+
+  double u01() {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1p-53;
+  }
+};
 
 struct Segment {
   double x0, y0, x1, y1;
