@@ -635,6 +635,12 @@ struct FamilyCell {
   const char* scenario;
   const char* controller;
   int successes;  // of seeds 1000:1100
+  // the README's "how it fails": seeds ending circulation_failed, stuck and timeout (-1: not
+  // quoted), and the share of all robots that delivered [%] (NaN: not quoted)
+  int circulation_failed = -1;
+  int stuck = -1;
+  int timeouts = -1;
+  double robots_delivered_pct = std::nan("");
 };
 
 void PrintTo(const FamilyCell& c, std::ostream* os) {
@@ -649,36 +655,36 @@ std::string family_name(const ::testing::TestParamInfo<FamilyCell>& i) {
 
 const std::vector<FamilyCell>& family_table() {
   static const std::vector<FamilyCell> cells = {
-      {"rooms", "vpf", 72},
+      {"rooms", "vpf", 72, 20, 0, 8},
       {"rooms", "vpf-reactive", 22},
       {"rooms", "dwa", 6},
       {"rooms", "vfh", 44},
       {"rooms", "orca", 1},
       {"rooms", "amr", 100},
-      {"maze", "vpf", 88},
+      {"maze", "vpf", 88, 9, 0, 3},
       {"maze", "vpf-reactive", 33},
       {"maze", "dwa", 10},
       {"maze", "vfh", 25},
       {"maze", "orca", 10},
       {"maze", "amr", 100},
-      {"corridor_traffic", "vpf", 48},
-      {"corridor_traffic", "vpf-reactive", 23},
-      {"dead_ends", "vpf", 96},
+      {"corridor_traffic", "vpf", 48, 22, 0, 30, 80.6},
+      {"corridor_traffic", "vpf-reactive", 23, -1, -1, -1, 75.2},
+      {"dead_ends", "vpf", 96, 0, 0, 4},
       {"dead_ends", "vpf-reactive", 10},
       {"dead_ends", "dwa", 3},
       {"dead_ends", "vfh", 56},
       {"dead_ends", "orca", 0},
       {"dead_ends", "amr", 100},
-      {"rooms_formation", "vpf", 46},
+      {"rooms_formation", "vpf", 46, 28, 11, 15},
       {"rooms_formation", "vpf-reactive", 54},
-      {"maze_formation", "vpf", 63},
+      {"maze_formation", "vpf", 63, 17, 5, 15},
       {"maze_formation", "vpf-reactive", 54},
-      {"rooms", "vpf-memory", 97},
-      {"maze", "vpf-memory", 96},
-      {"corridor_traffic", "vpf-memory", 43},
-      {"dead_ends", "vpf-memory", 94},
-      {"rooms_formation", "vpf-memory", 63},
-      {"maze_formation", "vpf-memory", 65},
+      {"rooms", "vpf-memory", 97, 3, 0, 0},
+      {"maze", "vpf-memory", 96, 2, 0, 2},
+      {"corridor_traffic", "vpf-memory", 43, 15, 1, 41, 80.3},
+      {"dead_ends", "vpf-memory", 94, 0, 0, 6},
+      {"rooms_formation", "vpf-memory", 63, 4, 21, 12},
+      {"maze_formation", "vpf-memory", 65, 8, 13, 14},
       {"people", "vpf", 100},
       {"people", "vpf-memory", 100},
       {"people", "vpf-reactive", 100},
@@ -715,6 +721,25 @@ TEST_P(OutcomeBarsFamilies, HundredUnseenSeedsGiveTheFamiliesTableCount) {
   ASSERT_EQ(seeds.size(), 100u);
   EXPECT_NEAR(successes(seeds), c.successes, kBarTolerance) << outcomes(seeds);
   EXPECT_TRUE(safe(seeds));
+  const auto ending = [&seeds](const char* outcome) {
+    return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [outcome](const Seed& s) {
+      return s.outcome == outcome;
+    }));
+  };
+  if (c.circulation_failed >= 0) {
+    EXPECT_NEAR(ending("circulation_failed"), c.circulation_failed, kBarTolerance);
+    EXPECT_NEAR(ending("stuck"), c.stuck, kBarTolerance);
+    EXPECT_NEAR(ending("timeout"), c.timeouts, kBarTolerance);
+  }
+  if (!std::isnan(c.robots_delivered_pct)) {
+    int robots = 0;
+    int delivered = 0;
+    for (const Seed& s : seeds) {
+      robots += s.robots;
+      delivered += s.robots_succeeded;
+    }
+    EXPECT_NEAR(100.0 * delivered / robots, c.robots_delivered_pct, 1.0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(FamiliesTable, OutcomeBarsFamilies, ::testing::ValuesIn(family_table()),
@@ -785,12 +810,17 @@ TEST(OutcomeHall, TheSmallestReportedLoopDeliversWhatTheReadmeSaysInItsFirstFive
   EXPECT_GT(seeds[0].pallets_delivered, seeds[0].robots);
 }
 
-TEST(OutcomeBarsHall, FiveUnseenHallsDeliverWhatTheReadmeSays) {
-  const std::vector<Seed> seeds = run_seeds(load_scenario("hall"), 1000, 1005, jobs());
-  ASSERT_EQ(seeds.size(), std::size(kHallSeeds));
+// the five report seeds of `scenario`, each against its row of `want`
+void expect_halls(const Scenario& scenario, const HallSeed (&want)[5]) {
+  const std::vector<Seed> seeds = run_seeds(scenario, want[0].seed, want[4].seed + 1, jobs());
+  ASSERT_EQ(seeds.size(), std::size(want));
   for (std::size_t k = 0; k < seeds.size(); ++k) {
-    expect_hall(seeds[k], kHallSeeds[k]);
+    expect_hall(seeds[k], want[k]);
   }
+}
+
+TEST(OutcomeBarsHall, FiveUnseenHallsDeliverWhatTheReadmeSays) {
+  expect_halls(load_scenario("hall"), kHallSeeds);
 }
 
 TEST(OutcomeBarsHall, FiveUnseenLoopsDeliverWhatTheReadmeSays) {
@@ -803,12 +833,7 @@ TEST(OutcomeBarsHall, FiveUnseenLoopsDeliverWhatTheReadmeSays) {
 }
 
 TEST(OutcomeBarsHallMemory, FiveUnseenHallsDeliverWhatTheReadmeSaysUnderTheMemoryMode) {
-  const std::vector<Seed> seeds =
-      run_seeds(load_scenario("hall", {}, "vpf-memory"), 1000, 1005, jobs());
-  ASSERT_EQ(seeds.size(), std::size(kHallMemorySeeds));
-  for (std::size_t k = 0; k < seeds.size(); ++k) {
-    expect_hall(seeds[k], kHallMemorySeeds[k]);
-  }
+  expect_halls(load_scenario("hall", {}, "vpf-memory"), kHallMemorySeeds);
 }
 
 // README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with each of the scan
