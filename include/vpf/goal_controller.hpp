@@ -194,7 +194,7 @@ class GoalController {
     if (final_line_) {
       cmd.omega = T(0);
     }
-    cmd.v = detail::safety_limit(scan, p, cmd.v);
+    cmd.v = detail::safety_limit(scan, p, cmd.v, work.directions.of(scan));
     out = detail::bounded(cmd, p);
     last_omega_ = out.omega;
     last_v_ = out.v;

@@ -6,6 +6,7 @@
 // computes what the law says from method.md and compares.
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <type_traits>
@@ -139,6 +140,39 @@ TYPED_TEST(LawsTyped, ApfStopsAtTheEquilibriumOfAttractionAndRepulsion) {
   EXPECT_FALSE(r.delivered);
   EXPECT_NEAR(2.0 - r.final_pose.x - double(p.radius), c_eq, 0.005);
   EXPECT_LT(r.moved_last_10s, 0.005);
+}
+
+// The safety layer given the rays' cached directions (issue #21) returns what it computes
+// without them, bit for bit: random returns all round, some angles outside (-pi, pi] (whose
+// direction it must not take from the cache), robot and static returns, no-return rays.
+TYPED_TEST(LawsTyped, SafetyLayerGivesTheSameLimitWithCachedDirections) {
+  using T = TypeParam;
+  const Params<T> p = default_params<T>();
+  testing::Lcg rng{2112};
+  detail::RayDirections<T, 360> directions;
+  for (int trial = 0; trial < 400; ++trial) {
+    RayScan<T, 360> scan;
+    // every fourth scan: one to three rays past +pi (valid up to 2 pi) that wrap to just
+    // outside the front sector and hit within the body's corridor: only there does the limit
+    // depend on the ray's direction (in the sector, r - radius is the smaller clearance)
+    const bool past_pi = trial % 4 == 0;
+    const int rays = past_pi ? 1 + trial % 3 : 1 + static_cast<int>(rng.u01() * 359);
+    const T lo = past_pi ? T(2) * kPi<T> - T(1.2) : -kPi<T>;
+    const T hi = past_pi ? T(2) * kPi<T> - T(1.06) : kPi<T>;
+    for (int k = 0; k < rays; ++k) {
+      const T a = lo + (hi - lo) * T(k + 1) / T(rays + 1) + T(0.01) * static_cast<T>(rng.u01());
+      const double u = past_pi ? 1 : rng.u01();
+      const T r = static_cast<T>(past_pi ? 0.26 + 0.03 * rng.u01() : 0.35 + 0.85 * rng.u01());
+      const HitClass c =
+          u < 0.2 ? HitClass::kNone : (u < 0.5 ? HitClass::kRobot : HitClass::kStatic);
+      ASSERT_TRUE(
+          scan.push_back(a, c == HitClass::kNone ? kInf<T> : r, c, c == HitClass::kRobot ? 1 : -1));
+    }
+    const T v = past_pi ? p.v_max : static_cast<T>(rng.u01()) * p.v_max;
+    const T plain = detail::safety_limit(scan, p, v);
+    const T cached = detail::safety_limit(scan, p, v, directions.of(scan));
+    ASSERT_EQ(std::memcmp(&plain, &cached, sizeof(T)), 0) << "trial " << trial;
+  }
 }
 
 // §2.6 safety layer: below c_stop a stop; in the band of c_slow above it the speed limit

@@ -61,8 +61,11 @@ bool may_enter_corridor(T a, T r, T radius) noexcept {
   return !(r * T(0.6366) * std::min(abs_a, T(1.5)) > radius * T(1.001));
 }
 
+/// `dir`: unit(scan.angle[k]) for every ray (RayDirections::of(scan)), or null to compute
+/// them here: a ray whose angle is already in (-pi, pi] takes its direction from it.
 template <class T, int N>
-T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
+T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v,
+               const Vec2<T>* dir = nullptr) noexcept {
   T c_front = std::numeric_limits<T>::infinity();
   T c_robot = std::numeric_limits<T>::infinity();  // the part of c_front that is robots
   const T r2 = p.radius * p.radius;
@@ -78,8 +81,10 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v) noexcept {
       c = r - p.radius;
     }
     if (may_enter_corridor(a, r, p.radius)) {
-      const T px = r * std::cos(a);
-      const T py = r * std::sin(a);
+      // wrap() leaves an angle in (-pi, pi] as it is, so dir[k] is then unit(a) bit for bit
+      const bool cached = dir != nullptr && a == scan.angle[static_cast<std::size_t>(k)];
+      const T px = r * (cached ? dir[k].x() : std::cos(a));
+      const T py = r * (cached ? dir[k].y() : std::sin(a));
       if (px > T(0) && py * py < r2) {
         c = std::min(c, px - std::sqrt(r2 - py * py));
       }
