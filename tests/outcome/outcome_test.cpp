@@ -1050,5 +1050,61 @@ TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
   EXPECT_NEAR(static_cast<double>(failed), 29, 10);
 }
 
+// data/scenarios/README.md, "warehouse_1000: what limits it" (issue #19): seed 0 with one part
+// of the robot made ideal at a time, robots delivered of 1,000 and how many of the rest stand
+// `stuck` (the jams of the field's centre) or time out of an escape. Each run is about 7
+// minutes of one core; two run at once. The tolerance is the one of the seed-0 bar above.
+struct WarehouseAblation {
+  const char* what;
+  std::vector<std::pair<std::string, std::string>> set;
+  int delivered;
+  int stuck;
+  int circulation_failed;
+};
+
+TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPartOfTheRobot) {
+  const std::vector<WarehouseAblation> rows = {
+      {"labels oracle", {{"sensor.labels", "\"oracle\""}}, 939, 9, 25},
+      {"labels none", {{"sensor.labels", "\"none\""}}, 804, 0, 116},
+      {"localisation oracle", {{"localisation.mode", "\"oracle\""}}, 789, 75, 42},
+      {"ideal drive",
+       {{"actuators.a_max", "0"}, {"actuators.alpha_max", "0"}, {"actuators.latency", "0"}},
+       948,
+       14,
+       21},
+      {"no latency", {{"actuators.latency", "0"}}, 821, 73, 24},
+      {"no acceleration limits",
+       {{"actuators.a_max", "0"}, {"actuators.alpha_max", "0"}},
+       913,
+       37,
+       21}};
+  std::vector<SeedResult> results(rows.size());
+  const std::size_t at_once = 2;
+  for (std::size_t first = 0; first < rows.size(); first += at_once) {
+    std::vector<std::thread> runs;
+    for (std::size_t i = first; i < std::min(rows.size(), first + at_once); ++i) {
+      runs.emplace_back([&rows, &results, i] {
+        results[i] = run_seed(load_scenario("warehouse_1000", rows[i].set), 0, no_trajectory());
+      });
+    }
+    for (std::thread& t : runs) {
+      t.join();
+    }
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const SeedResult& r = results[i];
+    const auto count = [&r](const char* outcome) {
+      return static_cast<double>(
+          std::count_if(r.robots.begin(), r.robots.end(), [outcome](const RobotResult& b) {
+            return b.outcome == outcome;
+          }));
+    };
+    EXPECT_EQ(r.collisions, 0) << rows[i].what;
+    EXPECT_NEAR(r.pallets_delivered, rows[i].delivered, 10) << rows[i].what;
+    EXPECT_NEAR(count("stuck"), rows[i].stuck, 10) << rows[i].what;
+    EXPECT_NEAR(count("circulation_failed"), rows[i].circulation_failed, 10) << rows[i].what;
+  }
+}
+
 }  // namespace
 }  // namespace vpf::sim
