@@ -24,7 +24,7 @@ vpf::Params<double> resolve_params(const RobotSpec& spec, double control_period)
   p.turn_accel = spec.actuators.alpha_max;
   if (!spec.controller.empty()) {
     // as the loader does (for followers too); a RobotSpec built in code has only the name
-    loader::apply_controller_name(spec.controller, p);
+    loader::apply_controller_name(spec.controller, p, spec.params_given);
   }
   return p;
 }

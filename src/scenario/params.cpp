@@ -152,6 +152,7 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   if (auto it = tab.get("omega_mode")) {
     p.omega_mode = it->choice({"resultant", "paper_sum"}) == 0 ? vpf::OmegaMode::kResultant
                                                                : vpf::OmegaMode::kPaperSum;
+    origins.insert_or_assign("omega_mode", *it);
   }
   if (auto it = tab.get("speed_mode")) {
     p.speed_mode = it->choice({"projection", "magnitude"}) == 0 ? vpf::SpeedMode::kProjection
@@ -177,12 +178,16 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
               {"agv_safety_sector", "angles are given in degrees: use agv_safety_sector_deg"}});
 }
 
-void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
+void apply_controller_name(const std::string& name, vpf::Params<double>& p,
+                           const std::set<std::string>& given) {
+  const auto unless_given = [&given](const char* key) {
+    return given.count(key) == 0;
+  };
   p.method = vpf::Method::kVelocityPotential;
   // the paper's laws and the baselines: every robot keeps right (§3). vpf-memory is vpf with a
   // map, and keeps the standing-robot rule: without it, 39 of hall seed 1000's 176 robots
   // ended stuck (134 delivered, 175 with it)
-  if (name != "vpf" && name != "vpf-memory") {
+  if (name != "vpf" && name != "vpf-memory" && unless_given("stationary_time")) {
     p.stationary_time = 0;
   }
   if (name == "vpf") {
@@ -193,10 +198,14 @@ void apply_controller_name(const std::string& name, vpf::Params<double>& p) {
   } else if (name == "vpf-reactive") {
     p.escape = false;
   } else if (name == "vpf-paper") {
-    p.omega_mode = vpf::OmegaMode::kPaperSum;
+    if (unless_given("omega_mode")) {
+      p.omega_mode = vpf::OmegaMode::kPaperSum;
+    }
     p.escape = false;
   } else if (name == "vpf-kt0") {
-    p.k_t = 0;
+    if (unless_given("k_t")) {
+      p.k_t = 0;
+    }
     p.escape = false;
   } else if (name == "apf") {
     p.method = vpf::Method::kApf;

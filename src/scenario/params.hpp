@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -47,7 +48,11 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
                   vpf::Params<double>& p, Origins& origins, std::optional<std::string>* name,
                   const char* name_forbidden_why);
 
-/// The parameter changes a controller name stands for (method.md §2.7, §6.1).
-void apply_controller_name(const std::string& name, vpf::Params<double>& p);
+/// The parameter changes a controller name stands for (method.md §2.7, §6.1): the switches
+/// only a name sets (method, escape, memory), and the name's own defaults of parameters that
+/// can also be set directly (stationary_time, k_t, omega_mode), except those in `given` (the
+/// keys the scenario or a --set gave the robot: what a user set explicitly wins).
+void apply_controller_name(const std::string& name, vpf::Params<double>& p,
+                           const std::set<std::string>& given = {});
 
 }  // namespace vpf::sim::loader

@@ -138,7 +138,10 @@ RawRobot Builder::read_robot(const Item& e, std::size_t i,
       controller_arg.empty() ? own_name.value_or(def_name.value_or("vpf")) : controller_arg;
   // followers too: a follower's slot seeking runs with the switches of its formation's name
   // (resolve_params), and the canonical text must say what ran
-  apply_controller_name(s.controller, s.params);
+  for (const auto& [key, item] : r.origins) {
+    s.params_given.insert(key);
+  }
+  apply_controller_name(s.controller, s.params, s.params_given);
 
   // sensors
   Origins sensor_origins;

@@ -91,6 +91,51 @@ TEST(MissionTest, TheMemoryModeIsVpfWithAMap) {
   EXPECT_EQ(resolve_params(r, 0.1).stationary_time, 0.0);
 }
 
+// A controller name's defaults (vpf-reactive and the baselines: no standing-robot rule; vpf-kt0:
+// k_t = 0; vpf-paper: the paper's omega) give way to a key the scenario or a --set gives: the
+// explicit setting used to be dropped without a word while the name's value ran. What ran is
+// what the recorded parameters (the canonical text) say.
+TEST(MissionTest, AKeyGivenExplicitlyWinsOverTheControllerNamesDefault) {
+  struct Case {
+    const char* name;
+    const char* key;
+    const char* value;
+    double (*read)(const vpf::Params<double>&);
+    double named;  // the name's default, without the key
+    double given;
+  };
+
+  const std::vector<Case> cases = {{"vpf-reactive", "controller.stationary_time", "3",
+                                    [](const vpf::Params<double>& p) {
+                                      return p.stationary_time;
+                                    },
+                                    0.0, 3.0},
+                                   {"dwa", "controller.stationary_time", "2.5",
+                                    [](const vpf::Params<double>& p) {
+                                      return p.stationary_time;
+                                    },
+                                    0.0, 2.5},
+                                   {"vpf-kt0", "controller.k_t", "0.15",
+                                    [](const vpf::Params<double>& p) {
+                                      return p.k_t;
+                                    },
+                                    0.0, 0.15},
+                                   {"vpf-paper", "controller.omega_mode", "\"resultant\"",
+                                    [](const vpf::Params<double>& p) {
+                                      return p.omega_mode == vpf::OmegaMode::kPaperSum ? 1.0 : 0.0;
+                                    },
+                                    1.0, 0.0}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::string(c.name) + " " + c.key);
+    const Scenario named = load_scenario("wall", {}, c.name);
+    const Scenario given = load_scenario("wall", {{c.key, c.value}}, c.name);
+    ASSERT_EQ(given.robots.size(), 1u);
+    EXPECT_EQ(c.read(resolve_params(named.robots[0], 0.1)), c.named);
+    EXPECT_EQ(c.read(given.robots[0].params), c.given);                // as recorded
+    EXPECT_EQ(c.read(resolve_params(given.robots[0], 0.1)), c.given);  // as run
+  }
+}
+
 TEST(MissionTest, StartJitterStaysInItsBoundsAndTrapsDrawY) {
   Scenario s;
   s.world_min = Vec2d(-10, -10);

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -181,6 +182,9 @@ struct RobotSpec {
   Pose2d start;                    ///< [m, m, rad]
   vpf::Params<double> params;      ///< controller parameters (radius, limits, gains)
   std::string controller = "vpf";  ///< one of controller_names()
+  /// the parameter keys the scenario (file or --set) gave this robot: the defaults a
+  /// controller name stands for (vpf-reactive's stationary_time = 0, ...) leave them as given
+  std::set<std::string> params_given;
   SensorSpec sensor;
   // goal-seeking robots (single, leader)
   bool has_goal = false;
