@@ -50,8 +50,8 @@ if(VPF_BUILD_SIM)
     --gtest_filter=*OutcomeBarsHallMemory.*)
   set_tests_properties(full.outcome_hall_memory PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
-  # warehouse_1000 seed 0 with one part of the robot ideal at a time (issue #19): six runs of
-  # 1,000 robots, two at a time, about 25 minutes on 2 cores
+  # warehouse_1000 seed 0 with one part of the robot ideal at a time (issue #19): seven runs of
+  # 1,000 robots, two at a time, about 30 minutes on 2 cores
   add_test(NAME full.outcome_warehouse_ablations COMMAND outcome_tests
     --gtest_filter=*OutcomeBarsScaleAblations.*)
   set_tests_properties(full.outcome_warehouse_ablations PROPERTIES LABELS full RUN_SERIAL TRUE

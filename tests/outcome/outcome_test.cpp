@@ -1052,14 +1052,16 @@ TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
 
 // data/scenarios/README.md, "warehouse_1000: what limits it" (issue #19): seed 0 with one part
 // of the robot made ideal at a time, robots delivered of 1,000 and how many of the rest stand
-// `stuck` (the jams of the field's centre) or time out of an escape. Each run is about 7
-// minutes of one core; two run at once. The tolerance is the one of the seed-0 bar above.
+// `stuck` (the knots in the field's centre) or time out of an escape, and the same with traffic
+// never pausing trap detection. Each run is about 7 minutes of one core; two run at once. The
+// tolerance is the one of the seed-0 bar above.
 struct WarehouseAblation {
   const char* what;
   std::vector<std::pair<std::string, std::string>> set;
   int delivered;
   int stuck;
   int circulation_failed;
+  int collisions = 0;
 };
 
 TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPartOfTheRobot) {
@@ -1077,7 +1079,9 @@ TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPart
        {{"actuators.a_max", "0"}, {"actuators.alpha_max", "0"}},
        913,
        37,
-       21}};
+       21},
+      // not a part of the robot: traffic never pauses trap detection (one robot collides)
+      {"no traffic", {{"controller.traffic_clearance", "0.01"}}, 795, 2, 105, 1}};
   std::vector<SeedResult> results(rows.size());
   const std::size_t at_once = 2;
   for (std::size_t first = 0; first < rows.size(); first += at_once) {
@@ -1099,7 +1103,7 @@ TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPart
             return b.outcome == outcome;
           }));
     };
-    EXPECT_EQ(r.collisions, 0) << rows[i].what;
+    EXPECT_EQ(r.collisions, rows[i].collisions) << rows[i].what;
     EXPECT_NEAR(r.pallets_delivered, rows[i].delivered, 10) << rows[i].what;
     EXPECT_NEAR(count("stuck"), rows[i].stuck, 10) << rows[i].what;
     EXPECT_NEAR(count("circulation_failed"), rows[i].circulation_failed, 10) << rows[i].what;
