@@ -367,16 +367,25 @@ class ObstacleField {
       const auto cu = static_cast<std::size_t>(c);
       Cluster<T>& cl = ws.clusters[cu];
       T best = std::numeric_limits<T>::infinity();
+      // the square whose root is `best`: sqrt is monotone, so a pair whose square is not below
+      // it is not nearer, and only a nearer one needs its root (issue #21: the roots were a
+      // quarter of this function); the same comparisons of the same roots decide
+      T best_sq = std::numeric_limits<T>::infinity();
       int match = -1;
       for (int q = 0; q < prev_count_; ++q) {
         const auto qu = static_cast<std::size_t>(q);
         for (int a = 0; a < ws.samples_n[cu]; ++a) {
           for (int b = 0; b < prev_samples_n_[qu]; ++b) {
-            const T d = (ws.samples[cu][static_cast<std::size_t>(a)] -
-                         prev_samples_[qu][static_cast<std::size_t>(b)])
-                            .norm();
+            const T sq = (ws.samples[cu][static_cast<std::size_t>(a)] -
+                          prev_samples_[qu][static_cast<std::size_t>(b)])
+                             .squaredNorm();
+            if (!(sq < best_sq)) {
+              continue;
+            }
+            const T d = std::sqrt(sq);
             if (d < best) {
               best = d;
+              best_sq = sq;
               match = q;
             }
           }
