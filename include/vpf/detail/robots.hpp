@@ -327,15 +327,30 @@ class StationaryRobots {
   static std::uint64_t key_of(const RayScan<T, MaxRays>& scan) noexcept {
     using Bits = std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>;
     static_assert(sizeof(Bits) == sizeof(T), "angles are hashed by their bits");
-    // four interleaved lanes: a step hashes its scan, and one chain of multiplies is 4x slower
-    std::array<std::uint64_t, 4> h = {14695981039346656037ULL, 1ULL, 2ULL, 3ULL};
-    for (int k = 0; k < scan.count; ++k) {
+    // four interleaved lanes (ray k in lane k mod 4): a step hashes its scan, and one chain of
+    // multiplies is 4x slower. Four at a time, each lane in a register: a lane array indexed
+    // by k & 3 stayed in memory, and its store-to-load chain was a quarter of classify()
+    const auto word = [&scan](int k) {
       Bits bits;
       std::memcpy(&bits, &scan.angle[static_cast<std::size_t>(k)], sizeof(T));
-      std::uint64_t& lane = h[static_cast<std::size_t>(k & 3)];
-      lane = (lane ^ static_cast<std::uint64_t>(bits)) * 1099511628211ULL;
+      return static_cast<std::uint64_t>(bits);
+    };
+    constexpr std::uint64_t kPrime = 1099511628211ULL;
+    std::uint64_t h0 = 14695981039346656037ULL;
+    std::uint64_t h1 = 1;
+    std::uint64_t h2 = 2;
+    std::uint64_t h3 = 3;
+    int k = 0;
+    for (; k + 4 <= scan.count; k += 4) {
+      h0 = (h0 ^ word(k)) * kPrime;
+      h1 = (h1 ^ word(k + 1)) * kPrime;
+      h2 = (h2 ^ word(k + 2)) * kPrime;
+      h3 = (h3 ^ word(k + 3)) * kPrime;
     }
-    return ((h[0] * 31 + h[1]) * 31 + h[2]) * 31 + h[3] + static_cast<std::uint64_t>(scan.count);
+    h0 = k < scan.count ? (h0 ^ word(k)) * kPrime : h0;
+    h1 = k + 1 < scan.count ? (h1 ^ word(k + 1)) * kPrime : h1;
+    h2 = k + 2 < scan.count ? (h2 ^ word(k + 2)) * kPrime : h2;
+    return ((h0 * 31 + h1) * 31 + h2) * 31 + h3 + static_cast<std::uint64_t>(scan.count);
   }
 
   // out = scan, copying only the rays in use
