@@ -74,7 +74,9 @@ T goal_corridor_reach(const Pose2<T>& pose, const Vec2<T>& g, const RayScan<T, N
     const Vec2<T> q = r * dir[k];
     const T along = q.dot(d);
     const T lateral = std::abs(d.x() * q.y() - d.y() * q.x());
-    if (along > T(0) && lateral < half) {
+    // sqrt(half^2 - lateral^2) <= half (sqrt(fl(half^2)) is half): where along - half is no
+    // nearer than the reach so far, the exact term is not either, and needs no root
+    if (along > T(0) && lateral < half && along - half < reach) {
       reach = std::min(reach, along - std::sqrt(half * half - lateral * lateral));
     }
   }
