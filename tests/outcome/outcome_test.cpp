@@ -303,6 +303,14 @@ int jobs() {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+// robots of one seed whose outcome is `outcome`
+double robots_ending(const SeedResult& r, const char* outcome) {
+  return static_cast<double>(
+      std::count_if(r.robots.begin(), r.robots.end(), [outcome](const RobotResult& b) {
+        return b.outcome == outcome;
+      }));
+}
+
 int successes(const std::vector<Seed>& seeds) {
   return static_cast<int>(std::count_if(seeds.begin(), seeds.end(), [](const Seed& s) {
     return s.outcome == "success";
@@ -1044,10 +1052,7 @@ TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_clearance_m, kClearanceFloor);
   EXPECT_NEAR(r.pallets_delivered, 791, 10);
-  const auto failed = std::count_if(r.robots.begin(), r.robots.end(), [](const RobotResult& b) {
-    return b.outcome == "circulation_failed";
-  });
-  EXPECT_NEAR(static_cast<double>(failed), 29, 10);
+  EXPECT_NEAR(robots_ending(r, "circulation_failed"), 29, 10);
 }
 
 // data/scenarios/README.md, "warehouse_1000: what limits it" (issue #19): seed 0 with one part
@@ -1097,16 +1102,11 @@ TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPart
   }
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const SeedResult& r = results[i];
-    const auto count = [&r](const char* outcome) {
-      return static_cast<double>(
-          std::count_if(r.robots.begin(), r.robots.end(), [outcome](const RobotResult& b) {
-            return b.outcome == outcome;
-          }));
-    };
     EXPECT_EQ(r.collisions, rows[i].collisions) << rows[i].what;
     EXPECT_NEAR(r.pallets_delivered, rows[i].delivered, 10) << rows[i].what;
-    EXPECT_NEAR(count("stuck"), rows[i].stuck, 10) << rows[i].what;
-    EXPECT_NEAR(count("circulation_failed"), rows[i].circulation_failed, 10) << rows[i].what;
+    EXPECT_NEAR(robots_ending(r, "stuck"), rows[i].stuck, 10) << rows[i].what;
+    EXPECT_NEAR(robots_ending(r, "circulation_failed"), rows[i].circulation_failed, 10)
+        << rows[i].what;
   }
 }
 
