@@ -128,40 +128,41 @@ class NeighbourTable {
     if (m.id == params_.self_id) {
       return Status::kOk;
     }
-    int free_slot = -1;
-    for (int i = 0; i < Capacity; ++i) {
-      const Key& key = keys_[static_cast<std::size_t>(i)];
-      const bool used = key.id >= 0;
-      if (used && key.id == m.id) {
-        if (m.stamp >= key.stamp) {
-          blend(entries_[static_cast<std::size_t>(i)], m);  // older messages are ignored
-          sync(i);
-        }
-        return Status::kOk;
+    const int known = slot_of(m.id);
+    if (known >= 0) {
+      const auto ku = static_cast<std::size_t>(known);
+      if (m.stamp >= keys_[ku].stamp) {
+        blend(entries_[ku], m);  // older messages are ignored
+        sync(known);
       }
-      const bool stale = used && m.stamp - key.stamp > params_.stale_time;
-      if (free_slot < 0 && (!used || stale)) {
-        free_slot = i;
-      }
+      return Status::kOk;
     }
+    const int free_slot = free_or_stale_slot(m.stamp);
     if (free_slot >= 0) {
       store(free_slot, m);
       return Status::kOk;
     }
     // full of fresh entries: the nearest Capacity neighbours are kept (compared by squared
-    // distance: a crowd overflows the table on every message, and roots would dominate)
-    int farthest = -1;
-    T far_d2 = T(-1);
-    for (int i = 0; i < Capacity; ++i) {
-      const Key& key = keys_[static_cast<std::size_t>(i)];
-      const T d2 = (Vec2<T>(key.x, key.y) - p_W_self).squaredNorm();
-      if (d2 > far_d2) {
-        far_d2 = d2;
-        farthest = i;
+    // distance: a crowd overflows the table on every message, and roots would dominate); the
+    // farthest is scanned for only when the receiver has moved or the farthest changed
+    if (!(farthest_ >= 0 && farthest_from_.x() == p_W_self.x() &&
+          farthest_from_.y() == p_W_self.y())) {
+      int farthest = -1;
+      T far_d2 = T(-1);
+      for (int i = 0; i < Capacity; ++i) {
+        const Key& key = keys_[static_cast<std::size_t>(i)];
+        const T d2 = (Vec2<T>(key.x, key.y) - p_W_self).squaredNorm();
+        if (d2 > far_d2) {
+          far_d2 = d2;
+          farthest = i;
+        }
       }
+      farthest_ = farthest;
+      farthest_d2_ = far_d2;
+      farthest_from_ = p_W_self;
     }
-    if (farthest >= 0 && (m.pose.position() - p_W_self).squaredNorm() < far_d2) {
-      store(farthest, m);
+    if (farthest_ >= 0 && (m.pose.position() - p_W_self).squaredNorm() < farthest_d2_) {
+      store(farthest_, m);
     }
     return Status::kNeighbourOverflow;
   }
@@ -219,9 +220,15 @@ class NeighbourTable {
   /// no-return (kNone, +inf) and invalid (NaN) rays are left as they are. The labels the scan
   /// came with are ignored. On kNonFiniteInput (`self` or `now` not finite) or kInvalidParams
   /// every return is kStatic: an unlabelled scan, which every controller accepts.
+  ///
+  /// `directions`, when not null, holds unit(scan.angle[k]) for every ray k (the robot-frame
+  /// unit vectors a controller's Workspace keeps, detail::RayDirections): the labels are the
+  /// same, but a return that is plainly inside or outside a neighbour's reach is told without a
+  /// sine and cosine of its own (issue #21); a return within a millimetre of a reach circle, or
+  /// claimed by two neighbours, is still measured exactly as without them.
   template <int MaxRays>
-  [[nodiscard]] Status classify(const Pose2<T>& self, T now,
-                                RayScan<T, MaxRays>& scan) const noexcept {
+  [[nodiscard]] Status classify(const Pose2<T>& self, T now, RayScan<T, MaxRays>& scan,
+                                const Vec2<T>* directions = nullptr) const noexcept {
     const int count = scan.count < 0 ? 0 : (scan.count > MaxRays ? MaxRays : scan.count);
     for (int k = 0; k < count; ++k) {
       const auto ku = static_cast<std::size_t>(k);
@@ -247,11 +254,12 @@ class NeighbourTable {
     int n = 0;
     const T horizon = std::isfinite(scan.range_max) ? scan.range_max : kInf<T>;
     for (const Entry& e : entries_) {
+      const T r = e.msg.radius > T(0) ? e.msg.radius : params_.radius;
       Pose2<T> p;
-      if (!e.used || !predict(e, now, p)) {
+      if (!e.used || beyond_horizon(e, now, self.position(), horizon + r + params_.margin) ||
+          !predict(e, now, p)) {
         continue;
       }
-      const T r = e.msg.radius > T(0) ? e.msg.radius : params_.radius;
       const auto nu = static_cast<std::size_t>(n);
       centre[nu] = p.position();
       reach[nu] = r + params_.margin;
@@ -274,9 +282,21 @@ class NeighbourTable {
     // neighbour by neighbour over the rays of its bearing interval only; robot_id holds the
     // index of the nearest neighbour found so far (the lowest index wins a tie, as j ascends)
     const bool sorted = sorted_in_two_turns(scan, count);
+    // each centre in the robot frame, for the test by `directions`
+    const Vec2<T> heading = directions != nullptr ? unit(self.theta) : Vec2<T>(T(1), T(0));
+    std::array<Vec2<T>, Capacity> centre_R{};
+    for (int j = 0; j < n && directions != nullptr; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      const Vec2<T> d = centre[ju] - self.position();
+      centre_R[ju] = Vec2<T>(heading.x() * d.x() + heading.y() * d.y(),
+                             heading.x() * d.y() - heading.y() * d.x());
+    }
     // best[k]: ray k's excess over the reach of neighbour robot_id[k] (set with it, read only
-    // where it is set: no initialisation, and no second hit point for the same comparison)
+    // where it is set: no initialisation, and no second hit point for the same comparison);
+    // NaN while it has not been measured (a return plainly inside one reach needs no number
+    // until a second neighbour claims it)
     std::array<T, MaxRays> best;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+    const T unmeasured = std::numeric_limits<T>::quiet_NaN();
     for (int j = 0; j < n; ++j) {
       const auto ju = static_cast<std::size_t>(j);
       RayRanges ranges;
@@ -284,12 +304,31 @@ class NeighbourTable {
       for (int q = 0; q < ranges.n; ++q) {
         const auto qu = static_cast<std::size_t>(q);
         for (int k = ranges.k0[qu]; k < ranges.k1[qu]; ++k) {
-          T excess;
-          if (!excess_over_reach(self, scan, k, centre[ju], distance[ju], reach[ju], excess)) {
+          T excess = unmeasured;
+          const Reach in = directions != nullptr
+                               ? reach_by_direction(self, scan, k, directions[k], centre_R[ju],
+                                                    distance[ju], reach[ju])
+                               : Reach::kBorderline;
+          if (in == Reach::kOutside ||
+              (in == Reach::kBorderline &&
+               !excess_over_reach(self, scan, k, centre[ju], distance[ju], reach[ju], excess))) {
             continue;
           }
           const auto ku = static_cast<std::size_t>(k);
-          if (scan.robot_id[ku] < 0 || excess < best[ku]) {
+          if (scan.robot_id[ku] < 0) {
+            scan.robot_id[ku] = j;
+            best[ku] = excess;
+            continue;
+          }
+          // a second claimant: both excesses measured exactly, compared as always
+          if (std::isnan(best[ku])) {
+            const auto iu = static_cast<std::size_t>(scan.robot_id[ku]);
+            (void)excess_over_reach(self, scan, k, centre[iu], distance[iu], reach[iu], best[ku]);
+          }
+          if (std::isnan(excess)) {
+            (void)excess_over_reach(self, scan, k, centre[ju], distance[ju], reach[ju], excess);
+          }
+          if (excess < best[ku]) {
             scan.robot_id[ku] = j;
             best[ku] = excess;
           }
@@ -344,20 +383,91 @@ class NeighbourTable {
       out.k1[0] = count;
       return;
     }
-    const auto first = scan.angle.begin();
-    const auto last = first + count;
     for (int m = -1; m <= 1; ++m) {
       const T shift = T(2) * kPi<T> * T(m);
-      const auto k0 =
-          static_cast<int>(std::lower_bound(first, last, bearing - half_width + shift) - first);
-      const auto k1 =
-          static_cast<int>(std::upper_bound(first, last, bearing + half_width + shift) - first);
+      const int k0 = bound(scan, count, bearing - half_width + shift, false);
+      const int k1 = bound(scan, count, bearing + half_width + shift, true);
       if (k0 < k1) {
         out.k0[static_cast<std::size_t>(out.n)] = k0;
         out.k1[static_cast<std::size_t>(out.n)] = k1;
         ++out.n;
       }
     }
+  }
+
+  /// Where return k's hit point lies against a neighbour's reach disc.
+  enum class Reach : std::uint8_t { kOutside, kInside, kBorderline };
+
+  // the usable range of return k (-inf counts as 0), or false for a ray without a return
+  template <int MaxRays>
+  static bool return_range(const RayScan<T, MaxRays>& scan, int k, T& r) noexcept {
+    const auto ku = static_cast<std::size_t>(k);
+    r = scan.range[ku];
+    if (scan.hit[ku] == HitClass::kNone || !std::isfinite(scan.angle[ku]) || std::isnan(r) ||
+        r == kInf<T>) {
+      return false;
+    }
+    if (!(r > T(0))) {
+      r = T(0);  // -inf: too close to measure
+    }
+    return true;
+  }
+
+  // the slack (1 mm, and 32 ulps of the coordinates for a float far out) by which a cheaper
+  // test than excess_over_reach's exact one errs on the side of "measure it exactly"
+  static T rounding_slack(const Pose2<T>& self, T r, T distance) noexcept {
+    return T(1e-3) + T(32) * std::numeric_limits<T>::epsilon() *
+                         (std::abs(self.x) + std::abs(self.y) + r + distance);
+  }
+
+  // excess_over_reach's decision, from the ray's robot-frame unit vector `dir` and the
+  // neighbour's robot-frame centre `centre_R`: inside or outside only where the exact hit point
+  // (world frame, its own sine and cosine) cannot decide otherwise, which the slack (far above
+  // the few ulps the two frames differ by) makes sure of; else kBorderline
+  template <int MaxRays>
+  static Reach reach_by_direction(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
+                                  const Vec2<T>& dir, const Vec2<T>& centre_R, T distance,
+                                  T reach) noexcept {
+    T r;
+    if (!return_range(scan, k, r)) {
+      return Reach::kOutside;
+    }
+    const T slack = rounding_slack(self, r, distance);
+    if (std::abs(r - distance) > reach + slack) {
+      return Reach::kOutside;  // excess_over_reach's first test, as it is
+    }
+    const T d2 = (r * dir - centre_R).squaredNorm();
+    const T outer = reach + slack;
+    if (d2 > outer * outer) {
+      return Reach::kOutside;
+    }
+    const T inner = reach - slack;
+    return inner > T(0) && d2 < inner * inner ? Reach::kInside : Reach::kBorderline;
+  }
+
+  // std::lower_bound (upper: std::upper_bound) of x in the first `count` (sorted) angles,
+  // walked to from where evenly spaced rays put x: a laser's rays are, so it is a step or two
+  // where a binary search was a fifth of classify() (issue #21)
+  template <int MaxRays>
+  static int bound(const RayScan<T, MaxRays>& scan, int count, T x, bool upper) noexcept {
+    const auto before = [&scan, x, upper](int i) {
+      const T a = scan.angle[static_cast<std::size_t>(i)];
+      return upper ? !(x < a) : a < x;
+    };
+    int g = 0;
+    if (count > 1) {
+      const T lo = scan.angle[0];
+      const T span = scan.angle[static_cast<std::size_t>(count - 1)] - lo;
+      const T f = span > T(0) ? (x - lo) / span * T(count - 1) : T(0);
+      g = f > T(0) ? (f < T(count) ? static_cast<int>(f) : count) : 0;
+    }
+    while (g > 0 && !before(g - 1)) {
+      --g;
+    }
+    while (g < count && before(g)) {
+      ++g;
+    }
+    return g;
   }
 
   // how far the hit point of return k (range along its ray from `self`; -inf counts as 0) lies
@@ -367,22 +477,15 @@ class NeighbourTable {
   static bool excess_over_reach(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
                                 const Vec2<T>& centre, T distance, T reach, T& excess) noexcept {
     const auto ku = static_cast<std::size_t>(k);
-    T r = scan.range[ku];
-    if (scan.hit[ku] == HitClass::kNone || !std::isfinite(scan.angle[ku]) || std::isnan(r) ||
-        r == kInf<T>) {
+    T r;
+    if (!return_range(scan, k, r)) {
       return false;
-    }
-    if (!(r > T(0))) {
-      r = T(0);  // -inf: too close to measure
     }
     // the hit point is at least |r - distance| from the centre (triangle inequality): a return
     // well short of the disc or beyond it (a wall behind, a nearer robot) is outside reach
     // without its sine and cosine, which were most of a crowd's step (issue #21). The slack
-    // (1 mm, and 32 ulps of the coordinates for a float far out) exceeds the rounding of the
-    // exact test below, so no label changes.
-    const T slack = T(1e-3) + T(32) * std::numeric_limits<T>::epsilon() *
-                                  (std::abs(self.x) + std::abs(self.y) + r + distance);
-    if (std::abs(r - distance) > reach + slack) {
+    // exceeds the rounding of the exact test below, so no label changes.
+    if (std::abs(r - distance) > reach + rounding_slack(self, r, distance)) {
       return false;
     }
     const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
@@ -417,6 +520,25 @@ class NeighbourTable {
     e.msg = out;
   }
 
+  // entry e's prediction to `now` is surely farther than `horizon` from `at`: it moves at most
+  // |v| * age from its stamp (an arc is no longer than its length), so its centre need not be
+  // predicted (a sine and a cosine) for classify() to skip it. Errs on "predict it" by more
+  // than the prediction's rounding.
+  bool beyond_horizon(const Entry& e, T now, const Vec2<T>& at, T horizon) const noexcept {
+    const T age = now - e.msg.stamp;
+    if (!(age <= params_.stale_time) || !(horizon < kInf<T>)) {
+      return false;  // predict() decides
+    }
+    const T travel = std::abs(e.msg.v) * (age > T(0) ? age : T(0));
+    // an arc's rounding grows as v / omega: up to ~4e-7 of the travel at the straight-segment
+    // threshold (omega * age = 1e-9)
+    const T reach = horizon + travel + T(1e-3) + T(1e-6) * travel +
+                    T(32) * std::numeric_limits<T>::epsilon() *
+                        (std::abs(at.x()) + std::abs(at.y()) + std::abs(e.msg.pose.x) +
+                         std::abs(e.msg.pose.y) + horizon + travel);
+    return (e.msg.pose.position() - at).squaredNorm() > reach * reach;
+  }
+
   // constant (v, omega) from the stamp to `now`; a message from the future is taken as now
   bool predict(const Entry& e, T now, Pose2<T>& out) const noexcept {
     if (!std::isfinite(now)) {
@@ -439,20 +561,93 @@ class NeighbourTable {
   std::array<Entry, Capacity> entries_{};
 
   /// what receive() scans of each entry, packed (a crowd sends a robot dozens of messages per
-  /// tick, each looked up among all entries): id (-1: unused), stamp, last position
+  /// tick, each looked up among all entries): the ids (-1: unused), and stamp and last position
   struct Key {
-    std::int32_t id = -1;
     T stamp = T(0);
     T x = T(0);
     T y = T(0);
   };
 
+  std::array<std::int32_t, Capacity> ids_ = filled_ids();
   std::array<Key, Capacity> keys_{};
 
+  /// What receive() asks of the whole table for a message it does not know, kept up to date
+  /// as entries change: a crowd's receiver hears more robots than it keeps, and scanned the
+  /// table again for the same answers on every message it then dropped (issue #21). The entry
+  /// farthest from farthest_from_ (squared distance farthest_d2_; -1: not known). Whether an
+  /// entry may be unused (false: none is), and a lower bound of the used entries' stamps.
+  int farthest_ = -1;
+  T farthest_d2_ = T(-1);
+  Vec2<T> farthest_from_{};
+  bool any_unused_ = true;
+  T oldest_stamp_ = kInf<T>;
+
+  static constexpr std::array<std::int32_t, Capacity> filled_ids() noexcept {
+    std::array<std::int32_t, Capacity> ids{};
+    for (auto& id : ids) {
+      id = -1;
+    }
+    return ids;
+  }
+
+  // the entry of `id` (>= 0), or -1
+  int slot_of(std::int32_t id) const noexcept {
+    for (int i = 0; i < Capacity; ++i) {
+      if (ids_[static_cast<std::size_t>(i)] == id) {
+        return i;
+      }
+    }
+    return -1;
+  }
+
+  // the first entry, in index order, that is unused or stale for a message stamped `stamp`;
+  // -1 when none is. An entry is stale when stamp - its stamp > stale_time: if the oldest is
+  // not, none is (a difference of doubles only grows as what is subtracted shrinks). The scan
+  // makes any_unused_ and oldest_stamp_ exact again.
+  int free_or_stale_slot(T stamp) noexcept {
+    if (!any_unused_ && !(stamp - oldest_stamp_ > params_.stale_time)) {
+      return -1;
+    }
+    int first = -1;
+    bool unused = false;
+    T oldest = kInf<T>;
+    for (int i = 0; i < Capacity; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      const bool free = ids_[iu] < 0;
+      if (free) {
+        unused = true;
+      } else {
+        oldest = std::min(oldest, keys_[iu].stamp);
+      }
+      if (first < 0 && (free || stamp - keys_[iu].stamp > params_.stale_time)) {
+        first = i;
+      }
+    }
+    any_unused_ = unused;
+    oldest_stamp_ = oldest;
+    return first;
+  }
+
   void sync(int i) noexcept {
-    const Entry& e = entries_[static_cast<std::size_t>(i)];
-    keys_[static_cast<std::size_t>(i)] =
-        Key{e.used ? e.msg.id : -1, e.msg.stamp, e.msg.pose.x, e.msg.pose.y};
+    const auto iu = static_cast<std::size_t>(i);
+    const Entry& e = entries_[iu];
+    ids_[iu] = e.used ? e.msg.id : -1;
+    keys_[iu] = Key{e.msg.stamp, e.msg.pose.x, e.msg.pose.y};
+    if (e.used) {
+      oldest_stamp_ = std::min(oldest_stamp_, e.msg.stamp);
+    } else {
+      any_unused_ = true;
+    }
+    // the farthest entry stays known unless it is the one that moved (then it may not be)
+    if (farthest_ == i) {
+      farthest_ = -1;
+    } else if (farthest_ >= 0) {
+      const T d2 = (Vec2<T>(keys_[iu].x, keys_[iu].y) - farthest_from_).squaredNorm();
+      if (d2 > farthest_d2_ || (d2 == farthest_d2_ && i < farthest_)) {
+        farthest_ = i;  // the scan's answer: the first of the farthest
+        farthest_d2_ = d2;
+      }
+    }
   }
 };
 

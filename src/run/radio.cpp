@@ -149,13 +149,13 @@ void Radio::deliver(const Broadcast& b, std::uint32_t q, const std::vector<Radio
 }
 
 void label_scan(const SensorSpec& spec, const NeighbourTableD* table, const Pose2d& pose, double t,
-                Scan& scan) {
+                Scan& scan, const Vec2d* directions) {
   if (spec.labels == SensorSpec::Labels::kOracle) {
     return;
   }
   if (spec.labels == SensorSpec::Labels::kNeighbours && table != nullptr) {
     // a non-finite pose leaves the scan unlabelled, which is what kNone gives
-    (void)table->classify(pose, t, scan);
+    (void)table->classify(pose, t, scan, directions);
     return;
   }
   for (int k = 0; k < scan.count; ++k) {

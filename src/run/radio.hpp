@@ -93,8 +93,9 @@ class Radio {
 
 /// The labels of `spec` applied to a scan taken at `pose` at time t: kOracle keeps the world's,
 /// kNone makes every return static (id -1), kNeighbours classifies with `table` (the core's
-/// rule; a null table gives an unlabelled scan).
+/// rule; a null table gives an unlabelled scan). `directions`: unit(scan.angle[k]) in the robot
+/// frame, or null (the same labels, at a sine and cosine per return; NeighbourTable::classify).
 void label_scan(const SensorSpec& spec, const NeighbourTableD* table, const Pose2d& pose, double t,
-                Scan& scan);
+                Scan& scan, const Vec2d* directions = nullptr);
 
 }  // namespace vpf::sim

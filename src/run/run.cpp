@@ -808,7 +808,11 @@ struct Simulation::Impl {
     b.believed = map_pose;
     b.believed_time = t;
     scan_robot(*world, ii, b.spec->sensor, &b.laser_rng, o.scan, worker);
-    label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, map_pose, t, o.scan);
+    // the rays' unit vectors from the worker's scratch: the controller's step asks for the
+    // same ones next, so they cost a comparison a ray (RayDirections)
+    const Vec2d* directions =
+        radio ? work[static_cast<std::size_t>(worker)]->directions.of(o.scan) : nullptr;
+    label_scan(b.spec->sensor, radio ? &radio->table(i) : nullptr, map_pose, t, o.scan, directions);
     // a follower's task is relative to its leader: it runs in the odometry frame, which does
     // not jump at a fix (Localiser); a goal is a place on the map
     o.pose = b.follow_ctl ? b.loc.odometry() : map_pose;

@@ -239,6 +239,125 @@ TYPED_TEST(NeighboursTyped, FullTableKeepsTheNearestNeighbours) {
   EXPECT_FALSE(table.predicted(3, T(1.15), p));
 }
 
+// The table's bookkeeping of what it keeps (the farthest entry, a free or stale slot), next to
+// the rule it implements, written out as a scan of every entry per message: the same entries
+// hold the same neighbours at the same places after every message of a long random stream.
+// Standing neighbours (v = omega = 0): a prediction is the stored pose, a blend moves it by
+// `smoothing`, both computed as the table computes them.
+TYPED_TEST(NeighboursTyped, KeepsWhatTheRuleKeepsOverALongStream) {
+  using T = TypeParam;
+
+  struct Kept {
+    bool used = false;
+    std::int32_t id = -1;
+    T stamp = T(0), x = T(0), y = T(0);
+  };
+
+  constexpr int kCap = 4;
+  NeighbourTable<T, kCap> table;
+  const NeighbourParams<T> p = table.params();
+  std::vector<Kept> rule(kCap);
+  testing::Lcg rng{777};
+  Vec2<T> at(T(0), T(0));
+  T clock = T(0);
+  int replaced = 0, dropped = 0, refreshed = 0, reused = 0;
+  for (int step = 0; step < 20000; ++step) {
+    if (rng.u01() < 0.05) {
+      at = Vec2<T>(T(rng.u01() * 6 - 3), T(rng.u01() * 6 - 3));  // the receiver moved
+    }
+    // mostly a tick's worth of time; now and then a gap that leaves entries stale
+    clock += T(rng.u01() < 0.01 ? 1.5 : rng.u01() * 0.02);
+    const auto id = static_cast<std::int32_t>(rng.u01() * 10);
+    // some arrive late, a few later than an entry stays fresh
+    const double late = rng.u01();
+    const T stamp = clock - T(late < 0.02 ? rng.u01() * 1.5 : late < 0.1 ? rng.u01() * 0.3 : 0.0);
+    const NeighbourMessage<T> m =
+        message<T>(id, rng.u01() * 10 - 5, rng.u01() * 10 - 5, 0.0, 0.0, 0.0, double(stamp));
+    const Status st = table.receive(m, at);
+    // the rule
+    int free_slot = -1;
+    bool known = false;
+    for (int i = 0; i < kCap && !known; ++i) {
+      Kept& e = rule[static_cast<std::size_t>(i)];
+      if (e.used && e.id == m.id) {
+        known = true;
+        if (m.stamp >= e.stamp) {
+          if (m.stamp - e.stamp <= p.stale_time) {
+            e.x = e.x + p.smoothing * (m.pose.x - e.x);
+            e.y = e.y + p.smoothing * (m.pose.y - e.y);
+          } else {
+            e.x = m.pose.x;
+            e.y = m.pose.y;
+          }
+          e.stamp = m.stamp;
+          ++refreshed;
+        }
+        break;
+      }
+      if (free_slot < 0 && (!e.used || m.stamp - e.stamp > p.stale_time)) {
+        free_slot = i;
+      }
+    }
+    const auto keep = [&m](Kept& e) {
+      e = Kept{true, m.id, m.stamp, m.pose.x, m.pose.y};
+    };
+    if (!known && free_slot >= 0) {
+      ASSERT_EQ(st, Status::kOk) << "step " << step;
+      reused += rule[static_cast<std::size_t>(free_slot)].used ? 1 : 0;
+      keep(rule[static_cast<std::size_t>(free_slot)]);
+    } else if (!known) {
+      int farthest = -1;
+      T far_d2 = T(-1);
+      for (int i = 0; i < kCap; ++i) {
+        const Kept& e = rule[static_cast<std::size_t>(i)];
+        const T d2 = (Vec2<T>(e.x, e.y) - at).squaredNorm();
+        if (d2 > far_d2) {
+          far_d2 = d2;
+          farthest = i;
+        }
+      }
+      ASSERT_EQ(st, Status::kNeighbourOverflow) << "step " << step;
+      if ((m.pose.position() - at).squaredNorm() < far_d2) {
+        keep(rule[static_cast<std::size_t>(farthest)]);
+        ++replaced;
+      } else {
+        ++dropped;
+      }
+    }
+    const double forget = rng.u01();
+    if (forget < 0.001) {
+      table.reset();
+      for (Kept& e : rule) {
+        e.used = false;
+      }
+    } else if (forget < 0.003) {
+      table.expire(clock);
+      for (Kept& e : rule) {
+        e.used = e.used && !(clock - e.stamp > p.stale_time);
+      }
+    }
+    // every id: known to both or to neither, at the same place
+    for (std::int32_t j = 0; j < 10; ++j) {
+      const Kept* e = nullptr;
+      for (const Kept& k : rule) {
+        e = k.used && k.id == j ? &k : e;
+      }
+      Pose2<T> got;
+      const bool fresh = e != nullptr && clock - e->stamp <= p.stale_time;
+      ASSERT_EQ(table.predicted(j, clock, got), fresh) << "step " << step << " id " << j;
+      if (fresh) {
+        ASSERT_EQ(got.x, e->x) << "step " << step << " id " << j;
+        ASSERT_EQ(got.y, e->y) << "step " << step << " id " << j;
+      }
+    }
+  }
+  // the stream went through every branch many times
+  EXPECT_GT(replaced, 500);
+  EXPECT_GT(dropped, 500);
+  EXPECT_GT(refreshed, 2000);
+  EXPECT_GT(reused, 20);
+}
+
 TYPED_TEST(NeighboursTyped, NonFiniteInputIsRejectedAndTheScanStaysFinite) {
   using T = TypeParam;
   const T nan = std::numeric_limits<T>::quiet_NaN();
@@ -317,49 +436,93 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
     return rng.u01();
   };
   int labelled = 0;
+  int contested = 0;  // returns within the reach of two neighbours or more
   for (int trial = 0; trial < 300; ++trial) {
     NeighbourTable<T, 16> table;
     const Pose2<T> self{T(u01() * 4 - 2), T(u01() * 4 - 2), T(u01() * 6.2 - 3.1)};
     const int neighbours = 1 + static_cast<int>(u01() * 15);
     std::vector<double> distance;  // of each neighbour as sent [m]
+    double last_d = 1.0, last_a = 0.0;
     for (int j = 0; j < neighbours; ++j) {
-      // mostly near (0.2 .. 3 m), some overlapping the robot, some behind it across the seam
-      const double d = trial % 7 == 0 && j == 0 ? u01() * 0.3 : 0.2 + u01() * 6;
-      const double a = double(self.theta) +
-                       (j % 3 == 0 ? 3.14159 + (u01() - 0.5) * 0.2 : (u01() * 2 - 1) * 3.14159);
+      // mostly near (0.2 .. 3 m), some overlapping the robot, some behind it across the seam,
+      // some within a reach of the one before (two neighbours claim the same returns)
+      const bool pair = j % 5 == 1;
+      const double d = trial % 7 == 0 && j == 0 ? u01() * 0.3
+                       : pair                   ? last_d + (u01() - 0.5) * 0.4
+                                                : 0.2 + u01() * 6;
+      const double a = pair ? last_a + (u01() - 0.5) * 0.2 / std::max(d, 0.2)
+                            : double(self.theta) + (j % 3 == 0 ? 3.14159 + (u01() - 0.5) * 0.2
+                                                               : (u01() * 2 - 1) * 3.14159);
+      last_d = d;
+      last_a = a;
       distance.push_back(d);
       (void)table.receive(
           message<T>(j, double(self.x) + d * std::cos(a), double(self.y) + d * std::sin(a), u01(),
                      u01(), u01() - 0.5, 0.0),
           self.position());
     }
+    const T now = T(0.2);
+    const double reach_m = 0.25 + double(table.params().margin);
     RayScan<T, 360> scan;
     scan.range_max = T(5);
     const int rays = 1 + static_cast<int>(u01() * 359);
+    // evenly spaced as a laser's, or at random (unsorted, or sorted but uneven: the bearing
+    // windows are found from where even spacing puts them, and must not depend on it)
     const bool shuffled = trial % 11 == 0;
+    const bool uneven = trial % 11 == 5;
+    std::vector<double> angles;
     for (int k = 0; k < rays; ++k) {
-      const double angle = shuffled ? (u01() * 2 - 1) * 6.2 : -3.14159 + (k + 0.5) * 6.28318 / rays;
+      angles.push_back(shuffled || uneven ? (u01() * 2 - 1) * (uneven ? 3.1 : 6.2)
+                                          : -3.14159 + (k + 0.5) * 6.28318 / rays);
+    }
+    if (uneven) {
+      std::sort(angles.begin(), angles.end());
+    }
+    for (int k = 0; k < rays; ++k) {
+      const double angle = angles[static_cast<std::size_t>(k)];
       const double pick = u01();
       // a third of the returns at a neighbour's distance +- its reach and a little more: the
       // edges of the range band a return must lie in to be that neighbour's
       const double band =
           distance[static_cast<std::size_t>(u01() * neighbours)] + (u01() * 2 - 1) * 0.4;
+      // a tenth where the ray meets a neighbour's reach circle, to the rounding: the returns
+      // whose label the exact hit point decides, with the rays' unit vectors given or not
+      double edge = band;
+      Pose2<T> c;
+      if (table.predicted(static_cast<std::int32_t>(u01() * neighbours), now, c)) {
+        const double wx = double(c.x) - double(self.x), wy = double(c.y) - double(self.y);
+        const double ux = std::cos(double(self.theta) + angle);
+        const double uy = std::sin(double(self.theta) + angle);
+        const double b = ux * wx + uy * wy;
+        const double disc = b * b - (wx * wx + wy * wy - reach_m * reach_m);
+        if (disc >= 0) {
+          edge = b + (u01() < 0.5 ? -1 : 1) * std::sqrt(disc);
+        }
+      }
       const T range = pick < 0.05   ? -std::numeric_limits<T>::infinity()
                       : pick < 0.1  ? std::numeric_limits<T>::quiet_NaN()
                       : pick < 0.15 ? std::numeric_limits<T>::infinity()
                       : pick < 0.5  ? T(std::max(0.0, band))
+                      : pick < 0.6  ? T(std::max(0.0, edge))
                                     : T(u01() * 5.5);
       const HitClass hit = std::isinf(range) && range > 0 ? HitClass::kNone : HitClass::kStatic;
       ASSERT_TRUE(scan.push_back(T(angle), range, hit));
     }
-    const T now = T(0.2);
     RayScan<T, 360> got = scan;
     ASSERT_EQ(table.classify(self, now, got), Status::kOk);
+    // given the rays' unit vectors (as the simulator does), the very same labels
+    std::vector<Vec2<T>> directions;
+    for (int k = 0; k < scan.count; ++k) {
+      directions.push_back(unit(scan.angle[static_cast<std::size_t>(k)]));
+    }
+    RayScan<T, 360> got_by_direction = scan;
+    ASSERT_EQ(table.classify(self, now, got_by_direction, directions.data()), Status::kOk);
     // the rule as written: every return against every fresh neighbour in range, nearest wins
     for (int k = 0; k < scan.count; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       T r = scan.range[ku];
       std::int32_t want = -1;
+      int claims = 0;  // neighbours whose reach holds the hit point
       if (scan.hit[ku] != HitClass::kNone && !std::isnan(r) && r != kInf<T>) {
         r = r > T(0) ? r : T(0);
         const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
@@ -378,6 +541,7 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
             continue;
           }
           const T excess = std::sqrt(d2) - reach;
+          ++claims;
           if (want < 0 || excess < best) {
             best = excess;
             want = j;
@@ -389,10 +553,14 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
                                                                 : HitClass::kStatic;
       ASSERT_EQ(got.hit[ku], want_hit) << "trial " << trial << " ray " << k;
       ASSERT_EQ(got.robot_id[ku], want) << "trial " << trial << " ray " << k;
+      ASSERT_EQ(got_by_direction.hit[ku], want_hit) << "trial " << trial << " ray " << k;
+      ASSERT_EQ(got_by_direction.robot_id[ku], want) << "trial " << trial << " ray " << k;
       labelled += want >= 0 ? 1 : 0;
+      contested += claims > 1 ? 1 : 0;
     }
   }
   EXPECT_GT(labelled, 1000);  // the crowds put neighbours in the scans
+  EXPECT_GT(contested, 100);  // and next to each other
 }
 
 }  // namespace

@@ -10,6 +10,8 @@ template struct vpf::NeighbourParams<double>;
 template class vpf::NeighbourTable<float, 8>;
 template class vpf::NeighbourTable<double, 64>;
 template vpf::Status vpf::NeighbourTable<float, 8>::classify<64>(
-    const vpf::Pose2<float>&, float, vpf::RayScan<float, 64>&) const noexcept;
+    const vpf::Pose2<float>&, float, vpf::RayScan<float, 64>&,
+    const vpf::Vec2<float>*) const noexcept;
 template vpf::Status vpf::NeighbourTable<double, 64>::classify<360>(
-    const vpf::Pose2<double>&, double, vpf::RayScan<double, 360>&) const noexcept;
+    const vpf::Pose2<double>&, double, vpf::RayScan<double, 360>&,
+    const vpf::Vec2<double>*) const noexcept;
