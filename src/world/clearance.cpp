@@ -52,9 +52,12 @@ double disc_segment(const Vec2d& c, double r, const Vec2d& a, const Vec2d& b) no
 
 double disc_box(const Vec2d& c, double r, const Vec2d& center, const Vec2d& half,
                 double angle) noexcept {
+  return disc_box(c, r, center, half, std::cos(angle), std::sin(angle));
+}
+
+double disc_box(const Vec2d& c, double r, const Vec2d& center, const Vec2d& half, double cs,
+                double sn) noexcept {
   // point in the box frame, then the exact signed distance of an axis-aligned box
-  const double cs = std::cos(angle);
-  const double sn = std::sin(angle);
   const Vec2d d = c - center;
   const Vec2d p(cs * d.x() + sn * d.y(), -sn * d.x() + cs * d.y());
   const double qx = std::abs(p.x()) - half.x();
@@ -92,6 +95,8 @@ StaticGeom make_geom(const Shape& shape) {
   g.center = shape.center;
   g.half = shape.half_extents;
   g.angle = shape.angle;
+  g.cos_angle = std::cos(shape.angle);
+  g.sin_angle = std::sin(shape.angle);
   g.radius = shape.radius;
   g.points = shape.points;
   switch (shape.kind) {
@@ -131,7 +136,7 @@ StaticGeom make_geom(const Shape& shape) {
 double signed_distance(const StaticGeom& g, const Vec2d& p) noexcept {
   switch (g.kind) {
     case Shape::Kind::kBox:
-      return disc_box(p, 0.0, g.center, g.half, g.angle);
+      return disc_box(p, 0.0, g.center, g.half, g.cos_angle, g.sin_angle);
     case Shape::Kind::kCircle:
       return disc_circle(p, 0.0, g.center, g.radius);
     case Shape::Kind::kPolygon:

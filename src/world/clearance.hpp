@@ -25,6 +25,11 @@ double disc_segment(const Vec2d& c, double r, const Vec2d& a, const Vec2d& b) no
 double disc_box(const Vec2d& c, double r, const Vec2d& center, const Vec2d& half,
                 double angle) noexcept;
 
+/// The same, for a box rotated by the angle whose cosine and sine are cs and sn (a shape's
+/// are kept: a clearance query per robot and sub-step paid a sine and a cosine per box).
+double disc_box(const Vec2d& c, double r, const Vec2d& center, const Vec2d& half, double cs,
+                double sn) noexcept;
+
 /// Clearance of the disc (c, r) to a convex CCW polygon [m].
 double disc_polygon(const Vec2d& c, double r, const std::vector<Vec2d>& pts) noexcept;
 
@@ -42,6 +47,8 @@ struct StaticGeom {
   Vec2d center{0, 0};
   Vec2d half{0, 0};
   double angle = 0;
+  double cos_angle = 1;  ///< cos(angle), sin(angle): set with it (make_geom)
+  double sin_angle = 0;
   double radius = 0;
   std::vector<Vec2d> points;  ///< polygon vertices or segment ends
   Vec2d aabb_min{0, 0}, aabb_max{0, 0};
