@@ -613,13 +613,13 @@ class NeighbourTable {
     T oldest = kInf<T>;
     for (int i = 0; i < Capacity; ++i) {
       const auto iu = static_cast<std::size_t>(i);
-      const bool free = ids_[iu] < 0;
-      if (free) {
+      const bool vacant = ids_[iu] < 0;
+      if (vacant) {
         unused = true;
       } else {
         oldest = std::min(oldest, keys_[iu].stamp);
       }
-      if (first < 0 && (free || stamp - keys_[iu].stamp > params_.stale_time)) {
+      if (first < 0 && (vacant || stamp - keys_[iu].stamp > params_.stale_time)) {
         first = i;
       }
     }
