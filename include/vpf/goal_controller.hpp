@@ -163,7 +163,8 @@ class GoalController {
     detail::scan_clearances(scan_in, params_.radius, info_.clearance_static, info_.clearance_robot);
     const Params<T>& p = params_;
     // robots standing still count as static geometry from here on
-    const RayScan<T, MaxRays>& scan = stationary_.classify(pose_W, scan_in, p, dt, work.stationary);
+    const RayScan<T, MaxRays>& scan =
+        stationary_.classify(pose_W, scan_in, p, dt, work.stationary, work.directions.of(scan_in));
     const Vec2<T> d = goal_W - pose_W.position();
     const T rho_g = d.norm();
     const bool was_on_line = final_line_;

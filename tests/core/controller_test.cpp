@@ -371,6 +371,49 @@ TEST(ControllerRobots, StandingRobotIsStaticMovingOneIsNot) {
   }
 }
 
+// The standing-robot check given the rays' unit vectors (as a controller's step gives it) marks
+// the same returns static, tick after tick, as the check computing every centre from its own
+// sine and cosine: in a crowd of standing and passing robots, near the origin and 40 m out.
+TYPED_TEST(ControllerTyped, StandingRobotsAreTheSameFoundByRayDirections) {
+  using T = TypeParam;
+  using testing::Disc;
+  const Params<T> p = default_params<T>();
+  testing::Lcg rng{2024};
+  int marked = 0;
+  for (const double offset : {0.0, 40.0}) {
+    detail::StationaryRobots<T, 360> exact, by_direction;
+    auto ws = std::make_unique<detail::StationaryScratch<T, 360>>();
+    detail::RayDirections<T, 360> directions;
+    std::vector<Disc> crowd;
+    std::vector<double> speed;
+    for (int j = 0; j < 12; ++j) {
+      const double a = rng.u01() * 6.283, d = 0.7 + rng.u01() * 3.5;
+      crowd.push_back(Disc{offset + d * std::cos(a), offset + d * std::sin(a), 0.25, j});
+      speed.push_back(j % 3 == 0 ? 0.0 : (rng.u01() - 0.5) * 0.6);  // a third stand
+    }
+    RayScan<T, 360> scan;
+    for (int tick = 0; tick < 120; ++tick) {
+      const double t = 0.1 * tick;
+      const Pose2<T> me{T(offset + 0.01 * t), T(offset), T(0.3 + 0.02 * t)};
+      std::vector<Disc> now = crowd;
+      for (std::size_t j = 0; j < now.size(); ++j) {
+        now[j].y += speed[j] * t;
+      }
+      testing::scan_at(me, {}, now, scan);
+      const RayScan<T, 360> a = exact.classify(me, scan, p, T(0.1), *ws);  // a copy: ws is shared
+      const RayScan<T, 360>& b =
+          by_direction.classify(me, scan, p, T(0.1), *ws, directions.of(scan));
+      for (int k = 0; k < scan.count; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        ASSERT_EQ(a.hit[ku], b.hit[ku]) << "offset " << offset << " tick " << tick << " ray " << k;
+        marked += scan.hit[ku] == HitClass::kRobot && b.hit[ku] == HitClass::kStatic ? 1 : 0;
+      }
+      ASSERT_EQ(exact.standing_ahead(), by_direction.standing_ahead()) << "tick " << tick;
+    }
+  }
+  EXPECT_GT(marked, 1000);  // the standing third was found, over and over
+}
+
 // The standing-robot check's quick "none near" (issue #21): never a no where a point lies
 // within tol in both axes, whatever the offsets within cells, the signs or the distance from
 // the origin; and a no for most points farther off, or it would spare nothing.

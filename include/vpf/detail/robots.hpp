@@ -158,8 +158,11 @@ struct StationaryScratch {
   RayScan<T, MaxRays> out{};                 ///< the scan with standing robots marked static
   std::array<bool, MaxRays> centre_valid{};  ///< ray k is a robot return (centre[k] is set)
   std::array<Vec2<T>, MaxRays> centre{};     ///< the robot centre ray k implies [m, world]
-  std::array<T, MaxRays> range{};            ///< ray k's range, where centre_valid [m]
-  std::array<T, MaxRays> nearest{};          ///< a snapshot's selection of the nearest
+  /// centre[k] is the exact one (its own sine and cosine), not the one from the ray's
+  /// robot-frame unit vector, which can be a few ulps off
+  std::array<bool, MaxRays> centre_exact{};
+  std::array<T, MaxRays> range{};    ///< ray k's range, where centre_valid [m]
+  std::array<T, MaxRays> nearest{};  ///< a snapshot's selection of the nearest
 };
 
 template <class T, int MaxRays>
@@ -182,10 +185,13 @@ class StationaryRobots {
 
   /// Returns `scan` with the returns of standing robots marked static: `scan` itself when
   /// there are none (the common case costs no copy), else a copy in `ws`. Valid until the
-  /// next use of `ws` and while `scan` lives.
+  /// next use of `ws` and while `scan` lives. `dir`: unit(scan.angle[k]) for every ray
+  /// (RayDirections::of(scan)), or null: the same result, but a robot return's implied centre
+  /// then costs a sine and a cosine only where a decision could turn on its last few ulps
+  /// (issue #21).
   const RayScan<T, MaxRays>& classify(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
-                                      const Params<T>& p, T dt,
-                                      StationaryScratch<T, MaxRays>& ws) noexcept {
+                                      const Params<T>& p, T dt, StationaryScratch<T, MaxRays>& ws,
+                                      const Vec2<T>* dir = nullptr) noexcept {
     bool copied = false;
     clock_ += dt;
     standing_ahead_ = std::numeric_limits<T>::infinity();
@@ -194,6 +200,7 @@ class StationaryRobots {
     }
     const T tol = std::max(p.est_v_threshold * p.stationary_time, T(0.02));
     const Vec2<T> p_W = pose.position();
+    const Vec2<T> h = dir != nullptr ? unit(pose.theta) : Vec2<T>(T(1), T(0));
     for (int k = 0; k < scan.count; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       T r;
@@ -201,8 +208,19 @@ class StationaryRobots {
       ws.centre_valid[ku] =
           scan.hit[ku] == HitClass::kRobot && ray_range(scan, k, r, has_return) && has_return;
       if (ws.centre_valid[ku]) {
-        ws.centre[ku] = p_W + (r + p.radius) * unit(pose.theta + scan.angle[ku]);
         ws.range[ku] = r;
+        if (dir != nullptr) {
+          // component by component: an Eigen temporary went through the stack as two halves
+          // read back as one, a store-forwarding stall that was a fifth of this function
+          const Vec2<T>& u = dir[ku];
+          const T reach = r + p.radius;
+          ws.centre[ku] = Vec2<T>(p_W.x() + reach * (h.x() * u.x() - h.y() * u.y()),
+                                  p_W.y() + reach * (h.y() * u.x() + h.x() * u.y()));
+          ws.centre_exact[ku] = false;
+        } else {
+          ws.centre[ku] = p_W + (r + p.radius) * unit(pose.theta + scan.angle[ku]);
+          ws.centre_exact[ku] = true;
+        }
       }
     }
     // the old snapshot's ray angles are this scan's when the laser's geometry is unchanged
@@ -218,16 +236,26 @@ class StationaryRobots {
       int end = k;
       bool any = false;
       while (end < scan.count && ws.centre_valid[static_cast<std::size_t>(end)] &&
-             (end == k || (ws.centre[static_cast<std::size_t>(end)] -
-                           ws.centre[static_cast<std::size_t>(end - 1)])
-                                  .norm() < p.radius)) {
+             (end == k || same_robot(pose, scan, p, end, ws))) {
         // one match marks the whole run: the rest of it need not be looked up
         if (!any && old_.valid) {
           if (same_angles < 0) {
             same_angles = old_.count == scan.count && old_.angles_key == key_of(scan) ? 1 : 0;
           }
-          any = seen_before(ws.centre[static_cast<std::size_t>(end)], tol,
-                            same_angles == 1 ? &scan : nullptr);
+          const auto eu = static_cast<std::size_t>(end);
+          // none of the old centres near even the inexact centre: none near the exact one, as
+          // CentreGrid's cells leave a hundredth of tol to spare, and the two centres differ
+          // by a few ulps of the coordinates (asked to be under a thousandth of tol: always in
+          // double, not for a float tens of metres out)
+          const T ulps = T(16) * std::numeric_limits<T>::epsilon() *
+                         (std::abs(pose.x) + std::abs(pose.y) + ws.range[eu] + std::abs(p.radius));
+          const bool none_near = old_.count <= 0 || old_.returns == 0 ||
+                                 ((ws.centre_exact[eu] || ulps < T(1e-3) * tol) &&
+                                  !old_.grid.may_hold(ws.centre[eu], tol));
+          if (!none_near) {
+            exact_centre(pose, scan, p, end, ws);
+            any = seen_before(ws.centre[eu], tol, same_angles == 1 ? &scan : nullptr);
+          }
         }
         ++end;
       }
@@ -248,7 +276,7 @@ class StationaryRobots {
     }
     if (!new_.valid || clock_ - new_.time >= p.stationary_time) {
       old_ = new_;
-      take_snapshot(pose, scan, tol, ws);
+      take_snapshot(pose, scan, p, tol, ws);
     }
     return copied ? ws.out : scan;
   }
@@ -258,6 +286,42 @@ class StationaryRobots {
   T standing_ahead() const noexcept { return standing_ahead_; }
 
  private:
+  /// Whether robot return `end` belongs to the run of robot return end - 1 (their implied
+  /// centres less than a radius apart): from the centres as they are where the answer cannot
+  /// turn on their rounding, else from the exact ones.
+  static bool same_robot(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan, const Params<T>& p,
+                         int end, StationaryScratch<T, MaxRays>& ws) noexcept {
+    const auto eu = static_cast<std::size_t>(end);
+    const auto bu = eu - 1;
+    if (!ws.centre_exact[eu] || !ws.centre_exact[bu]) {
+      const T gap = (ws.centre[eu] - ws.centre[bu]).norm();
+      // the two frames' centres differ by a few ulps of the coordinates
+      const T slack = T(1e-6) + T(64) * std::numeric_limits<T>::epsilon() *
+                                    (std::abs(pose.x) + std::abs(pose.y) + ws.range[eu] +
+                                     ws.range[bu] + T(2) * std::abs(p.radius));
+      if (gap < p.radius - slack) {
+        return true;
+      }
+      if (gap > p.radius + slack) {
+        return false;
+      }
+      exact_centre(pose, scan, p, end - 1, ws);
+      exact_centre(pose, scan, p, end, ws);
+    }
+    return (ws.centre[eu] - ws.centre[bu]).norm() < p.radius;
+  }
+
+  /// ws.centre[k] from ray k's own sine and cosine (the centre every decision is defined by)
+  static void exact_centre(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
+                           const Params<T>& p, int k, StationaryScratch<T, MaxRays>& ws) noexcept {
+    const auto ku = static_cast<std::size_t>(k);
+    if (!ws.centre_exact[ku]) {
+      ws.centre[ku] =
+          pose.position() + (ws.range[ku] + p.radius) * unit(pose.theta + scan.angle[ku]);
+      ws.centre_exact[ku] = true;
+    }
+  }
+
   /// The robot returns of one scan, kept for stationary_time to twice that: a few kilobytes
   /// where a copy of every ray's angle and centre took 25 bytes a ray (issue #21).
   struct Snapshot {
@@ -274,8 +338,8 @@ class StationaryRobots {
     CentreGrid<T> grid{};  ///< where the kept centres are, for a quick "none near"
   };
 
-  void take_snapshot(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan, T tol,
-                     StationaryScratch<T, MaxRays>& ws) noexcept {
+  void take_snapshot(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan, const Params<T>& p,
+                     T tol, StationaryScratch<T, MaxRays>& ws) noexcept {
     new_.valid = true;
     new_.time = clock_;
     new_.pose = pose;
@@ -313,6 +377,7 @@ class StationaryRobots {
           (ws.range[ju] == cut && ties-- > 0)) {
         const auto n = static_cast<std::size_t>(new_.returns++);
         new_.ray[n] = static_cast<std::uint16_t>(j);
+        exact_centre(pose, scan, p, j, ws);  // what later scans are compared with
         new_.centre[n] = ws.centre[ju];
       }
     }
