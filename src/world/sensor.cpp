@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -134,32 +135,96 @@ double laser_ray_angle(const SensorSpec& spec, int k) noexcept {
          (static_cast<double>(k) + 0.5) * spec.fov / static_cast<double>(n);
 }
 
+namespace {
+
+/// A laser's nominal ray angles (laser_ray_angle) and the angles it reports for them (wrapped),
+/// and whether those are sorted: the same for every scan of a laser, so a thread keeps the last
+/// laser's instead of computing them per ray and scan (issue #21).
+struct NominalRays {
+  int rays = -1;
+  double fov = 0;
+  double mount_theta = 0;
+  std::vector<double> nominal, reported;
+  bool reported_sorted = false;
+};
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof(double)) == 0;
+}
+
+const NominalRays& nominal_rays(const SensorSpec& spec, std::size_t n) {
+  thread_local NominalRays c;
+  if (c.rays != spec.rays || c.nominal.size() != n || !same_bits(c.fov, spec.fov) ||
+      !same_bits(c.mount_theta, spec.mount.theta)) {
+    c.rays = spec.rays;
+    c.fov = spec.fov;
+    c.mount_theta = spec.mount.theta;
+    c.nominal.resize(n);
+    c.reported.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      c.nominal[k] = laser_ray_angle(spec, static_cast<int>(k));
+      c.reported[k] = vpf::wrap(c.nominal[k]);  // as finish_ray reports it
+    }
+    c.reported_sorted = std::is_sorted(c.reported.begin(), c.reported.end());
+  }
+  return c;
+}
+
+}  // namespace
+
 void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* noise, Scan& out,
                 int thread) {
   const int n = std::clamp(spec.rays, 0, kMaxRays);
   // reused buffers: no allocation per scan
   thread_local std::vector<Reading> rs;
   thread_local std::vector<RayNoise> noises;
-  thread_local std::vector<double> nominal, angles, ranges;
+  thread_local std::vector<double> angles, ranges;
   thread_local std::vector<vpf::HitClass> hits;
   thread_local std::vector<std::int32_t> ids;
   const auto nu = static_cast<std::size_t>(n);
-  rs.assign(nu, Reading{});
+  const NominalRays& rays = nominal_rays(spec, nu);
+  const std::vector<double>& nominal = rays.nominal;
   noises.resize(nu);
   angles.resize(nu);
-  ranges.resize(nu);
-  hits.resize(nu);
-  ids.resize(nu);
-  nominal.resize(nu);
   for (std::size_t k = 0; k < nu; ++k) {
     noises[k] = draw_noise(spec, noise, true);
-    nominal[k] = laser_ray_angle(spec, static_cast<int>(k));
     angles[k] = nominal[k] + noises[k].jitter;
   }
   // every ray of the scan in one call (FastScanner; exact in double, see fast_scan.hpp)
   const Pose2d& pose = world.robot_pose(robot);
   const Vec2d mount_W = mount_in_world(pose, spec);
   const bool centred = mount_centred(spec);
+  if (centred && rays.reported_sorted) {
+    // the readings are the rays in order: cast straight into the scan and finished in place,
+    // as finish_ray and emit would (a laser at the robot centre reports the cast range)
+    world.scan_fast(mount_W, pose.theta, angles.data(), n, spec.range_max, robot,
+                    FastScanOut{out.range.data(), out.hit.data(), out.robot_id.data(), nullptr},
+                    thread);
+    out.count = n;
+    out.overflow = false;
+    out.full_circle = spec.fov >= 2 * kPiD - 1e-9;
+    out.range_max = spec.range_max;
+    for (std::size_t k = 0; k < nu; ++k) {
+      out.angle[k] = rays.reported[k];
+      const double range = out.range[k];
+      if (std::isnan(range) || out.hit[k] == vpf::HitClass::kNone) {
+        out.range[k] = std::isnan(range) ? kNaN : kInf;  // invalid, or no return: no noise
+        out.hit[k] = vpf::HitClass::kNone;
+        out.robot_id[k] = -1;
+      } else if (range < spec.range_min) {
+        out.range[k] = -kInf;
+      } else if (noises[k].drop) {
+        out.range[k] = kNaN;
+      } else {
+        out.range[k] = std::clamp(range + spec.noise_bias + noises[k].eps, 0.0, spec.range_max);
+      }
+    }
+    return;
+  }
+  rs.assign(nu, Reading{});
+  ranges.resize(nu);
+  hits.resize(nu);
+  ids.resize(nu);
   world.scan_fast(mount_W, pose.theta, angles.data(), n, spec.range_max, robot,
                   FastScanOut{ranges.data(), hits.data(), ids.data(), nullptr}, thread);
   for (std::size_t k = 0; k < nu; ++k) {

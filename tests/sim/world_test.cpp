@@ -187,6 +187,33 @@ TEST(WorldTest, LaserScanMatchesAnalyticRangesInARoomWithAPillar) {
   }
 }
 
+// A thread keeps the last laser's ray angles (issue #21): lasers of other ray counts, fields of
+// view and mount angles, scanned in turn on one thread, each report their own.
+TEST(WorldTest, LasersScannedInTurnEachReportTheirOwnRays) {
+  Scenario s = room();
+  s.robots.push_back(robot("a", 5, 5, 0.3));
+  World w(s);
+  // each differs from the one before in one of the three
+  std::vector<SensorSpec> lasers(5);
+  lasers[1].rays = 90;
+  lasers[2].fov = 3.0;
+  lasers[3].fov = 3.0;
+  lasers[3].mount.theta = 0.5;
+  lasers[4].fov = 2.0;
+  lasers[4].mount.theta = 0.5;
+  Scan scan;
+  for (int round = 0; round < 3; ++round) {
+    for (const SensorSpec& spec : lasers) {
+      scan_robot(w, 0, spec, nullptr, scan);
+      ASSERT_EQ(scan.count, spec.rays);
+      for (int k = 0; k < scan.count; ++k) {
+        ASSERT_EQ(scan.angle[static_cast<std::size_t>(k)], vpf::wrap(laser_ray_angle(spec, k)))
+            << "rays " << spec.rays << " fov " << spec.fov << " ray " << k;
+      }
+    }
+  }
+}
+
 TEST(WorldTest, NoiseNeverTouchesNoReturnRaysAndDropoutGivesNaN) {
   Scenario s = room();
   s.world_max = Vec2d(30, 30);
