@@ -268,11 +268,15 @@ class NeighbourTable {
       const T dist = d.norm();
       if (dist <= horizon + reach[nu]) {
         distance[nu] = dist;
-        bearing[nu] = wrap(std::atan2(d.y(), d.x()) - self.theta);
         // a ray farther than asin(reach / dist) from the bearing passes the disc by; the slack
-        // covers the rounding of the hit point, so skipping such rays never changes a label
-        half_width[nu] =
-            dist > T(1.01) * reach[nu] ? std::asin(reach[nu] / dist) + T(1e-3) : T(4) * kPi<T>;
+        // covers the rounding of the hit point, so skipping such rays never changes a label.
+        // A wider window only adds rays the exact test turns down, so the bearing and the
+        // asin need not be exact (issue #21: they were a tenth of classify()): the bearing is
+        // within kBearingError of atan2's, and the half width is an upper bound of the asin.
+        bearing[nu] = wrap(coarse_atan2(d.y(), d.x()) - self.theta);
+        half_width[nu] = dist > T(1.01) * reach[nu]
+                             ? asin_upper_bound(reach[nu] / dist) + T(1e-3) + kBearingError
+                             : T(4) * kPi<T>;
         ++n;
       }
     }
@@ -393,6 +397,33 @@ class NeighbourTable {
         ++out.n;
       }
     }
+  }
+
+  /// How far coarse_atan2 may be from std::atan2 [rad] (its polynomial is within 1.51e-3).
+  static constexpr T kBearingError = T(2e-3);
+
+  // atan2(y, x) within kBearingError, without a library call: octant reduction and
+  // atan(t) ~ pi/4 t - t (|t| - 1)(0.2447 + 0.0663 |t|) on |t| <= 1; 0 at the origin
+  static T coarse_atan2(T y, T x) noexcept {
+    const T ax = std::abs(x);
+    const T ay = std::abs(y);
+    if (!(ax > T(0) || ay > T(0))) {
+      return T(0);
+    }
+    const bool steep = ay > ax;
+    const T t = steep ? ax / ay : ay / ax;  // in [0, 1]
+    T a = kPi<T> / T(4) * t - t * (t - T(1)) * (T(0.2447) + T(0.0663) * t);
+    a = steep ? kPi<T> / T(2) - a : a;
+    a = x < T(0) ? kPi<T> - a : a;
+    return y < T(0) ? -a : a;
+  }
+
+  // an upper bound of asin(x) for x in [0, 1): tan(asin x) = x / sqrt(1 - x^2) >= asin x, and
+  // asin is convex, so below its chord (pi/2) x; the smaller of the two
+  static T asin_upper_bound(T x) noexcept {
+    const T by_tangent = x / std::sqrt(T(1) - x * x);
+    const T by_chord = kPi<T> / T(2) * x;
+    return by_tangent < by_chord ? by_tangent : by_chord;
   }
 
   /// Where return k's hit point lies against a neighbour's reach disc.

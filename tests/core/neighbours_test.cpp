@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -437,6 +438,7 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
   };
   int labelled = 0;
   int contested = 0;  // returns within the reach of two neighbours or more
+  int grazed = 0;     // grazing returns within a reach
   for (int trial = 0; trial < 300; ++trial) {
     NeighbourTable<T, 16> table;
     const Pose2<T> self{T(u01() * 4 - 2), T(u01() * 4 - 2), T(u01() * 6.2 - 3.1)};
@@ -470,17 +472,39 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
     // windows are found from where even spacing puts them, and must not depend on it)
     const bool shuffled = trial % 11 == 0;
     const bool uneven = trial % 11 == 5;
-    std::vector<double> angles;
+    // (angle, range or NaN): in an uneven scan a third of the rays graze a neighbour's reach,
+    // within 1.4 mrad inside its tangent, and return at their closest approach to its centre:
+    // just inside the reach, at the very edge of the window the classifier looks in
+    std::vector<std::pair<double, double>> rays_out;
     for (int k = 0; k < rays; ++k) {
-      angles.push_back(shuffled || uneven ? (u01() * 2 - 1) * (uneven ? 3.1 : 6.2)
-                                          : -3.14159 + (k + 0.5) * 6.28318 / rays);
+      double angle = shuffled || uneven ? (u01() * 2 - 1) * (uneven ? 3.1 : 6.2)
+                                        : -3.14159 + (k + 0.5) * 6.28318 / rays;
+      double grazing = std::nan("");
+      Pose2<T> c;
+      if (uneven && u01() < 0.3 &&
+          table.predicted(static_cast<std::int32_t>(u01() * neighbours), now, c)) {
+        const double wx = double(c.x) - double(self.x), wy = double(c.y) - double(self.y);
+        const double d = std::hypot(wx, wy);
+        const double delta = d > 1.02 * reach_m ? std::asin(reach_m / d) - u01() * 1.4e-3 : -1;
+        const double a =
+            std::remainder(std::atan2(wy, wx) + (u01() < 0.5 ? -delta : delta) - double(self.theta),
+                           6.283185307179586);
+        if (delta > 0 && std::abs(a) < 3.1) {
+          angle = a;
+          grazing = d * std::cos(delta);
+        }
+      }
+      rays_out.emplace_back(angle, grazing);
     }
     if (uneven) {
-      std::sort(angles.begin(), angles.end());
+      std::sort(rays_out.begin(), rays_out.end(), [](const auto& a, const auto& b) {
+        return a.first < b.first;
+      });
     }
     for (int k = 0; k < rays; ++k) {
-      const double angle = angles[static_cast<std::size_t>(k)];
-      const double pick = u01();
+      const double angle = rays_out[static_cast<std::size_t>(k)].first;
+      const double grazing = rays_out[static_cast<std::size_t>(k)].second;
+      const double pick = std::isnan(grazing) ? u01() : 0.7;
       // a third of the returns at a neighbour's distance +- its reach and a little more: the
       // edges of the range band a return must lie in to be that neighbour's
       const double band =
@@ -504,6 +528,7 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
                       : pick < 0.15 ? std::numeric_limits<T>::infinity()
                       : pick < 0.5  ? T(std::max(0.0, band))
                       : pick < 0.6  ? T(std::max(0.0, edge))
+                      : pick == 0.7 ? T(grazing)
                                     : T(u01() * 5.5);
       const HitClass hit = std::isinf(range) && range > 0 ? HitClass::kNone : HitClass::kStatic;
       ASSERT_TRUE(scan.push_back(T(angle), range, hit));
@@ -556,11 +581,13 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
       ASSERT_EQ(got_by_direction.hit[ku], want_hit) << "trial " << trial << " ray " << k;
       ASSERT_EQ(got_by_direction.robot_id[ku], want) << "trial " << trial << " ray " << k;
       labelled += want >= 0 ? 1 : 0;
+      grazed += want >= 0 && !std::isnan(rays_out[ku].second) ? 1 : 0;
       contested += claims > 1 ? 1 : 0;
     }
   }
   EXPECT_GT(labelled, 1000);  // the crowds put neighbours in the scans
   EXPECT_GT(contested, 100);  // and next to each other
+  EXPECT_GT(grazed, 300);     // and at the edges of their windows
 }
 
 }  // namespace
