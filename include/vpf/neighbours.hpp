@@ -229,13 +229,16 @@ class NeighbourTable {
   template <int MaxRays>
   [[nodiscard]] Status classify(const Pose2<T>& self, T now, RayScan<T, MaxRays>& scan,
                                 const Vec2<T>* directions = nullptr) const noexcept {
+    static_assert(MaxRays <= 65535, "ray indices are kept in 16 bits");
     const int count = scan.count < 0 ? 0 : (scan.count > MaxRays ? MaxRays : scan.count);
+    // two plain passes (a select and a fill) that the compiler vectorises: one pass with a
+    // branch per ray mispredicted on every edge between returns and no-returns
     for (int k = 0; k < count; ++k) {
       const auto ku = static_cast<std::size_t>(k);
-      if (scan.hit[ku] != HitClass::kNone) {
-        scan.hit[ku] = HitClass::kStatic;
-      }
-      scan.robot_id[ku] = -1;
+      scan.hit[ku] = scan.hit[ku] == HitClass::kNone ? HitClass::kNone : HitClass::kStatic;
+    }
+    for (int k = 0; k < count; ++k) {
+      scan.robot_id[static_cast<std::size_t>(k)] = -1;
     }
     if (validate(params_) != Status::kOk) {
       return Status::kInvalidParams;
@@ -301,6 +304,9 @@ class NeighbourTable {
     // until a second neighbour claims it)
     std::array<T, MaxRays> best;  // NOLINT(cppcoreguidelines-pro-type-member-init)
     const T unmeasured = std::numeric_limits<T>::quiet_NaN();
+    // the rays some neighbour claimed, each once (the last pass relabels only these)
+    std::array<std::uint16_t, MaxRays> claimed;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+    int claims = 0;
     for (int j = 0; j < n; ++j) {
       const auto ju = static_cast<std::size_t>(j);
       RayRanges ranges;
@@ -322,6 +328,7 @@ class NeighbourTable {
           if (scan.robot_id[ku] < 0) {
             scan.robot_id[ku] = j;
             best[ku] = excess;
+            claimed[static_cast<std::size_t>(claims++)] = static_cast<std::uint16_t>(k);
             continue;
           }
           // a second claimant: both excesses measured exactly, compared as always
@@ -339,12 +346,10 @@ class NeighbourTable {
         }
       }
     }
-    for (int k = 0; k < count; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      if (scan.robot_id[ku] >= 0) {
-        scan.hit[ku] = HitClass::kRobot;
-        scan.robot_id[ku] = id[static_cast<std::size_t>(scan.robot_id[ku])];
-      }
+    for (int c = 0; c < claims; ++c) {
+      const auto ku = static_cast<std::size_t>(claimed[static_cast<std::size_t>(c)]);
+      scan.hit[ku] = HitClass::kRobot;
+      scan.robot_id[ku] = id[static_cast<std::size_t>(scan.robot_id[ku])];
     }
     return Status::kOk;
   }
