@@ -97,23 +97,33 @@ void Radio::tick(double t, const std::vector<RadioState>& robots, Workers* worke
     due_.push_back(air_.front());
     air_.pop_front();
   }
-  deliveries_.clear();
-  for (std::size_t q = 0; q < due_.size(); ++q) {
-    deliver(due_[q], static_cast<std::uint32_t>(q), robots);
+  // who hears what: each broadcast on its own (a tenth of a crowd's step, and serial before)
+  if (heard_.size() < due_.size()) {
+    heard_.resize(due_.size());
   }
+  for_each_index(workers, due_.size(), [&](int /*worker*/, std::size_t q) {
+    heard_[q].clear();
+    deliver(due_[q], robots, heard_[q]);
+  });
   // grouped by receiver, each receiver's messages in the order they were heard
   const std::size_t n = robots.size();
   first_.assign(n + 1, 0);
-  for (const auto& d : deliveries_) {
-    ++first_[d.first + 1];
+  std::size_t deliveries = 0;
+  for (std::size_t q = 0; q < due_.size(); ++q) {
+    for (const std::uint32_t j : heard_[q]) {
+      ++first_[j + 1];
+    }
+    deliveries += heard_[q].size();
   }
   for (std::size_t j = 0; j < n; ++j) {
     first_[j + 1] += first_[j];
   }
-  by_receiver_.resize(deliveries_.size());
+  by_receiver_.resize(deliveries);
   fill_.assign(first_.begin(), first_.end() - 1);
-  for (const auto& d : deliveries_) {
-    by_receiver_[fill_[d.first]++] = d.second;
+  for (std::size_t q = 0; q < due_.size(); ++q) {
+    for (const std::uint32_t j : heard_[q]) {
+      by_receiver_[fill_[j]++] = static_cast<std::uint32_t>(q);
+    }
   }
   const auto receive = [&](int /*worker*/, std::size_t j) {
     const Vec2d at = robots[j].pose.position();
@@ -125,7 +135,8 @@ void Radio::tick(double t, const std::vector<RadioState>& robots, Workers* worke
   for_each_index(workers, n, receive);
 }
 
-void Radio::deliver(const Broadcast& b, std::uint32_t q, const std::vector<RadioState>& robots) {
+void Radio::deliver(const Broadcast& b, const std::vector<RadioState>& robots,
+                    std::vector<std::uint32_t>& heard) const {
   const Vec2d from = robots[b.from].pose.position();
   if (!all_finite(from.x(), from.y())) {
     return;
@@ -142,7 +153,7 @@ void Radio::deliver(const Broadcast& b, std::uint32_t q, const std::vector<Radio
             link_draw(seed_, keys_[b.from], keys_[j], b.seq) < spec_.loss) {
           continue;
         }
-        deliveries_.emplace_back(j, q);
+        heard.push_back(j);
       }
     }
   }

@@ -67,8 +67,10 @@ class Radio {
     vpf::NeighbourMessage<double> msg;
   };
 
-  /// Who hears broadcast `b` (index `q` in due_): appended to deliveries_.
-  void deliver(const Broadcast& b, std::uint32_t q, const std::vector<RadioState>& robots);
+  /// Who hears broadcast `b`, in a fixed order: appended to `heard`. Reads only (broadcasts are
+  /// delivered in parallel, each into its own list).
+  void deliver(const Broadcast& b, const std::vector<RadioState>& robots,
+               std::vector<std::uint32_t>& heard) const;
 
   CommsSpec spec_;
   std::uint64_t seed_;
@@ -84,10 +86,10 @@ class Radio {
   double cell_ = 1;
   Vec2d origin_{0, 0};
   std::vector<std::pair<std::int64_t, std::uint32_t>> cells_;
-  // this tick's received broadcasts, and (receiver, due_ index) pairs in the order they are
-  // heard, then grouped by receiver (counting sort: each receiver's stay in that order)
+  // this tick's received broadcasts, who heard each (heard_[q]: receivers of due_[q]), and
+  // those grouped by receiver (counting sort: each receiver's messages in due_ order)
   std::vector<Broadcast> due_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> deliveries_;
+  std::vector<std::vector<std::uint32_t>> heard_;
   std::vector<std::uint32_t> by_receiver_, first_, fill_;
 };
 
