@@ -10,8 +10,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <functional>
 #include <mutex>
@@ -38,6 +40,7 @@ class Workers {
       std::lock_guard<std::mutex> lock(mutex_);
       stopping_ = true;
       ++generation_;
+      published_.store(generation_);
     }
     wake_.notify_all();
     for (auto& t : threads_) {
@@ -68,15 +71,21 @@ class Workers {
       // costs nothing), large enough that claiming them is noise
       chunk_ = std::max<std::size_t>(1, count / (static_cast<std::size_t>(size()) * 16));
       next_.store(0);
-      busy_ = threads_.size();
+      busy_.store(threads_.size());
       error_ = nullptr;
       ++generation_;
+      published_.store(generation_);
     }
     wake_.notify_all();
     work(0);
+    // the others finish within microseconds of this thread: a short spin before sleeping,
+    // as a wake-up through the condition variable costs tens of them
+    spin_while([this] {
+      return busy_.load() != 0;
+    });
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [this] {
-      return busy_ == 0;
+      return busy_.load() == 0;
     });
     job_ = nullptr;
     if (error_) {
@@ -88,6 +97,12 @@ class Workers {
   void serve(int worker) {
     std::uint64_t seen = 0;
     for (;;) {
+      // a tick hands out several jobs in quick succession (sensing and control, the radio,
+      // clearance per sub-step): one is caught by spinning, not by a wake-up tens of
+      // microseconds late that leaves the caller doing most of a short job alone (issue #21)
+      spin_while([this, seen] {
+        return published_.load() == seen;
+      });
       {
         std::unique_lock<std::mutex> lock(mutex_);
         wake_.wait(lock, [&] {
@@ -99,11 +114,10 @@ class Workers {
         }
       }
       work(worker);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        --busy_;
+      if (busy_.fetch_sub(1) == 1) {
+        std::lock_guard<std::mutex> lock(mutex_);  // the caller checks busy_ under it
+        done_.notify_one();
       }
-      done_.notify_one();
     }
   }
 
@@ -135,7 +149,21 @@ class Workers {
   const std::function<void(int, std::size_t)>* job_ = nullptr;
   std::size_t count_ = 0, chunk_ = 1;
   std::atomic<std::size_t> next_{0};
-  std::size_t busy_ = 0;
+  std::atomic<std::size_t> busy_{0};
+  std::atomic<std::uint64_t> published_{0};  ///< generation_, readable without the mutex
+
+  /// Spins (yielding the core to anything else runnable) while busy() holds, for at most
+  /// kSpin: long enough to bridge the gaps inside a tick, short enough to cost nothing when
+  /// the seed is between ticks or waiting on a slow robot.
+  template <class Busy>
+  static void spin_while(Busy busy) {
+    constexpr auto kSpin = std::chrono::microseconds(200);
+    const auto until = std::chrono::steady_clock::now() + kSpin;
+    while (busy() && std::chrono::steady_clock::now() < until) {
+      std::this_thread::yield();
+    }
+  }
+
   std::exception_ptr error_;
 };
 
