@@ -53,13 +53,25 @@ Vec2d mount_in_world(const Pose2d& pose, const SensorSpec& spec) {
   return pose.position() + vpf::rotate(Vec2d(spec.mount.x, spec.mount.y), pose.theta);
 }
 
+/// The range a return reports (REP-117): -inf when the cast found it closer than range_min,
+/// NaN when dropped, else its distance from the robot centre with bias and noise, clamped to
+/// [0, range_max].
+double reported_range(double cast_range, double centre_range, const SensorSpec& spec,
+                      const RayNoise& n) {
+  if (cast_range < spec.range_min) {
+    return -kInf;
+  }
+  if (n.drop) {
+    return kNaN;
+  }
+  return std::clamp(centre_range + spec.noise_bias + n.eps, 0.0, spec.range_max);
+}
+
 /// The reading of a ray cast along robot-frame angle alpha_R + jitter from the mount, in the
 /// robot-centre polar frame (REP-117), with its noise applied.
 Reading finish_ray(const Pose2d& pose, const SensorSpec& spec, double alpha_R, const RayNoise& n,
                    const RayHit& h) {
   const double jitter = n.jitter;
-  const double eps = n.eps;
-  const bool drop = n.drop;
   Reading r;
   // the controller believes the ray went along its nominal angle
   r.angle = vpf::wrap(alpha_R);
@@ -80,15 +92,7 @@ Reading finish_ray(const Pose2d& pose, const SensorSpec& spec, double alpha_R, c
     range = d.norm();
     r.angle = vpf::wrap(std::atan2(d.y(), d.x()) - pose.theta - jitter);
   }
-  if (h.range < spec.range_min) {
-    r.range = -kInf;
-    return r;
-  }
-  if (drop) {
-    r.range = kNaN;
-    return r;
-  }
-  r.range = std::clamp(range + spec.noise_bias + eps, 0.0, spec.range_max);
+  r.range = reported_range(h.range, range, spec, n);
   return r;
 }
 
@@ -211,12 +215,8 @@ void scan_laser(const World& world, int robot, const SensorSpec& spec, Rng* nois
         out.range[k] = std::isnan(range) ? kNaN : kInf;  // invalid, or no return: no noise
         out.hit[k] = vpf::HitClass::kNone;
         out.robot_id[k] = -1;
-      } else if (range < spec.range_min) {
-        out.range[k] = -kInf;
-      } else if (noises[k].drop) {
-        out.range[k] = kNaN;
       } else {
-        out.range[k] = std::clamp(range + spec.noise_bias + noises[k].eps, 0.0, spec.range_max);
+        out.range[k] = reported_range(range, range, spec, noises[k]);
       }
     }
     return;
