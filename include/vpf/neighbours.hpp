@@ -17,6 +17,7 @@
 #include <type_traits>
 
 #include <vpf/config.hpp>
+#include <vpf/detail/rays.hpp>
 #include <vpf/kinematics.hpp>
 #include <vpf/neighbour_state.hpp>
 #include <vpf/scan.hpp>
@@ -392,10 +393,16 @@ class NeighbourTable {
       out.k1[0] = count;
       return;
     }
+    const auto last = static_cast<std::size_t>(count > 0 ? count - 1 : 0);
+    const auto angle_of = [&scan](int k) {
+      return scan.angle[static_cast<std::size_t>(k)];
+    };
     for (int m = -1; m <= 1; ++m) {
       const T shift = T(2) * kPi<T> * T(m);
-      const int k0 = bound(scan, count, bearing - half_width + shift, false);
-      const int k1 = bound(scan, count, bearing + half_width + shift, true);
+      const int k0 = detail::walk_to_bound(count, scan.angle[0], scan.angle[last], angle_of,
+                                           bearing - half_width + shift, false);
+      const int k1 = detail::walk_to_bound(count, scan.angle[0], scan.angle[last], angle_of,
+                                           bearing + half_width + shift, true);
       if (k0 < k1) {
         out.k0[static_cast<std::size_t>(out.n)] = k0;
         out.k1[static_cast<std::size_t>(out.n)] = k1;
@@ -479,31 +486,6 @@ class NeighbourTable {
     }
     const T inner = reach - slack;
     return inner > T(0) && d2 < inner * inner ? Reach::kInside : Reach::kBorderline;
-  }
-
-  // std::lower_bound (upper: std::upper_bound) of x in the first `count` (sorted) angles,
-  // walked to from where evenly spaced rays put x: a laser's rays are, so it is a step or two
-  // where a binary search was a fifth of classify() (issue #21)
-  template <int MaxRays>
-  static int bound(const RayScan<T, MaxRays>& scan, int count, T x, bool upper) noexcept {
-    const auto before = [&scan, x, upper](int i) {
-      const T a = scan.angle[static_cast<std::size_t>(i)];
-      return upper ? !(x < a) : a < x;
-    };
-    int g = 0;
-    if (count > 1) {
-      const T lo = scan.angle[0];
-      const T span = scan.angle[static_cast<std::size_t>(count - 1)] - lo;
-      const T f = span > T(0) ? (x - lo) / span * T(count - 1) : T(0);
-      g = f > T(0) ? (f < T(count) ? static_cast<int>(f) : count) : 0;
-    }
-    while (g > 0 && !before(g - 1)) {
-      --g;
-    }
-    while (g < count && before(g)) {
-      ++g;
-    }
-    return g;
   }
 
   // how far the hit point of return k (range along its ray from `self`; -inf counts as 0) lies

@@ -59,6 +59,31 @@ class RayDirections {
   int known_ = 0;  ///< entries below this hold unit(angle_) of the angle they keep
 };
 
+/// std::lower_bound (upper: std::upper_bound) of x among n sorted angles angle_of(0..n-1) that
+/// run from `first` to `last`, walked to from where evenly spaced angles put x: a laser's are,
+/// so the walk is a step or two where a binary search is a string of cache misses (issue #21).
+/// Exact for any sorted angles: the spacing only picks where the walk starts.
+template <class T, class AngleOf>
+int walk_to_bound(int n, T first, T last, const AngleOf& angle_of, T x, bool upper) noexcept {
+  const auto before = [&angle_of, x, upper](int i) {
+    const T a = angle_of(i);
+    return upper ? !(x < a) : a < x;
+  };
+  int g = 0;
+  if (n > 1) {
+    const T span = last - first;
+    const T f = span > T(0) ? (x - first) / span * T(n - 1) : T(0);
+    g = f > T(0) ? (f < T(n) ? static_cast<int>(f) : n) : 0;
+  }
+  while (g > 0 && !before(g - 1)) {
+    --g;
+  }
+  while (g < n && before(g)) {
+    ++g;
+  }
+  return g;
+}
+
 /// Usable range of ray k: -inf (too close) is 0, NaN (invalid) returns false, +inf or a
 /// kNone hit is "no return" (returns true with `has_return` false).
 template <class T, int N>

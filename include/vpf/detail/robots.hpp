@@ -444,24 +444,14 @@ class StationaryRobots {
                        : o.first_angle;
   }
 
-  // std::lower_bound of a in o's sorted angles, started from where evenly spaced rays put it:
-  // a laser's rays are, so the walk is a step or two instead of a binary search's cache misses
+  // std::lower_bound of a in o's sorted angles
   static int first_at_least(const Snapshot& o, const RayScan<T, MaxRays>* angles, T a) noexcept {
-    const int n = o.count;
-    int g = 0;
-    if (n > 1) {
-      const T lo = o.first_angle;
-      const T span = o.last_angle - lo;
-      const T x = span > T(0) ? (a - lo) / span * T(n - 1) : T(0);
-      g = x > T(0) ? (x < T(n) ? static_cast<int>(x) : n) : 0;
-    }
-    while (g > 0 && !(angle_of(o, angles, g - 1) < a)) {
-      --g;
-    }
-    while (g < n && angle_of(o, angles, g) < a) {
-      ++g;
-    }
-    return g;
+    return walk_to_bound(
+        o.count, o.first_angle, o.last_angle,
+        [&o, angles](int j) {
+          return angle_of(o, angles, j);
+        },
+        a, false);
   }
 
   // a kept centre of o within tol of c among the returns of rays from..to
