@@ -177,8 +177,13 @@ class FollowerController {
     const Vec2<T> to_leader = e.position - pose_W.position();
     const T n_l = to_leader.norm();
     const Vec2<T> g_ref = n_l > T(1e-9) ? Vec2<T>(to_leader / n_l) : h;
+    // kTraffic is the goal rule here: the robot ahead of a follower is mostly its own leader,
+    // not traffic to meet (with the crowd's sense, narrow_passage's last follower timed out
+    // in 3 of 100 seeds; seek_params() does the same for the slot seeker)
+    const VortexSign sign_rule =
+        p.vortex_sign == VortexSign::kTraffic ? VortexSign::kGoal : p.vortex_sign;
     const detail::ObstacleTerm<T> obs =
-        field_.update(pose_W, scan, g_ref, p, p.k_n, p.k_t, dt, work.field);
+        field_.update(pose_W, scan, g_ref, sign_rule, p, p.k_n, p.k_t, dt, work.field);
     const detail::RobotTerm<T> robot = detail::robot_term(pose_W, scan, p);
     const Vec2<T> u = u_f + obs.velocity + robot.velocity;
     Command<T> cmd;
@@ -229,7 +234,7 @@ class FollowerController {
       return false;
     }
     if (!was) {
-      seek_.set_params(p);  // fresh latches and trap history for this approach
+      seek_.set_params(seek_params());  // fresh latches and trap history for this approach
     }
     seek_step(pose, e, slot, target, scan, neighbours, dt, out, work);
     return true;
@@ -259,6 +264,17 @@ class FollowerController {
     }
   }
 
+  /// The slot seeker's parameters: the follower's own, but kTraffic is the goal rule, as for
+  /// the formation law. The robots ahead of a follower seeking its slot are its own group
+  /// (narrow_passage seed 8: the crowd's sense sent the last follower round for 200 s).
+  Params<T> seek_params() const noexcept {
+    Params<T> q = params_;
+    if (q.vortex_sign == VortexSign::kTraffic) {
+      q.vortex_sign = VortexSign::kGoal;
+    }
+    return q;
+  }
+
   // The local planners (issue #23) have no formation law: the slot point is their goal, one
   // that moves with the leader. Standing on it is no delivery: the goal controller's latch is
   // let go once the slot has moved on by 2 eps_goal.
@@ -267,7 +283,7 @@ class FollowerController {
                        const Neighbours<T>& neighbours, T dt, Command<T>& out,
                        Work& work) noexcept {
     if (!seeking_) {
-      seek_.set_params(params_);
+      seek_.set_params(seek_params());
       seeking_ = true;
     }
     const Vec2<T> target = slot_point(e, slot);

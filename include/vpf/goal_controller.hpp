@@ -257,8 +257,18 @@ class GoalController {
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
     Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g_flow;
+    // kTraffic: with a moving robot in view ahead, the crowd's rule (turn right, as at a robot);
+    // alone, the side of the goal. Four flows crossing between stations met head-on at every
+    // corner when each took its goal's side; a robot alone in a gap or a pocket needs its goal's
+    // side (one sense for all sent narrow_passage's leader round the wrong end of its wall).
+    // Any range: counting only robots within 1.75 m, warehouse_1000 seed 1 delivered 807
+    // instead of 877 (a robot seen late is one met round the station that hid it).
+    const VortexSign sign_rule = p.vortex_sign != VortexSign::kTraffic ? p.vortex_sign
+                                 : std::isfinite(robot.clearance_ahead)
+                                     ? VortexSign::kCounterClockwise
+                                     : VortexSign::kGoal;
     detail::ObstacleTerm<T> obs =
-        field_.update(pose, scan, g_flow, p, p.k_n, p.k_t, dt, work.field);
+        field_.update(pose, scan, g_flow, sign_rule, p, p.k_n, p.k_t, dt, work.field);
     overflow = obs.overflow;
     info_.clusters = obs.clusters;
     Vec2<T> o = obs.velocity;

@@ -34,6 +34,8 @@ enum class VortexSign : std::uint8_t {
   kGoal = 0,              ///< the side of the goal, free space on a tie (§2.4; default)
   kCounterClockwise = 1,  ///< always +1: every robot turns right at an obstacle, as at a robot
   kClockwise = 2,         ///< always -1: every robot turns left
+  kTraffic = 3,  ///< kCounterClockwise while a moving robot return is in the front half-plane
+                 ///< (someone to meet: turn right, as at a robot), else kGoal
 };
 
 /// Which law drives a goal-seeking robot.

@@ -490,7 +490,8 @@ PYBIND11_MODULE(_vpf, m) {
   py::enum_<vpf::VortexSign>(m, "VortexSign", "Sense of a vortex around a new cluster")
       .value("GOAL", vpf::VortexSign::kGoal)
       .value("COUNTER_CLOCKWISE", vpf::VortexSign::kCounterClockwise)
-      .value("CLOCKWISE", vpf::VortexSign::kClockwise);
+      .value("CLOCKWISE", vpf::VortexSign::kClockwise)
+      .value("TRAFFIC", vpf::VortexSign::kTraffic);
   py::enum_<vpf::OmegaMode>(m, "OmegaMode", "How omega is computed from the field")
       .value("RESULTANT", vpf::OmegaMode::kResultant)
       .value("PAPER_SUM", vpf::OmegaMode::kPaperSum);

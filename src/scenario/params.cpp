@@ -145,9 +145,10 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
                                                                    : vpf::ObstacleMode::kClosest;
   }
   if (auto it = tab.get("vortex_sign")) {
-    constexpr std::array<vpf::VortexSign, 3> kSigns{
-        vpf::VortexSign::kGoal, vpf::VortexSign::kCounterClockwise, vpf::VortexSign::kClockwise};
-    p.vortex_sign = kSigns[it->choice({"goal", "ccw", "cw"})];
+    constexpr std::array<vpf::VortexSign, 4> kSigns{
+        vpf::VortexSign::kGoal, vpf::VortexSign::kCounterClockwise, vpf::VortexSign::kClockwise,
+        vpf::VortexSign::kTraffic};
+    p.vortex_sign = kSigns[it->choice({"goal", "ccw", "cw", "traffic"})];
   }
   if (auto it = tab.get("omega_mode")) {
     p.omega_mode = it->choice({"resultant", "paper_sum"}) == 0 ? vpf::OmegaMode::kResultant

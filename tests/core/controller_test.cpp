@@ -137,6 +137,29 @@ TYPED_TEST(ControllerTyped, FixedVortexSignTurnsTheSameWayWhateverTheGoalSide) {
   EXPECT_GT(first_omega(VortexSign::kClockwise, T(-0.8)), T(0.1));
 }
 
+// kTraffic: the crowd's sense (+1, a right turn) only while a moving robot is in
+// view ahead; alone, or with the robot behind, the goal's side
+TYPED_TEST(ControllerTyped, TrafficVortexSignTurnsRightOnlyWithARobotAhead) {
+  using T = TypeParam;
+  using testing::Disc;
+  const std::vector<Segment> wall = {{0.7, -1.0, 0.7, 1.5}};
+  const auto first_omega = [&wall](const std::vector<Disc>& robots) {
+    RayScan<T, 360> s;
+    scan_at(Pose2<T>{}, wall, robots, s);
+    Params<T> p = default_params<T>();
+    p.vortex_sign = VortexSign::kTraffic;
+    GoalController<T, 360> ctl(p);
+    Command<T> cmd;
+    EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0.8)), s, T(0.1), cmd), Status::kOk);
+    return cmd.omega;
+  };
+  // robots 1.1 m from this one's body (beyond the robot term's window): they steer nothing but
+  // the rule; one ahead and to the left, one behind
+  EXPECT_GT(first_omega({}), T(0.1));                       // alone: the goal's side, left
+  EXPECT_LT(first_omega({{0.2, 1.6, 0.25, 7}}), T(-0.1));   // someone to meet: right
+  EXPECT_GT(first_omega({{-1.55, 0.3, 0.25, 7}}), T(0.1));  // behind it: not met
+}
+
 TYPED_TEST(ControllerTyped, CorridorWallsCancel) {
   using T = TypeParam;
   // 1.4 m corridor along x; robot on the centre line, goal ahead
@@ -630,7 +653,7 @@ TEST(ControllerStatus, ReportsClusterOverflowAndKeepsClosest) {
   detail::ObstacleField<double, 720, 32> all;
   auto all_ws = std::make_unique<detail::FieldScratch<double, 720, 32>>();
   const detail::ObstacleTerm<double> every =
-      all.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1, *all_ws);
+      all.update(Pose2<double>{}, s, g, VortexSign::kGoal, p, p.k_n, p.k_t, 0.1, *all_ws);
   ASSERT_FALSE(every.overflow);
   ASSERT_GT(every.clusters, 4);
   std::vector<double> clearances;
@@ -641,7 +664,7 @@ TEST(ControllerStatus, ReportsClusterOverflowAndKeepsClosest) {
   detail::ObstacleField<double, 720, 4> field;
   auto field_ws = std::make_unique<detail::FieldScratch<double, 720, 4>>();
   const detail::ObstacleTerm<double> kept =
-      field.update(Pose2<double>{}, s, g, p, p.k_n, p.k_t, 0.1, *field_ws);
+      field.update(Pose2<double>{}, s, g, VortexSign::kGoal, p, p.k_n, p.k_t, 0.1, *field_ws);
   EXPECT_TRUE(kept.overflow);
   ASSERT_EQ(kept.clusters, 4);
   for (int c = 0; c < 4; ++c) {

@@ -97,7 +97,7 @@ Params<T> random_params(Gen& g) {
   p.omega_mode = g.below(3) == 0 ? OmegaMode::kPaperSum : OmegaMode::kResultant;
   p.speed_mode = g.below(3) == 0 ? SpeedMode::kMagnitude : SpeedMode::kProjection;
   p.obstacle_mode = g.below(3) == 0 ? ObstacleMode::kClosest : ObstacleMode::kAllClusters;
-  p.vortex_sign = static_cast<VortexSign>(g.below(4));  // 3: not an enumerator, the goal rule
+  p.vortex_sign = static_cast<VortexSign>(g.below(5));  // 4: not an enumerator, the goal rule
   p.k_t = T(g.uniform(0, 1));
   p.k_n = T(g.uniform(0, 1));
   p.trap_window = T(g.uniform(0.5, 10));

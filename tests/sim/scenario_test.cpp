@@ -503,6 +503,10 @@ TEST(ScenarioTest, VortexSignIsTheWarehouseTrafficRuleAndGoalElsewhere) {
   const Scenario cw = sim::load_scenario(path);
   EXPECT_EQ(cw.robots[0].params.vortex_sign, VortexSign::kClockwise);
   EXPECT_NE(sim::canonical_text(cw).find("\nvortex_sign = \"cw\"\n"), std::string::npos);
+  const Scenario traffic = sim::load_scenario(dir.write(
+      "traffic.toml", std::string(kMinimal) + "[robots.controller]\nvortex_sign = \"traffic\"\n"));
+  EXPECT_EQ(traffic.robots[0].params.vortex_sign, VortexSign::kTraffic);
+  EXPECT_NE(sim::canonical_text(traffic).find("\nvortex_sign = \"traffic\"\n"), std::string::npos);
 }
 
 TEST(ScenarioTest, ControllerTablesLayerAndFileControllerNameApplies) {
@@ -863,7 +867,7 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        ":14:14: ", "robots[0].controller.omega_mode: unknown value \"paper\""},
       {"bad vortex sign", m + "\n[robots.controller]\nvortex_sign = \"right\"\n", ":14:15: ",
        "robots[0].controller.vortex_sign: unknown value \"right\" (expected one of \"goal\", "
-       "\"ccw\", \"cw\")"},
+       "\"ccw\", \"cw\", \"traffic\")"},
       {"bad labels", m + "\n[robots.sensor]\nlabels = \"truth\"\n", ":14:10: ",
        "robots[0].sensor.labels: unknown value \"truth\" (expected one of \"none\", "
        "\"neighbours\", \"oracle\")"},

@@ -125,9 +125,12 @@ class ObstacleField {
   }
 
   /// Computes O for this tick. `g_ref` is the unit reference direction for new signs (§2.4).
+  /// `sign_rule` is the rule new clusters take their sign by: p.vortex_sign, with kTraffic
+  /// already resolved by the caller (who knows whether a moving robot is ahead; passed as it
+  /// is, kTraffic takes the goal side).
   ObstacleTerm<T> update(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
-                         const Vec2<T>& g_ref, const Params<T>& p, T k_n, T k_t, T dt,
-                         Scratch& ws) noexcept {
+                         const Vec2<T>& g_ref, VortexSign sign_rule, const Params<T>& p, T k_n,
+                         T k_t, T dt, Scratch& ws) noexcept {
     ObstacleTerm<T> out;
     const Vec2<T> p_WR = pose.position();
     // window rays: static returns with clearance below rho_OR, in angular order
@@ -168,7 +171,7 @@ class ObstacleField {
     engaged_ = true;
     label_window(scan, nw, p, ws);
     build_clusters(nw, p, out, ws);
-    associate_and_sign(scan, nw, pose, g_ref, p, ws);
+    associate_and_sign(scan, nw, pose, g_ref, sign_rule, p, ws);
     // the spiral-vortex element of each cluster (eqs 13, 18, 19, 22)
     T best = std::numeric_limits<T>::infinity();
     for (int c = 0; c < count_; ++c) {
@@ -360,7 +363,8 @@ class ObstacleField {
 
   // §2.2 step 4 and §2.4: inherit the sign of a nearby previous cluster, else choose it
   void associate_and_sign(const RayScan<T, MaxRays>& scan, int nw, const Pose2<T>& pose,
-                          const Vec2<T>& g_ref, const Params<T>& p, Scratch& ws) noexcept {
+                          const Vec2<T>& g_ref, VortexSign sign_rule, const Params<T>& p,
+                          Scratch& ws) noexcept {
     (void)nw;
     const T radius = p.d_assoc + p.v_max * p.control_period;
     for (int c = 0; c < count_; ++c) {
@@ -400,9 +404,9 @@ class ObstacleField {
       // A fixed sense is a traffic rule: where four flows cross between stations (warehouse_1000)
       // robots that each took their goal's side met head-on at every station corner; with one
       // sense for all, as the inter-robot term's keep-right already is, the flows go round.
-      if (p.vortex_sign == VortexSign::kCounterClockwise ||
-          p.vortex_sign == VortexSign::kClockwise) {
-        cl.sign = p.vortex_sign == VortexSign::kCounterClockwise ? 1 : -1;
+      // kTraffic (resolved by the caller) applies it only where there is someone to meet.
+      if (sign_rule == VortexSign::kCounterClockwise || sign_rule == VortexSign::kClockwise) {
+        cl.sign = sign_rule == VortexSign::kCounterClockwise ? 1 : -1;
         continue;
       }
       const Vec2<T> t_plus = perp(cl.normal);
