@@ -261,8 +261,7 @@ class GoalController {
     // alone, the side of the goal. Four flows crossing between stations met head-on at every
     // corner when each took its goal's side; a robot alone in a gap or a pocket needs its goal's
     // side (one sense for all sent narrow_passage's leader round the wrong end of its wall).
-    // Any range: counting only robots within 1.75 m, warehouse_1000 seed 1 delivered 807
-    // instead of 877 (a robot seen late is one met round the station that hid it).
+    // Any range: a robot seen late is the one met round the station that hid it.
     const VortexSign sign_rule = p.vortex_sign != VortexSign::kTraffic ? p.vortex_sign
                                  : std::isfinite(robot.clearance_ahead)
                                      ? VortexSign::kCounterClockwise
