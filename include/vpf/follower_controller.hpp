@@ -177,13 +177,8 @@ class FollowerController {
     const Vec2<T> to_leader = e.position - pose_W.position();
     const T n_l = to_leader.norm();
     const Vec2<T> g_ref = n_l > T(1e-9) ? Vec2<T>(to_leader / n_l) : h;
-    // kTraffic is the goal rule here: the robot ahead of a follower is mostly its own leader,
-    // not traffic to meet (with the crowd's sense, narrow_passage's last follower timed out
-    // in 3 of 100 seeds; seek_params() does the same for the slot seeker)
-    const VortexSign sign_rule =
-        p.vortex_sign == VortexSign::kTraffic ? VortexSign::kGoal : p.vortex_sign;
-    const detail::ObstacleTerm<T> obs =
-        field_.update(pose_W, scan, g_ref, sign_rule, p, p.k_n, p.k_t, dt, work.field);
+    const detail::ObstacleTerm<T> obs = field_.update(
+        pose_W, scan, g_ref, group_sign_rule(p.vortex_sign), p, p.k_n, p.k_t, dt, work.field);
     const detail::RobotTerm<T> robot = detail::robot_term(pose_W, scan, p);
     const Vec2<T> u = u_f + obs.velocity + robot.velocity;
     Command<T> cmd;
@@ -264,14 +259,17 @@ class FollowerController {
     }
   }
 
-  /// The slot seeker's parameters: the follower's own, but kTraffic is the goal rule, as for
-  /// the formation law. The robots ahead of a follower seeking its slot are its own group
-  /// (narrow_passage seed 8: the crowd's sense sent the last follower round for 200 s).
+  /// A follower's vortex sense: kTraffic is the goal rule. The robots ahead of a follower are
+  /// its own group, not traffic to meet (with the crowd's sense, narrow_passage's last follower
+  /// timed out in 3 of 100 seeds under the formation law, and in seed 8 under the slot seeker).
+  static constexpr VortexSign group_sign_rule(VortexSign s) noexcept {
+    return s == VortexSign::kTraffic ? VortexSign::kGoal : s;
+  }
+
+  /// The slot seeker's parameters: the follower's own, with group_sign_rule().
   Params<T> seek_params() const noexcept {
     Params<T> q = params_;
-    if (q.vortex_sign == VortexSign::kTraffic) {
-      q.vortex_sign = VortexSign::kGoal;
-    }
+    q.vortex_sign = group_sign_rule(q.vortex_sign);
     return q;
   }
 
