@@ -6,7 +6,8 @@
 /// fixed-capacity NeighbourTable filled from a radio broadcast (each neighbour's pose and
 /// velocity), predicted forward at constant velocity between messages, and the classifier that
 /// labels the returns of an unlabelled range scan: a return whose hit point lies within
-/// r_j + margin of the predicted centre of neighbour j is a return of robot j.
+/// r_j + margin of the predicted centre of neighbour j (and, optionally, no more than a depth
+/// beyond that centre's foot on its ray) is a return of robot j.
 
 #include <algorithm>
 #include <array>
@@ -46,6 +47,12 @@ struct NeighbourParams {
   /// weight of a new message against the entry's prediction to its stamp, (0, 1]; 1 keeps
   /// the newest message as it is
   T smoothing = T(0.3);
+  /// a return farther along its ray than the foot of j's predicted centre by more than this is
+  /// not j's [m], >= 0 (infinity: no such limit). Why: the half of a disc a robot sees faces
+  /// it, so j's own returns lie short of that foot (at the silhouette's edge, by as much as
+  /// the prediction is off along the ray); what lies beyond it within the reach is what stands
+  /// behind or beside j, a wall or a station, which a wider margin would take for j.
+  T depth = kInf<T>;
   std::int32_t self_id = -1;  ///< own id: messages from it (a radio echo) are ignored; -1 none
 };
 
@@ -60,7 +67,7 @@ template <class T>
 Status validate(const NeighbourParams<T>& p) noexcept {
   const bool ok = all_finite(p.margin, p.stale_time, p.radius, p.smoothing) && p.margin >= T(0) &&
                   p.stale_time > T(0) && p.radius > T(0) && p.smoothing > T(0) &&
-                  p.smoothing <= T(1);
+                  p.smoothing <= T(1) && p.depth >= T(0);
   return ok ? Status::kOk : Status::kInvalidParams;
 }
 
@@ -216,7 +223,8 @@ class NeighbourTable {
 
   /// Labels the returns of `scan`, taken at pose `self` (world) at time `now` [s]: a return
   /// whose hit point (range along its ray from the robot centre; -inf counts as 0) lies within
-  /// r_j + margin of the predicted centre of a fresh neighbour j becomes kRobot with id j (the
+  /// r_j + margin of the predicted centre of a fresh neighbour j, and no more than `depth`
+  /// beyond the foot of that centre along its ray, becomes kRobot with id j (the
   /// nearest such neighbour's surface wins), every other return becomes kStatic with id -1;
   /// no-return (kNone, +inf) and invalid (NaN) rays are left as they are. The labels the scan
   /// came with are ignored. On kNonFiniteInput (`self` or `now` not finite) or kInvalidParams
@@ -318,7 +326,7 @@ class NeighbourTable {
           T excess = unmeasured;
           const Reach in = directions != nullptr
                                ? reach_by_direction(self, scan, k, directions[k], centre_R[ju],
-                                                    distance[ju], reach[ju])
+                                                    distance[ju], reach[ju], params_.depth)
                                : Reach::kBorderline;
           if (in == Reach::kOutside ||
               (in == Reach::kBorderline &&
@@ -469,8 +477,8 @@ class NeighbourTable {
   // the few ulps the two frames differ by) makes sure of; else kBorderline
   template <int MaxRays>
   static Reach reach_by_direction(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
-                                  const Vec2<T>& dir, const Vec2<T>& centre_R, T distance,
-                                  T reach) noexcept {
+                                  const Vec2<T>& dir, const Vec2<T>& centre_R, T distance, T reach,
+                                  T depth) noexcept {
     T r;
     if (!return_range(scan, k, r)) {
       return Reach::kOutside;
@@ -484,16 +492,23 @@ class NeighbourTable {
     if (d2 > outer * outer) {
       return Reach::kOutside;
     }
+    // how far the hit point lies beyond the foot of the centre along the ray (the rounding of
+    // the world frame's is within the same slack)
+    const T beyond = r - centre_R.dot(dir);
+    if (beyond > depth + slack) {
+      return Reach::kOutside;
+    }
     const T inner = reach - slack;
-    return inner > T(0) && d2 < inner * inner ? Reach::kInside : Reach::kBorderline;
+    return inner > T(0) && d2 < inner * inner && beyond < depth - slack ? Reach::kInside
+                                                                        : Reach::kBorderline;
   }
 
   // how far the hit point of return k (range along its ray from `self`; -inf counts as 0) lies
   // beyond `reach` of `centre`, `distance` from `self` [m, <= 0]; false for a ray without a
-  // return or outside reach
+  // return, outside reach, or more than params_.depth beyond the foot of the centre
   template <int MaxRays>
-  static bool excess_over_reach(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
-                                const Vec2<T>& centre, T distance, T reach, T& excess) noexcept {
+  bool excess_over_reach(const Pose2<T>& self, const RayScan<T, MaxRays>& scan, int k,
+                         const Vec2<T>& centre, T distance, T reach, T& excess) const noexcept {
     const auto ku = static_cast<std::size_t>(k);
     T r;
     if (!return_range(scan, k, r)) {
@@ -506,10 +521,14 @@ class NeighbourTable {
     if (std::abs(r - distance) > reach + rounding_slack(self, r, distance)) {
       return false;
     }
-    const Vec2<T> hit = self.position() + r * unit(self.theta + scan.angle[ku]);
+    const Vec2<T> u = unit(self.theta + scan.angle[ku]);
+    const Vec2<T> hit = self.position() + r * u;
     const T d2 = (hit - centre).squaredNorm();
     if (!(d2 <= reach * reach)) {
       return false;  // the common case, without a square root
+    }
+    if ((hit - centre).dot(u) > params_.depth) {
+      return false;  // beyond the foot of the centre: behind or beside the neighbour
     }
     excess = std::sqrt(d2) - reach;
     return true;

@@ -44,6 +44,7 @@ Radio::Radio(const Scenario& scenario, std::uint64_t seed, const std::vector<boo
     noise_.emplace_back(seed, keys_[i], Purpose::kRadio);
     vpf::NeighbourParams<double> p = vpf::default_neighbour_params<double>();
     p.margin = r.sensor.label_margin;
+    p.depth = r.sensor.label_depth;
     p.stale_time = spec_.stale_s;
     p.radius = r.params.radius;
     p.self_id = static_cast<std::int32_t>(i);

@@ -244,6 +244,7 @@ std::string render(const Scenario& sc) {
                     : s.labels == SensorSpec::Labels::kNeighbours ? "neighbours"
                                                                   : "oracle");
     e.num("label_margin", s.label_margin);
+    e.num("label_depth", s.label_depth);
     if (r.role == RobotSpec::Role::kFollower) {
       e.section("[robots.leader_sensor]");
       const LeaderSensorSpec& l = r.leader_sensor;

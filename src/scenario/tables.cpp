@@ -192,6 +192,10 @@ void read_sensor(const Ctx& ctx, const toml::table& t, const std::string& path, 
     s.label_margin = non_negative(*it);
     it->require(s.label_margin <= 1, "must be <= 1 m, got " + fmt(s.label_margin));
   }
+  if (auto it = tab.get("label_depth")) {
+    s.label_depth = non_negative(*it);
+    it->require(s.label_depth <= 1, "must be <= 1 m, got " + fmt(s.label_depth));
+  }
   const std::string deg = "angles are given in degrees: add _deg to the key";
   tab.finish({{"fov", deg}, {"angle_jitter", deg}, {"sonar_cone", deg}, {"sonar_angles", deg}});
 }

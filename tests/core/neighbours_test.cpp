@@ -136,6 +136,38 @@ TYPED_TEST(NeighboursTyped, WallJustBehindANeighbourStaysStatic) {
   EXPECT_GT(wall, 50);  // the wall around the neighbour is static
 }
 
+TYPED_TEST(NeighboursTyped, DepthLimitKeepsAWideMarginOffTheWallBehind) {
+  using T = TypeParam;
+  const Pose2<T> self{T(0), T(0), T(0)};
+  // neighbour 3 at x = 1.5 with its back 0.06 m from a wall at x = 1.81, reported 0.12 m
+  // farther than it is: a 0.1 m margin loses the middle of its face; the margin that keeps it
+  // (0.2 m) also reaches the wall beside it, unless a return beyond the foot of the centre on
+  // its ray is not the neighbour's
+  const Scans<T> s = scans(self, {{1.81, -4, 1.81, 4}}, {{1.5, 0.0, 0.25, 3}});
+  const auto labels = [&](T margin, T depth) {
+    NeighbourParams<T> p;
+    p.margin = margin;
+    p.depth = depth;
+    NeighbourTable<T, 8> table(p);
+    EXPECT_EQ(table.receive(message<T>(3, 1.62, 0.0, 0.0, 0.0, 0.0, 0.0), self.position()),
+              Status::kOk);
+    RayScan<T, 360> got = s.plain;
+    EXPECT_EQ(table.classify(self, T(0.05), got), Status::kOk);
+    return got;
+  };
+  const int face = robot_rays(s.truth, 3);
+  ASSERT_GT(face, 10);
+  int wall_as_robot = 0;  // with the wide margin alone
+  const RayScan<T, 360> wide = labels(T(0.2), kInf<T>);
+  for (int k = 0; k < wide.count; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    wall_as_robot += wide.hit[ku] == HitClass::kRobot && s.truth.hit[ku] == HitClass::kStatic;
+  }
+  EXPECT_GT(wall_as_robot, 0);
+  EXPECT_LT(robot_rays(labels(T(0.1), kInf<T>), 3), face / 2);  // the narrow one loses the face
+  EXPECT_TRUE(same_labels(labels(T(0.2), T(0.05)), s.truth));   // both kept apart
+}
+
 TYPED_TEST(NeighboursTyped, StaleNeighbourIsNotUsed) {
   using T = TypeParam;
   const Pose2<T> self{T(0), T(0), T(0)};
@@ -439,8 +471,15 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
   int labelled = 0;
   int contested = 0;  // returns within the reach of two neighbours or more
   int grazed = 0;     // grazing returns within a reach
+  int deep = 0;       // claims in the depth-limited trials
   for (int trial = 0; trial < 300; ++trial) {
-    NeighbourTable<T, 16> table;
+    // a third of the trials limit the depth (the 0.2 m margin it goes with; 0: the faces only)
+    NeighbourParams<T> params;
+    if (trial % 3 == 1) {
+      params.margin = T(0.2);
+      params.depth = trial % 6 == 1 ? T(0.05) : T(0);
+    }
+    NeighbourTable<T, 16> table(params);
     const Pose2<T> self{T(u01() * 4 - 2), T(u01() * 4 - 2), T(u01() * 6.2 - 3.1)};
     const int neighbours = 1 + static_cast<int>(u01() * 15);
     std::vector<double> distance;  // of each neighbour as sent [m]
@@ -522,6 +561,10 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
         if (disc >= 0) {
           edge = b + (u01() < 0.5 ? -1 : 1) * std::sqrt(disc);
         }
+        // in a depth-limited trial, half of these at the depth beyond the centre's foot instead
+        if (std::isfinite(double(table.params().depth)) && u01() < 0.5) {
+          edge = b + double(table.params().depth);
+        }
       }
       const T range = pick < 0.05   ? -std::numeric_limits<T>::infinity()
                       : pick < 0.1  ? std::numeric_limits<T>::quiet_NaN()
@@ -562,11 +605,13 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
             continue;
           }
           const T d2 = (hit - c.position()).squaredNorm();
-          if (!(d2 <= reach * reach)) {
+          if (!(d2 <= reach * reach) ||
+              (hit - c.position()).dot(unit(self.theta + scan.angle[ku])) > table.params().depth) {
             continue;
           }
           const T excess = std::sqrt(d2) - reach;
           ++claims;
+          deep += std::isfinite(double(table.params().depth)) ? 1 : 0;
           if (want < 0 || excess < best) {
             best = excess;
             want = j;
@@ -588,6 +633,7 @@ TYPED_TEST(NeighboursTyped, BearingWindowsGiveTheLabelsOfTheBruteForceRule) {
   EXPECT_GT(labelled, 1000);  // the crowds put neighbours in the scans
   EXPECT_GT(contested, 100);  // and next to each other
   EXPECT_GT(grazed, 300);     // and at the edges of their windows
+  EXPECT_GT(deep, 300);       // and with the depth limit
 }
 
 }  // namespace

@@ -439,7 +439,8 @@ TEST(ScenarioTest, ScanLabelsAndCommsAreReadPerRobotAndCanonical) {
     EXPECT_EQ(r.sensor.labels, sim::SensorSpec::Labels::kNeighbours) << r.name;
   }
   const std::string canon = sim::canonical_text(np);
-  EXPECT_NE(canon.find("\nlabels = \"neighbours\"\nlabel_margin = 0.1\n"), std::string::npos);
+  EXPECT_NE(canon.find("\nlabels = \"neighbours\"\nlabel_margin = 0.1\nlabel_depth = 1.0\n"),
+            std::string::npos);
   EXPECT_NE(canon.find("\n[comms]\nrate_hz = 10.0\nlatency_s = 0.1\nloss = 0.05\n"),
             std::string::npos);
   TempDir dir;
@@ -468,11 +469,14 @@ goal = [1, 8]
 [robots.sensor]
 labels = "none"
 label_margin = 0.2
+label_depth = 0.05
 )"));
   const Scenario s = sim::load_scenario(path);
   EXPECT_EQ(s.robots[0].sensor.labels, sim::SensorSpec::Labels::kNeighbours);
   EXPECT_EQ(s.robots[1].sensor.labels, sim::SensorSpec::Labels::kNone);
   EXPECT_DOUBLE_EQ(s.robots[1].sensor.label_margin, 0.2);
+  EXPECT_DOUBLE_EQ(s.robots[1].sensor.label_depth, 0.05);
+  EXPECT_DOUBLE_EQ(s.robots[0].sensor.label_depth, 1.0);
   EXPECT_DOUBLE_EQ(s.comms.rate_hz, 5);
   EXPECT_DOUBLE_EQ(s.comms.latency_s, 0.2);
   EXPECT_DOUBLE_EQ(s.comms.loss, 0.1);
@@ -873,6 +877,8 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        "\"neighbours\", \"oracle\")"},
       {"label margin", m + "\n[sensor]\nlabel_margin = 2\n",
        ":14:16: ", "sensor.label_margin: must be <= 1 m"},
+      {"label depth", m + "\n[sensor]\nlabel_depth = -0.1\n",
+       ":14:15: ", "sensor.label_depth: must be >= 0"},
       {"comms loss over 1", m + "\n[comms]\nloss = 1.5\n",
        ":14:8: ", "comms.loss: must be in [0, 1]"},
       {"comms rate 0", m + "\n[comms]\nrate_hz = 0\n", ":14:11: ", "comms.rate_hz: must be > 0"},

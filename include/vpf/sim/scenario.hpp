@@ -112,6 +112,9 @@ struct SensorSpec {
   enum class Labels : std::uint8_t { kOracle, kNone, kNeighbours };
   Labels labels = Labels::kNeighbours;
   double label_margin = 0.1;  ///< kNeighbours: a hit within r_j + this of neighbour j is j's [m]
+  /// kNeighbours: a hit more than this beyond the foot of j's centre on its ray is not j's [m];
+  /// 1 (the largest) never acts on a robot whose radius + label_margin is under 1 m
+  double label_depth = 1.0;
 };
 
 /// The robot-to-robot radio (issue #19): every robot broadcasts its pose and velocity; robots
