@@ -35,7 +35,7 @@ if(VPF_BUILD_SIM)
   gtest_discover_tests(outcome_tests TEST_FILTER "-*OutcomeBars*"
     PROPERTIES LABELS outcome DISCOVERY_TIMEOUT 60)
   add_test(NAME full.outcome_bars COMMAND outcome_tests
-    --gtest_filter=*OutcomeBars*:-*OutcomeBarsFamilies*:*OutcomeBarsHall*:*OutcomeBarsScaleAblations*)
+    --gtest_filter=*OutcomeBars*:-*OutcomeBarsFamilies*:*OutcomeBarsHall*:*OutcomeBarsScaleAblations*:*OutcomeBarsScaleSeeds*)
   set_tests_properties(full.outcome_bars PROPERTIES LABELS full RUN_SERIAL TRUE TIMEOUT 3600)
   # the procedural families' 100-seed bars (issue #20, seeds 1000:1100): 24 cells, about 20
   # minutes on 2 cores, apart so neither outgrows its timeout
@@ -55,6 +55,12 @@ if(VPF_BUILD_SIM)
   add_test(NAME full.outcome_warehouse_ablations COMMAND outcome_tests
     --gtest_filter=*OutcomeBarsScaleAblations.*)
   set_tests_properties(full.outcome_warehouse_ablations PROPERTIES LABELS full RUN_SERIAL TRUE
+    TIMEOUT 3600)
+  # warehouse_1000's ten seeds with the simulator's labels (issue #19): seed 0 is not typical;
+  # about 20 minutes on 2 cores
+  add_test(NAME full.outcome_warehouse_seeds COMMAND outcome_tests
+    --gtest_filter=*OutcomeBarsScaleSeeds.*)
+  set_tests_properties(full.outcome_warehouse_seeds PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip

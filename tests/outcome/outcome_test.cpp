@@ -24,6 +24,8 @@
 // - medians the README quotes: +-kMedianTolerance (two control ticks).
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -1107,6 +1109,32 @@ TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPart
     EXPECT_NEAR(robots_ending(r, "stuck"), rows[i].stuck, 10) << rows[i].what;
     EXPECT_NEAR(robots_ending(r, "circulation_failed"), rows[i].circulation_failed, 10)
         << rows[i].what;
+  }
+}
+
+// data/scenarios/README.md, "What each part of the robot costs" (issue #19): seed 0 overstates
+// what the labels cost. With the simulator's labels the ten seeds deliver 8,701 of 10,000, each
+// seed as below, against the radio's 8,618; about 40 minutes of one core. The tolerance is the
+// one of the seed-0 bar above.
+TEST(OutcomeBarsScaleSeeds, WarehouseTenSeedsWithOracleLabelsDeliverWhatTheReadmeSays) {
+  const std::array<int, 10> delivered = {939, 831, 882, 829, 931, 831, 859, 861, 907, 831};
+  std::array<SeedResult, 10> results;
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> runs;
+  for (int w = 0; w < 2; ++w) {
+    runs.emplace_back([&] {
+      for (std::size_t i = next++; i < results.size(); i = next++) {
+        results[i] = run_seed(load_scenario("warehouse_1000", {{"sensor.labels", "\"oracle\""}}),
+                              static_cast<std::uint64_t>(i), no_trajectory());
+      }
+    });
+  }
+  for (std::thread& t : runs) {
+    t.join();
+  }
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    EXPECT_EQ(results[i].collisions, 0) << "seed " << i;
+    EXPECT_NEAR(results[i].pallets_delivered, delivered[i], 10) << "seed " << i;
   }
 }
 
