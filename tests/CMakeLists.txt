@@ -62,6 +62,11 @@ if(VPF_BUILD_SIM)
     --gtest_filter=*OutcomeBarsScaleSeeds.*)
   set_tests_properties(full.outcome_warehouse_seeds PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
+  # the same ten seeds sliding along contact (docs/method-extensions.md §5.4): about 40 minutes
+  add_test(NAME full.outcome_warehouse_slide COMMAND outcome_tests
+    --gtest_filter=*OutcomeBarsScaleSeedsSlide.*)
+  set_tests_properties(full.outcome_warehouse_slide PROPERTIES LABELS full RUN_SERIAL TRUE
+    TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)

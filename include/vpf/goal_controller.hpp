@@ -286,7 +286,9 @@ class GoalController {
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;
     }
-    const Vec2<T> v_r = a + o + robot.velocity;
+    const Vec2<T> v_r = detail::slide_along_contact<T, MaxRays>(
+        a + o + robot.velocity, pose, scan, p,
+        std::min(info_.clearance_static, info_.clearance_robot));
     // the heading this command will meet: the turn still in flight (the last command, for
     // command_latency) is on its way; steering from the heading of the scan overshoots and
     // the boundary following of an escape oscillates (issue #19)

@@ -93,6 +93,9 @@ struct Params {
   T c_stop = T(0.05);                       ///< front clearance below which v = 0 [m], >= 0
   T c_slow = T(0.3);                        ///< slow-down band above c_stop [m], >= 0 (0 = off)
   T safety_sector = T(1.0471975511965976);  ///< half-angle of the front sector [rad], (0, pi]
+  T slide_clearance = T(0);  ///< a return closer than this: the VP velocity loses its part into
+                             ///< it, up to two such returns (slide along contact) [m], >= 0
+                             ///< (0 = off)
   // the drive (issue #19): the robot's own figures, not gains; set them from the drive's
   // datasheet (the simulator takes them from [actuators]). The defaults are an ideal drive.
   T a_brake = T(0);          ///< deceleration the drive is sure to give [m/s^2], >= 0 (0 = at once)
@@ -215,25 +218,25 @@ template <class T>
       p.release_factor >= T(1) && std::isfinite(p.release_factor) && non_negative(p.release_time) &&
       non_negative(p.k_h) && positive(p.tau_h) && non_negative(p.k_o) && non_negative(p.c_stop) &&
       non_negative(p.c_slow) && positive(p.safety_sector) && p.safety_sector <= kPi<T> &&
-      non_negative(p.a_brake) && non_negative(p.command_latency) && positive(p.rho_rr) &&
-      non_negative(p.k_nr) && non_negative(p.k_tr) && positive(p.trap_window) &&
-      p.trap_window > p.control_period && positive(p.trap_progress) && p.trap_progress < T(1) &&
-      non_negative(p.leave_margin) && positive(p.c_ref) && non_negative(p.k_c) &&
-      positive(p.circulation_timeout) && non_negative(p.loop_radius) &&
-      non_negative(p.traffic_clearance) && non_negative(p.traffic_patience) &&
-      non_negative(p.stationary_time) && non_negative(p.stall_time) && positive(p.memory_cell) &&
-      positive(p.memory_lookahead) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
-      non_negative(p.apf_eta) && non_negative(p.turn_accel) && positive(p.dwa_horizon) &&
-      non_negative(p.dwa_w_heading) && non_negative(p.dwa_w_clearance) &&
-      non_negative(p.dwa_w_speed) && positive(p.dwa_clearance_cap) && positive(p.vfh_window) &&
-      non_negative(p.vfh_tau_low) && non_negative(p.vfh_tau_high) &&
-      p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) && non_negative(p.vfh_mu_goal) &&
-      non_negative(p.vfh_mu_heading) && non_negative(p.vfh_mu_previous) &&
-      positive(p.orca_horizon) && positive(p.orca_horizon_static) && non_negative(p.orca_margin) &&
-      positive(p.offset_d) && positive(p.a1) && positive(p.a2) && positive(p.est_alpha) &&
-      p.est_alpha <= T(1) && non_negative(p.est_v_threshold) && positive(p.est_window) &&
-      non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
-      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.slide_clearance) && non_negative(p.a_brake) &&
+      non_negative(p.command_latency) && positive(p.rho_rr) && non_negative(p.k_nr) &&
+      non_negative(p.k_tr) && positive(p.trap_window) && p.trap_window > p.control_period &&
+      positive(p.trap_progress) && p.trap_progress < T(1) && non_negative(p.leave_margin) &&
+      positive(p.c_ref) && non_negative(p.k_c) && positive(p.circulation_timeout) &&
+      non_negative(p.loop_radius) && non_negative(p.traffic_clearance) &&
+      non_negative(p.traffic_patience) && non_negative(p.stationary_time) &&
+      non_negative(p.stall_time) && positive(p.memory_cell) && positive(p.memory_lookahead) &&
+      positive(p.apf_d_star) && positive(p.apf_rho0) && non_negative(p.apf_eta) &&
+      non_negative(p.turn_accel) && positive(p.dwa_horizon) && non_negative(p.dwa_w_heading) &&
+      non_negative(p.dwa_w_clearance) && non_negative(p.dwa_w_speed) &&
+      positive(p.dwa_clearance_cap) && positive(p.vfh_window) && non_negative(p.vfh_tau_low) &&
+      non_negative(p.vfh_tau_high) && p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) &&
+      non_negative(p.vfh_mu_goal) && non_negative(p.vfh_mu_heading) &&
+      non_negative(p.vfh_mu_previous) && positive(p.orca_horizon) &&
+      positive(p.orca_horizon_static) && non_negative(p.orca_margin) && positive(p.offset_d) &&
+      positive(p.a1) && positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
+      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
+      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;

@@ -558,6 +558,9 @@ PYBIND11_MODULE(_vpf, m) {
       .def_readwrite("c_slow", &P::c_slow, "slow-down band above c_stop [m], >= 0 (0 = off)")
       .def_readwrite("safety_sector", &P::safety_sector,
                      "half-angle of the front sector [rad], (0, pi]")
+      .def_readwrite("slide_clearance", &P::slide_clearance,
+                     "a return closer than this: the VP velocity loses its part into it, up to "
+                     "two such returns (slide along contact) [m], >= 0 (0 = off)")
       .def_readwrite("a_brake", &P::a_brake,
                      "deceleration the drive is sure to give [m/s^2], >= 0 (0 = stops at once)")
       .def_readwrite("command_latency", &P::command_latency,

@@ -41,6 +41,7 @@ const std::vector<ParamField>& param_fields() {
       {"c_stop", &P::c_stop, Range::kNonNegative},
       {"c_slow", &P::c_slow, Range::kNonNegative},
       {"safety_sector_deg", &P::safety_sector, Range::kAngle},
+      {"slide_clearance", &P::slide_clearance, Range::kNonNegative},
       {"rho_rr", &P::rho_rr, Range::kPositive},
       {"k_nr", &P::k_nr, Range::kNonNegative},
       {"k_tr", &P::k_tr, Range::kNonNegative},

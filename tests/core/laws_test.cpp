@@ -194,6 +194,75 @@ TYPED_TEST(LawsTyped, SafetyLayerSlowBand) {
   EXPECT_EQ(limit_at(0.5), p.v_max);
 }
 
+// Sliding along contact (docs/method-extensions.md §5.4): pressed against a face, the desired
+// velocity loses its part into the nearest return within slide_clearance, and only that part;
+// wedged into a corner, the second pass takes the part into the other face too. Nothing
+// changes when the option is off, the face is beyond the band or the velocity leaves it.
+TYPED_TEST(LawsTyped, SlideAlongContactTakesThePartIntoTheContactOnly) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.slide_clearance = T(0.1);
+  const Pose2<T> pose{};
+  auto slide = [&](const std::vector<Segment>& walls, const Vec2<T>& v, const Params<T>& q) {
+    RayScan<T, 360> scan;
+    scan_at(pose, walls, {}, scan);
+    T c_static;
+    T c_robot;
+    detail::scan_clearances(scan, q.radius, c_static, c_robot);
+    return detail::slide_along_contact<T, 360>(v, pose, scan, q, std::min(c_static, c_robot));
+  };
+  const std::vector<Segment> floor{{-3, -0.32, 3, -0.32}};  // 0.07 m below the disc
+  const Vec2<T> into(T(-0.4), T(-0.2));                     // west by south-west: into it
+  const Vec2<T> along = slide(floor, into, p);
+  // the nearest ray is half a degree off the normal: a residue of 0.2 sin(0.5 deg) at most
+  const T eps = T(4e-3);
+  EXPECT_NEAR(along.y(), T(0), eps);
+  EXPECT_NEAR(along.x(), T(-0.4), eps);
+  const Vec2<T> away(T(-0.4), T(0.2));
+  EXPECT_EQ(slide(floor, away, p), away);  // leaving the face: untouched
+  Params<T> off = p;
+  off.slide_clearance = T(0);
+  EXPECT_EQ(slide(floor, into, off), into);
+  EXPECT_EQ(slide({{-3, -0.45, 3, -0.45}}, into, p), into);  // 0.2 m: beyond the band
+  // a corner: the floor and a wall 0.06 m to the west
+  const std::vector<Segment> corner{{-3, -0.32, 3, -0.32}, {-0.31, -3, -0.31, 3}};
+  const Vec2<T> wedged = slide(corner, into, p);
+  EXPECT_LE(wedged.x(), T(0) + eps);
+  EXPECT_NEAR(wedged.x(), T(0), eps);
+  EXPECT_NEAR(wedged.y(), T(0), eps);
+  // the corner with a velocity that has a way out along the wall (north): it keeps it
+  const Vec2<T> out = slide(corner, Vec2<T>(T(-0.2), T(0.4)), p);
+  EXPECT_NEAR(out.x(), T(0), eps);
+  EXPECT_NEAR(out.y(), T(0.4), eps);
+}
+
+// The goal controller applies it: a robot 0.07 m above a long face, facing west, with its goal
+// beyond the face to the south-west. With the obstacle gains at zero the sum is the attraction
+// alone and points into the face: the plain law turns the robot down into it (south-west, at
+// the full turn rate); sliding, the velocity runs along the face and the robot does not turn.
+TYPED_TEST(LawsTyped, GoalControllerSlidesAlongAFaceItIsPressedAgainst) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  p.k_n = T(0);
+  p.k_t = T(0);
+  const Pose2<T> pose{T(0), T(0), T(kPi<double>)};  // facing west
+  const Vec2<T> goal(T(-3), T(-4));
+  auto first_omega = [&](const Params<T>& q) {
+    GoalController<T, 360> ctl(q);
+    RayScan<T, 360> scan;
+    scan_at(pose, {{-6, -0.32, 6, -0.32}}, {}, scan);
+    Command<T> cmd;
+    EXPECT_EQ(ctl.step(pose, goal, scan, T(0.1), cmd), Status::kOk);
+    return cmd.omega;
+  };
+  const T plain = first_omega(p);
+  p.slide_clearance = T(0.1);
+  const T sliding = first_omega(p);
+  // facing west, turning toward the face (south) is a positive turn
+  EXPECT_EQ(plain, p.omega_max);
+  EXPECT_LT(std::abs(sliding), T(0.02));
+}
+
 // Braking (issue #19): the command is the highest speed from which the drive, acting
 // command_latency late and decelerating at a_brake, stops c_stop short of a return ahead:
 // v (T_c + latency) + v^2 / (2 a_brake) = c - c_stop. A robot ahead closes from its side too,

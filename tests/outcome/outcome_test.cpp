@@ -1112,19 +1112,16 @@ TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPart
   }
 }
 
-// data/scenarios/README.md, "What each part of the robot costs" (issue #19): seed 0 overstates
-// what the labels cost. With the simulator's labels the ten seeds deliver 8,701 of 10,000, each
-// seed as below, against the radio's 8,618; about 40 minutes of one core. The tolerance is the
-// one of the seed-0 bar above.
-TEST(OutcomeBarsScaleSeeds, WarehouseTenSeedsWithOracleLabelsDeliverWhatTheReadmeSays) {
-  const std::array<int, 10> delivered = {939, 831, 882, 829, 931, 831, 859, 861, 907, 831};
+// warehouse_1000's ten seeds with one `--set` override, two seeds at a time (about 40 minutes
+// of one core)
+std::array<SeedResult, 10> warehouse_ten_seeds(const std::string& key, const std::string& value) {
   std::array<SeedResult, 10> results;
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> runs;
   for (int w = 0; w < 2; ++w) {
     runs.emplace_back([&] {
       for (std::size_t i = next++; i < results.size(); i = next++) {
-        results[i] = run_seed(load_scenario("warehouse_1000", {{"sensor.labels", "\"oracle\""}}),
+        results[i] = run_seed(load_scenario("warehouse_1000", {{key, value}}),
                               static_cast<std::uint64_t>(i), no_trajectory());
       }
     });
@@ -1132,10 +1129,30 @@ TEST(OutcomeBarsScaleSeeds, WarehouseTenSeedsWithOracleLabelsDeliverWhatTheReadm
   for (std::thread& t : runs) {
     t.join();
   }
+  return results;
+}
+
+void expect_ten_seeds(const std::array<SeedResult, 10>& results,
+                      const std::array<int, 10>& delivered) {
   for (std::size_t i = 0; i < results.size(); ++i) {
     EXPECT_EQ(results[i].collisions, 0) << "seed " << i;
     EXPECT_NEAR(results[i].pallets_delivered, delivered[i], 10) << "seed " << i;
   }
+}
+
+// data/scenarios/README.md, "What each part of the robot costs" (issue #19): seed 0 overstates
+// what the labels cost. With the simulator's labels the ten seeds deliver 8,701 of 10,000, each
+// seed as below, against the radio's 8,618. The tolerance is the one of the seed-0 bar above.
+TEST(OutcomeBarsScaleSeeds, WarehouseTenSeedsWithOracleLabelsDeliverWhatTheReadmeSays) {
+  expect_ten_seeds(warehouse_ten_seeds("sensor.labels", "\"oracle\""),
+                   {939, 831, 882, 829, 931, 831, 859, 861, 907, 831});
+}
+
+// README "At scale", docs/method-extensions.md §5.4: sliding along contact (slide_clearance =
+// 0.1 m, not the default yet) on the ten seeds, on the robot as it is otherwise: 9,085 of 10,000.
+TEST(OutcomeBarsScaleSeedsSlide, WarehouseTenSeedsSlidingAlongContactDeliverWhatTheNotesSay) {
+  expect_ten_seeds(warehouse_ten_seeds("controller.slide_clearance", "0.1"),
+                   {920, 925, 925, 916, 844, 918, 907, 862, 931, 937});
 }
 
 }  // namespace

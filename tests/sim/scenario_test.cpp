@@ -398,7 +398,7 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size. a_brake, turn_accel and command_latency
   // are the robot's drive: they come from [actuators] (resolve_params), not from keys of their own
-  EXPECT_EQ(sizeof(Params<double>), 624u) << "vpf::Params changed: map the new field";
+  EXPECT_EQ(sizeof(Params<double>), 632u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
   for (const char* k : {"radius",
                         "v_max",
@@ -420,7 +420,8 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
                         "vfh_window",
                         "vfh_mu_previous",
                         "orca_horizon",
-                        "orca_margin"}) {
+                        "orca_margin",
+                        "slide_clearance"}) {
     EXPECT_NE(canon.find(std::string("\n") + k + " = "), std::string::npos) << k;
   }
   // the memory mode's keys are written only where it is on: every other run's text stands
@@ -877,6 +878,8 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        "\"neighbours\", \"oracle\")"},
       {"label margin", m + "\n[sensor]\nlabel_margin = 2\n",
        ":14:16: ", "sensor.label_margin: must be <= 1 m"},
+      {"slide clearance", m + "\n[robots.controller]\nslide_clearance = -0.1\n",
+       ":14:19: ", "robots[0].controller.slide_clearance: must be >= 0"},
       {"label depth", m + "\n[sensor]\nlabel_depth = -0.1\n",
        ":14:15: ", "sensor.label_depth: must be >= 0"},
       {"comms loss over 1", m + "\n[comms]\nloss = 1.5\n",

@@ -111,6 +111,50 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v,
   return v;
 }
 
+/// Sliding along contact (docs/method-extensions.md §5.4): the nearest return closer than
+/// p.slide_clearance takes from the desired velocity `v_r` (world frame) its part toward that
+/// return; then the nearest return in the band that the result still points into does the
+/// same, among the returns more than 45 degrees from the first (in the band, a flat face's
+/// returns lie within 31 degrees of its normal, a disc's within 27). Why: pressed against a station
+/// or a robot held still, the VP sum can point a few degrees into it; the safety layer then holds
+/// the robot at v = 0 facing it, and it turns on the spot until the stuck rule takes it
+/// (warehouse_1000's knots). Without the part into the contact the heading law turns it along the
+/// contact, out of the front sector, and it drives. A return's direction is the normal of a flat
+/// face or a disc at its nearest point. Two passes serve a robot wedged between two contacts; what
+/// still points into a third is left to the safety layer, as before. `nearest` [m]: the scan's
+/// nearest return (a bound is enough); nothing within the band, nothing is computed.
+template <class T, int N>
+Vec2<T> slide_along_contact(Vec2<T> v_r, const Pose2<T>& pose, const RayScan<T, N>& scan,
+                            const Params<T>& p, T nearest) noexcept {
+  if (!(p.slide_clearance > T(0)) || !(nearest < p.slide_clearance)) {
+    return v_r;
+  }
+  Vec2<T> first = Vec2<T>::Zero();
+  for (int pass = 0; pass < 2; ++pass) {
+    T best = p.slide_clearance;
+    Vec2<T> into_contact = Vec2<T>::Zero();
+    for (int k = 0; k < scan.count; ++k) {
+      T r;
+      bool has_return;
+      if (!ray_range(scan, k, r, has_return) || !has_return || !(r - p.radius < best)) {
+        continue;
+      }
+      const Vec2<T> d = unit(pose.theta + scan.angle[static_cast<std::size_t>(k)]);
+      if (pass == 1 && (!(v_r.dot(d) > T(0)) || d.dot(first) > T(0.70710678118654752))) {
+        continue;
+      }
+      best = r - p.radius;
+      into_contact = d;
+    }
+    const T into = v_r.dot(into_contact);
+    if (into > T(0)) {
+      v_r -= into * into_contact;
+    }
+    first = into_contact;
+  }
+  return v_r;
+}
+
 /// Last line of defence: a finite command within the limits, or a stop.
 template <class T>
 Command<T> bounded(Command<T> cmd, const Params<T>& p) noexcept {
