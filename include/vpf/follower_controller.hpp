@@ -184,7 +184,7 @@ class FollowerController {
     Command<T> cmd;
     cmd.v = clamp(u.dot(h), p.v_min, p.v_max);
     cmd.omega = clamp(u.dot(perp(h)) / p.offset_d, -p.omega_max, p.omega_max);
-    cmd.v = detail::safety_limit(scan, p, cmd.v, work.directions.of(scan));
+    cmd.v = detail::safety_limit(scan, p, cmd.v, work.directions.of(scan), cmd.omega);
     out = detail::bounded(cmd, p);
     info_.clusters = obs.clusters;
     info_.formation_error_l = l - slot.range;

@@ -195,7 +195,7 @@ class GoalController {
     if (final_line_) {
       cmd.omega = T(0);
     }
-    cmd.v = detail::safety_limit(scan, p, cmd.v, work.directions.of(scan));
+    cmd.v = detail::safety_limit(scan, p, cmd.v, work.directions.of(scan), cmd.omega);
     out = detail::bounded(cmd, p);
     last_omega_ = out.omega;
     last_v_ = out.v;
@@ -286,9 +286,15 @@ class GoalController {
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;
     }
+    // sliding along contact (§5.4 of docs/method-extensions.md); in an escape only where a
+    // robot is in the band: the boundary following keeps its own distance to the wall it
+    // follows, and slid along it the robot ran into gaps narrower than itself and stood there
+    // until the stall rule turned it back (clutter seed 76 timed out so; 97 instead of 99 of
+    // 100). Next to robots the escape needs it: without, the warehouse loses robots to knots.
     const Vec2<T> v_r = detail::slide_along_contact<T, MaxRays>(
         a + o + robot.velocity, pose, scan, p,
-        std::min(info_.clearance_static, info_.clearance_robot));
+        mode == Mode::kCirculate ? info_.clearance_robot
+                                 : std::min(info_.clearance_static, info_.clearance_robot));
     // the heading this command will meet: the turn still in flight (the last command, for
     // command_latency) is on its way; steering from the heading of the scan overshoots and
     // the boundary following of an escape oscillates (issue #19)

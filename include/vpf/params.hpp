@@ -94,8 +94,9 @@ struct Params {
   T c_slow = T(0.3);                        ///< slow-down band above c_stop [m], >= 0 (0 = off)
   T safety_sector = T(1.0471975511965976);  ///< half-angle of the front sector [rad], (0, pi]
   T slide_clearance = T(0);  ///< a return closer than this: the VP velocity loses its part into
-                             ///< it, up to two such returns (slide along contact) [m], >= 0
-                             ///< (0 = off)
+                             ///< it, up to two such returns (slide along contact; in an escape
+                             ///< robot returns only) [m], >= 0 (0 = off)
+  bool safety_arc = false;   ///< the swept corridor also follows the arc of the command's turn
   // the drive (issue #19): the robot's own figures, not gains; set them from the drive's
   // datasheet (the simulator takes them from [actuators]). The defaults are an ideal drive.
   T a_brake = T(0);          ///< deceleration the drive is sure to give [m/s^2], >= 0 (0 = at once)

@@ -560,7 +560,10 @@ PYBIND11_MODULE(_vpf, m) {
                      "half-angle of the front sector [rad], (0, pi]")
       .def_readwrite("slide_clearance", &P::slide_clearance,
                      "a return closer than this: the VP velocity loses its part into it, up to "
-                     "two such returns (slide along contact) [m], >= 0 (0 = off)")
+                     "two such returns (slide along contact; in an escape robot returns only) [m], "
+                     ">= 0 (0 = off)")
+      .def_readwrite("safety_arc", &P::safety_arc,
+                     "the swept corridor also follows the arc of the command's turn")
       .def_readwrite("a_brake", &P::a_brake,
                      "deceleration the drive is sure to give [m/s^2], >= 0 (0 = stops at once)")
       .def_readwrite("command_latency", &P::command_latency,

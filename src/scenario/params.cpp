@@ -132,6 +132,9 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   if (auto it = tab.get("gap_close")) {
     p.gap_close = it->boolean();
   }
+  if (auto it = tab.get("safety_arc")) {
+    p.safety_arc = it->boolean();
+  }
   for (const auto& [key, member] :
        {std::pair{"memory_cell", &vpf::Params<double>::memory_cell},
         std::pair{"memory_lookahead", &vpf::Params<double>::memory_lookahead}}) {

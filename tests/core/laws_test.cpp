@@ -194,6 +194,41 @@ TYPED_TEST(LawsTyped, SafetyLayerSlowBand) {
   EXPECT_EQ(limit_at(0.5), p.v_max);
 }
 
+// The arc of the turn (safety_arc, docs/method-extensions.md §6): a corner 70 degrees to the
+// left at 0.036 m clearance is outside the front sector and the straight corridor, so turning
+// left at 1 rad/s and 0.33 m/s is not slowed; on the arc the disc reaches it after 0.11 m,
+// which the slow band limits to 0.4 (0.11 - 0.05) / 0.3. Turning right, or with the option
+// off, nothing changes; on a wide arc the travel is the straight corridor's.
+TYPED_TEST(LawsTyped, SafetyArcSeesTheCornerATurnDrivesInto) {
+  using T = TypeParam;
+  Params<T> p = default_params<T>();
+  RayScan<T, 360> scan;
+  scan.full_circle = true;
+  scan.range_max = T(5);
+  const T a = T(70) * kPi<T> / T(180);
+  const T r = p.radius + T(0.036);
+  ASSERT_TRUE(scan.push_back(a, r, HitClass::kStatic));
+  const T v = T(0.33);
+  const Vec2<T>* no_dir = nullptr;
+  p.safety_arc = false;
+  EXPECT_EQ(detail::safety_limit(scan, p, v, no_dir, T(1)), v);
+  p.safety_arc = true;
+  const T px = r * std::cos(a);
+  const T py = r * std::sin(a);
+  const T s = detail::arc_travel(px, py, v, T(1), p.radius);
+  EXPECT_NEAR(s, T(0.113), T(2e-3));
+  EXPECT_NEAR(detail::safety_limit(scan, p, v, no_dir, T(1)), p.v_max * (s - p.c_stop) / p.c_slow,
+              T(1e-4));
+  EXPECT_EQ(detail::safety_limit(scan, p, v, no_dir, T(-1)), v);
+  EXPECT_EQ(detail::safety_limit(scan, p, v, no_dir, T(0)), v);
+  // a wide arc (R = 400 m) meets a return 0.1 m left of the heading where the corridor does
+  const T straight = T(0.5) - std::sqrt(p.radius * p.radius - T(0.01));
+  EXPECT_NEAR(detail::arc_travel(T(0.5), T(0.1), T(0.4), T(1e-3), p.radius), straight, T(1e-3));
+  // behind the robot, or beside it and clear of the circle: never reached
+  EXPECT_TRUE(std::isinf(detail::arc_travel(T(-0.5), T(0.1), v, T(1), p.radius)));
+  EXPECT_TRUE(std::isinf(detail::arc_travel(T(0), T(-0.4), v, T(1), p.radius)));
+}
+
 // Sliding along contact (docs/method-extensions.md §5.4): pressed against a face, the desired
 // velocity loses its part into the nearest return within slide_clearance, and only that part;
 // wedged into a corner, the second pass takes the part into the other face too. Nothing

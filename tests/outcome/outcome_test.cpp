@@ -533,6 +533,19 @@ TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
   }
 }
 
+// Sliding along contact (docs/method-extensions.md §5.4) leaves an escape's static geometry to
+// the boundary following. Clutter seed 76 is where it matters: slid along the boxes, the escape
+// ran into gaps narrower than the robot twice, stood in them for 30 and 35 s until the stall
+// rule turned it back, and timed out at 240 s; sliding only outside escapes it delivers at 208 s.
+TEST(OutcomeHow, AnEscapeDoesNotSlideIntoAGapNarrowerThanTheRobot) {
+  const Seed r =
+      summarize(run_seed(load_scenario("clutter", {{"controller.slide_clearance", "0.1"}}, "vpf"),
+                         76, no_trajectory()));
+  EXPECT_EQ(r.outcome, "success");
+  EXPECT_LT(r.time_s, 225);
+  EXPECT_EQ(r.collisions, 0);
+}
+
 // warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (791 of 1,000 on seed 0
 // at 900 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
@@ -1112,16 +1125,17 @@ TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPart
   }
 }
 
-// warehouse_1000's ten seeds with one `--set` override, two seeds at a time (about 40 minutes
-// of one core)
-std::array<SeedResult, 10> warehouse_ten_seeds(const std::string& key, const std::string& value) {
+// warehouse_1000's ten seeds with `--set` overrides, two seeds at a time (about 25 minutes on
+// 2 cores)
+std::array<SeedResult, 10> warehouse_ten_seeds(
+    const std::vector<std::pair<std::string, std::string>>& overrides) {
   std::array<SeedResult, 10> results;
   std::atomic<std::size_t> next{0};
   std::vector<std::thread> runs;
   for (int w = 0; w < 2; ++w) {
     runs.emplace_back([&] {
       for (std::size_t i = next++; i < results.size(); i = next++) {
-        results[i] = run_seed(load_scenario("warehouse_1000", {{key, value}}),
+        results[i] = run_seed(load_scenario("warehouse_1000", overrides),
                               static_cast<std::uint64_t>(i), no_trajectory());
       }
     });
@@ -1144,15 +1158,18 @@ void expect_ten_seeds(const std::array<SeedResult, 10>& results,
 // what the labels cost. With the simulator's labels the ten seeds deliver 8,701 of 10,000, each
 // seed as below, against the radio's 8,618. The tolerance is the one of the seed-0 bar above.
 TEST(OutcomeBarsScaleSeeds, WarehouseTenSeedsWithOracleLabelsDeliverWhatTheReadmeSays) {
-  expect_ten_seeds(warehouse_ten_seeds("sensor.labels", "\"oracle\""),
+  expect_ten_seeds(warehouse_ten_seeds({{"sensor.labels", "\"oracle\""}}),
                    {939, 831, 882, 829, 931, 831, 859, 861, 907, 831});
 }
 
-// README "At scale", docs/method-extensions.md §5.4: sliding along contact (slide_clearance =
-// 0.1 m, not the default yet) on the ten seeds, on the robot as it is otherwise: 9,085 of 10,000.
+// README "At scale", docs/method-extensions.md §5.4 and §6: sliding along contact
+// (slide_clearance = 0.1 m) with the safety layer's corridor on the arc of the turn, neither
+// the default yet, on the ten seeds, on the robot as it is otherwise: 8,938 of 10,000, zero
+// collisions (without the arc, 9,143 and one robot against a station's corner in seed 0).
 TEST(OutcomeBarsScaleSeedsSlide, WarehouseTenSeedsSlidingAlongContactDeliverWhatTheNotesSay) {
-  expect_ten_seeds(warehouse_ten_seeds("controller.slide_clearance", "0.1"),
-                   {920, 925, 925, 916, 844, 918, 907, 862, 931, 937});
+  expect_ten_seeds(warehouse_ten_seeds(
+                       {{"controller.slide_clearance", "0.1"}, {"controller.safety_arc", "true"}}),
+                   {876, 850, 929, 897, 877, 938, 821, 942, 882, 926});
 }
 
 }  // namespace

@@ -398,7 +398,7 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size. a_brake, turn_accel and command_latency
   // are the robot's drive: they come from [actuators] (resolve_params), not from keys of their own
-  EXPECT_EQ(sizeof(Params<double>), 632u) << "vpf::Params changed: map the new field";
+  EXPECT_EQ(sizeof(Params<double>), 640u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
   for (const char* k : {"radius",
                         "v_max",
@@ -431,6 +431,11 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   for (const char* k : {"memory = true", "memory_cell = 0.2", "memory_lookahead = 3.0"}) {
     EXPECT_NE(mem.find(std::string("\n") + k + "\n"), std::string::npos) << k;
   }
+  // so is the arc of the safety layer's corridor
+  EXPECT_EQ(canon.find("safety_arc"), std::string::npos);
+  const Scenario arc = sim::load_scenario("narrow_passage", {{"controller.safety_arc", "true"}});
+  EXPECT_TRUE(arc.robots.at(0).params.safety_arc);
+  EXPECT_NE(sim::canonical_text(arc).find("\nsafety_arc = true\n"), std::string::npos);
 }
 
 TEST(ScenarioTest, ScanLabelsAndCommsAreReadPerRobotAndCanonical) {

@@ -61,14 +61,57 @@ bool may_enter_corridor(T a, T r, T radius) noexcept {
   return !(r * T(0.6366) * std::min(abs_a, T(1.5)) > radius * T(1.001));
 }
 
+/// The arc (p.safety_arc): a command (v, omega) held drives the disc's centre round a circle
+/// of radius R = v / omega about (0, R) in the robot frame (a braking drive that slows both
+/// wheels alike keeps that circle). Mirrored to a left turn, a return p at distance rho from
+/// the centre of the circle and at angle phi_p round it from the start is reached when
+/// cos(phi - phi_p) = (R^2 + rho^2 - r^2) / (2 R rho), first at phi_c = phi_p - acos(that),
+/// after the travel s = R phi_c, which is limited like a clearance. Why: the straight corridor
+/// misses a corner beside a robot turning toward it; an escape rounding a station's corner at
+/// omega = 1 rad/s and 0.33 m/s touched it from 0.036 m (warehouse_1000 seed 0 with
+/// slide_clearance 0.1, robot S246 at 61 s). Computed only for returns closer than
+/// `c_reach` (nothing farther changes the limit) and for turns tighter than 1 km; negative
+/// when the disc already overlaps the return ahead on the arc.
+template <class T>
+T arc_travel(T px, T py, T v, T omega, T radius) noexcept {
+  const T inf = std::numeric_limits<T>::infinity();
+  if (!(v > T(0)) || !(std::abs(omega) * T(1000) > v)) {
+    return inf;
+  }
+  const T big_r = v / std::abs(omega);
+  const T y = omega > T(0) ? py : -py;  // mirrored to a left turn
+  const T rho = std::sqrt(px * px + (big_r - y) * (big_r - y));
+  // rho - R and the contact angle in forms without cancellation, so that a wide arc in float
+  // gives the straight corridor's travel: rho - R = (rho^2 - R^2) / (rho + R), and
+  // cos(phi - phi_p) = ... as (R - rho)^2 + 4 R rho sin^2((phi_p - phi) / 2) = r^2
+  const T e = (px * px + y * y - T(2) * y * big_r) / (rho + big_r);
+  if (!(std::abs(e) < radius)) {
+    return inf;
+  }
+  const T phi_p = std::atan2(px, big_r - y);  // 0 at the start, growing with the travel
+  if (!(phi_p > T(0))) {
+    return inf;  // behind on the arc
+  }
+  const T half =
+      std::asin(std::min(T(1), std::sqrt((radius * radius - e * e) / (T(4) * big_r * rho))));
+  return big_r * (phi_p - T(2) * half);
+}
+
 /// `dir`: unit(scan.angle[k]) for every ray (RayDirections::of(scan)), or null to compute
 /// them here: a ray whose angle is already in (-pi, pi] takes its direction from it.
+/// `omega` [rad/s]: the command's turn rate, for p.safety_arc.
 template <class T, int N>
-T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v,
-               const Vec2<T>* dir = nullptr) noexcept {
+T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v, const Vec2<T>* dir = nullptr,
+               T omega = T(0)) noexcept {
   T c_front = std::numeric_limits<T>::infinity();
   T c_robot = std::numeric_limits<T>::infinity();  // the part of c_front that is robots
   const T r2 = p.radius * p.radius;
+  // returns farther than this cannot bind the limit below: past the slow band, and past the
+  // braking room of v (twice that for a robot, which counts on half the gap)
+  const bool arc = p.safety_arc && v > T(0) && omega != T(0);
+  const T tau = p.control_period + p.command_latency;
+  const T room = v * tau + (p.a_brake > T(0) ? v * v / (T(2) * p.a_brake) : T(0));
+  const T c_reach = p.c_stop + std::max(p.c_slow, T(2) * room);
   for (int k = 0; k < scan.count; ++k) {
     T r;
     bool has_return;
@@ -88,6 +131,12 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v,
       if (px > T(0) && py * py < r2) {
         c = std::min(c, px - std::sqrt(r2 - py * py));
       }
+    }
+    if (arc && r - p.radius < c_reach) {
+      const bool cached = dir != nullptr && a == scan.angle[static_cast<std::size_t>(k)];
+      const T px = r * (cached ? dir[k].x() : std::cos(a));
+      const T py = r * (cached ? dir[k].y() : std::sin(a));
+      c = std::min(c, std::max(T(0), arc_travel(px, py, v, omega, p.radius)));
     }
     c_front = std::min(c_front, c);
     if (scan.hit[static_cast<std::size_t>(k)] == HitClass::kRobot) {
