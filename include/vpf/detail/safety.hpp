@@ -64,9 +64,10 @@ bool may_enter_corridor(T a, T r, T radius) noexcept {
 /// The arc (p.safety_arc): a command (v, omega) held drives the disc's centre round a circle
 /// of radius R = v / omega about (0, R) in the robot frame (a braking drive that slows both
 /// wheels alike keeps that circle). Mirrored to a left turn, a return p at distance rho from
-/// the centre of the circle and at angle phi_p round it from the start is reached when
-/// cos(phi - phi_p) = (R^2 + rho^2 - r^2) / (2 R rho), first at phi_c = phi_p - acos(that),
-/// after the travel s = R phi_c, which is limited like a clearance. Why: the straight corridor
+/// the centre of the circle and at angle phi_p round it from the start is reached when the
+/// centre comes within r of it, (R - rho)^2 + 4 R rho sin^2((phi_p - phi) / 2) = r^2, first
+/// at phi_c = phi_p - 2 asin(sqrt((r^2 - (rho - R)^2) / (4 R rho))), after the travel
+/// s = R phi_c, which is limited like a clearance. Why: the straight corridor
 /// misses a corner beside a robot turning toward it; an escape rounding a station's corner at
 /// omega = 1 rad/s and 0.33 m/s touched it from 0.036 m (warehouse_1000 seed 0 with
 /// slide_clearance 0.1, robot S246 at 61 s). Computed only for returns closer than
@@ -81,9 +82,8 @@ T arc_travel(T px, T py, T v, T omega, T radius) noexcept {
   const T big_r = v / std::abs(omega);
   const T y = omega > T(0) ? py : -py;  // mirrored to a left turn
   const T rho = std::sqrt(px * px + (big_r - y) * (big_r - y));
-  // rho - R and the contact angle in forms without cancellation, so that a wide arc in float
-  // gives the straight corridor's travel: rho - R = (rho^2 - R^2) / (rho + R), and
-  // cos(phi - phi_p) = ... as (R - rho)^2 + 4 R rho sin^2((phi_p - phi) / 2) = r^2
+  // rho - R as (rho^2 - R^2) / (rho + R) and the contact angle by its half-angle sine: no
+  // cancellation, so that a wide arc in float gives the straight corridor's travel
   const T e = (px * px + y * y - T(2) * y * big_r) / (rho + big_r);
   if (!(std::abs(e) < radius)) {
     return inf;
@@ -106,12 +106,16 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v, const Vec2<T>
   T c_front = std::numeric_limits<T>::infinity();
   T c_robot = std::numeric_limits<T>::infinity();  // the part of c_front that is robots
   const T r2 = p.radius * p.radius;
-  // returns farther than this cannot bind the limit below: past the slow band, and past the
-  // braking room of v (twice that for a robot, which counts on half the gap)
+  // the arc's returns: those closer than c_reach, as nothing farther can bind the limit below
+  // (past the slow band, and past the braking room of v, twice that for a robot, which counts
+  // on half the gap); computed only with the option on
   const bool arc = p.safety_arc && v > T(0) && omega != T(0);
-  const T tau = p.control_period + p.command_latency;
-  const T room = v * tau + (p.a_brake > T(0) ? v * v / (T(2) * p.a_brake) : T(0));
-  const T c_reach = p.c_stop + std::max(p.c_slow, T(2) * room);
+  T c_reach = T(0);
+  if (arc) {
+    const T tau = p.control_period + p.command_latency;
+    const T room = v * tau + (p.a_brake > T(0) ? v * v / (T(2) * p.a_brake) : T(0));
+    c_reach = p.c_stop + std::max(p.c_slow, T(2) * room);
+  }
   for (int k = 0; k < scan.count; ++k) {
     T r;
     bool has_return;
@@ -123,20 +127,22 @@ T safety_limit(const RayScan<T, N>& scan, const Params<T>& p, T v, const Vec2<T>
     if (std::abs(a) < p.safety_sector) {
       c = r - p.radius;
     }
-    if (may_enter_corridor(a, r, p.radius)) {
-      // wrap() leaves an angle in (-pi, pi] as it is, so dir[k] is then unit(a) bit for bit
+    // the return in the robot frame; wrap() leaves an angle in (-pi, pi] as it is, so dir[k]
+    // is then unit(a) bit for bit
+    const auto point = [&]() {
       const bool cached = dir != nullptr && a == scan.angle[static_cast<std::size_t>(k)];
-      const T px = r * (cached ? dir[k].x() : std::cos(a));
-      const T py = r * (cached ? dir[k].y() : std::sin(a));
-      if (px > T(0) && py * py < r2) {
-        c = std::min(c, px - std::sqrt(r2 - py * py));
+      return Vec2<T>(r * (cached ? dir[k].x() : std::cos(a)),
+                     r * (cached ? dir[k].y() : std::sin(a)));
+    };
+    if (may_enter_corridor(a, r, p.radius)) {
+      const Vec2<T> q = point();
+      if (q.x() > T(0) && q.y() * q.y() < r2) {
+        c = std::min(c, q.x() - std::sqrt(r2 - q.y() * q.y()));
       }
     }
     if (arc && r - p.radius < c_reach) {
-      const bool cached = dir != nullptr && a == scan.angle[static_cast<std::size_t>(k)];
-      const T px = r * (cached ? dir[k].x() : std::cos(a));
-      const T py = r * (cached ? dir[k].y() : std::sin(a));
-      c = std::min(c, std::max(T(0), arc_travel(px, py, v, omega, p.radius)));
+      const Vec2<T> q = point();
+      c = std::min(c, std::max(T(0), arc_travel(q.x(), q.y(), v, omega, p.radius)));
     }
     c_front = std::min(c_front, c);
     if (scan.hit[static_cast<std::size_t>(k)] == HitClass::kRobot) {
