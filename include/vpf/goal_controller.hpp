@@ -162,9 +162,11 @@ class GoalController {
     }
     detail::scan_clearances(scan_in, params_.radius, info_.clearance_static, info_.clearance_robot);
     const Params<T>& p = params_;
+    // the rays' unit vectors, once a step: the classified scan has the input's angles
+    const Vec2<T>* const dirs = work.directions.of(scan_in);
     // robots standing still count as static geometry from here on
     const RayScan<T, MaxRays>& scan =
-        stationary_.classify(pose_W, scan_in, p, dt, work.stationary, work.directions.of(scan_in));
+        stationary_.classify(pose_W, scan_in, p, dt, work.stationary, dirs);
     const Vec2<T> d = goal_W - pose_W.position();
     const T rho_g = d.norm();
     const bool was_on_line = final_line_;
@@ -189,13 +191,13 @@ class GoalController {
       // the raw labels: a return of a listed neighbour is that neighbour's, standing or not
       cmd = detail::orca_command(pose_W, goal_W, scan_in, neighbours, in_flight, p, mode);
     } else {
-      cmd = vp_command(pose_W, goal_W, g, rho_g, scan, robot, dt, omega_in_flight, mode, overflow,
-                       work);
+      cmd = vp_command(pose_W, goal_W, g, rho_g, scan, dirs, robot, dt, omega_in_flight, mode,
+                       overflow, work);
     }
     if (final_line_) {
       cmd.omega = T(0);
     }
-    cmd.v = detail::safety_limit(scan, p, cmd.v, work.directions.of(scan), cmd.omega);
+    cmd.v = detail::safety_limit(scan, p, cmd.v, dirs, cmd.omega);
     out = detail::bounded(cmd, p);
     last_omega_ = out.omega;
     last_v_ = out.v;
@@ -245,9 +247,11 @@ class GoalController {
   }
 
   // §2: attraction + spiral vortices + robots, optional circulation, then (v, omega)
+  // `dirs`: unit(scan.angle[k]) (RayDirections::of)
   Command<T> vp_command(const Pose2<T>& pose, const Vec2<T>& goal, const Vec2<T>& g, T rho_g,
-                        const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot, T dt,
-                        T omega_in_flight, Mode& mode, bool& overflow, Work& work) noexcept {
+                        const RayScan<T, MaxRays>& scan, const Vec2<T>* dirs,
+                        const detail::RobotTerm<T>& robot, T dt, T omega_in_flight, Mode& mode,
+                        bool& overflow, Work& work) noexcept {
     const Params<T>& p = params_;
     // §2.9: where the map says the straight line is blocked, its way round is the goal
     // direction of the flow and of the vortices' sign rule; its length is the progress
@@ -281,7 +285,7 @@ class GoalController {
     const bool traffic = in_traffic(robot, dt);
     if (p.escape &&
         escape_.update(pose, g, rho_g, to_go, way, f_g, scan, field_.clusters(work.field), obs,
-                       traffic, dt, p, info_, a, o, work.directions)) {
+                       traffic, dt, p, info_, a, o, dirs)) {
       mode = Mode::kCirculate;
     } else if (w_o > T(0) || robot.weight > T(0)) {
       mode = Mode::kAvoid;

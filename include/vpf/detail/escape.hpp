@@ -125,11 +125,11 @@ class TrapEscape {
   /// episode count, the failure flag and the static clearance of the step. `to_go`: the
   /// distance whose shrinking is progress (rho_g, or the memory mode's way along its map);
   /// `way`: the memory mode's direction round what it has seen (zero: none), which picks a
-  /// new episode's hand.
+  /// new episode's hand; `dir`: unit(scan.angle[k]) (RayDirections::of).
   bool update(const Pose2<T>& pose, const Vec2<T>& g, T rho_g, T to_go, const Vec2<T>& way, T f_g,
               const RayScan<T, MaxRays>& scan, const Field& field, const ObstacleTerm<T>& obs,
               bool traffic, T dt, const Params<T>& p, StepInfo<T>& info, Vec2<T>& a, Vec2<T>& o,
-              RayDirections<T, MaxRays>& directions) noexcept {
+              const Vec2<T>* dir) noexcept {
     // ticks spent behind another robot are left out of the progress window: in a crowd the
     // missing progress is a queue, and boundary following around a station lined with
     // parked robots only blocks the queue further (the robot term is what resolves it)
@@ -153,9 +153,8 @@ class TrapEscape {
     // point; a run that ends at a wall nearer the goal leads back into a U's bottom)
     // (cheapest test first: both scans of the rays run only where they can decide, and a goal
     // beyond the sensor's range is never in view)
-    if (((rho_g < d_hit_ - margin_ ||
-          (rho_g <= scan.range_max - p.radius &&
-           goal_corridor_reach(pose, g, scan, directions.of(scan), p) >= rho_g)) &&
+    if (((rho_g < d_hit_ - margin_ || (rho_g <= scan.range_max - p.radius &&
+                                       goal_corridor_reach(pose, g, scan, dir, p) >= rho_g)) &&
          goal_ray_free(pose, g, rho_g, scan, p)) ||
         circulation_time_ > p.circulation_timeout) {
       const bool timeout = circulation_time_ > p.circulation_timeout;

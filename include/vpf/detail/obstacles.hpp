@@ -134,26 +134,36 @@ class ObstacleField {
     ObstacleTerm<T> out;
     const Vec2<T> p_WR = pose.position();
     // window rays: static returns with clearance below rho_OR, in angular order
+    // (the loop's invariants in locals: a bool stored may alias them, and they were read back
+    // from memory every ray; issue #21)
     int nw = 0;
-    for (int k = 0; k < scan.count; ++k) {
+    const int n = scan.count;
+    const T radius = p.radius;
+    const T rho_or = p.rho_or;
+    const T theta = pose.theta;
+    T clearance = out.clearance;
+    for (int k = 0; k < n; ++k) {
       T r;
       bool has_return;
       const auto ku = static_cast<std::size_t>(k);
-      ws.in_window[ku] = false;
-      if (scan.hit[ku] != HitClass::kStatic || !ray_range(scan, k, r, has_return) || !has_return) {
+      const bool usable =
+          scan.hit[ku] == HitClass::kStatic && ray_range(scan, k, r, has_return) && has_return;
+      const T c = usable ? r - radius : T(0);
+      const bool in = usable && c < rho_or;
+      ws.in_window[ku] = in;
+      if (!usable) {
         continue;
       }
-      const T c = r - p.radius;
-      out.clearance = std::min(out.clearance, c);
-      if (c < p.rho_or) {
-        ws.in_window[ku] = true;
+      clearance = std::min(clearance, c);
+      if (in) {
         ws.window[static_cast<std::size_t>(nw)] = k;
         ws.clear[ku] = c;
-        ws.dir[ku] = unit(pose.theta + scan.angle[ku]);  // the cluster normal needs it too
+        ws.dir[ku] = unit(theta + scan.angle[ku]);  // the cluster normal needs it too
         ws.hit[ku] = p_WR + r * ws.dir[ku];
         ++nw;
       }
     }
+    out.clearance = clearance;
     // engagement is released only after release_time beyond release_factor * rho_OR
     if (out.clearance > p.release_factor * p.rho_or) {
       far_time_ += dt;

@@ -93,12 +93,10 @@ bool ray_range(const RayScan<T, N>& scan, int k, T& range, bool& has_return) noe
   if (std::isnan(r) || !std::isfinite(scan.angle[i])) {
     return false;
   }
-  if (r == -std::numeric_limits<T>::infinity()) {
-    range = T(0);
-    has_return = scan.hit[i] != HitClass::kNone;
-    return true;
-  }
-  has_return = scan.hit[i] != HitClass::kNone && std::isfinite(r);
+  // one rule for -inf (a return at 0) and the rest, without a branch on it (issue #21: this
+  // function is read for every ray by every pass of a step): r is not NaN, so r < +inf is
+  // finite or -inf, and -inf < 0 is clamped to 0
+  has_return = scan.hit[i] != HitClass::kNone && r < std::numeric_limits<T>::infinity();
   range = has_return ? (r < T(0) ? T(0) : r) : std::numeric_limits<T>::infinity();
   return true;
 }

@@ -201,24 +201,29 @@ class StationaryRobots {
     const T tol = std::max(p.est_v_threshold * p.stationary_time, T(0.02));
     const Vec2<T> p_W = pose.position();
     const Vec2<T> h = dir != nullptr ? unit(pose.theta) : Vec2<T>(T(1), T(0));
-    for (int k = 0; k < scan.count; ++k) {
+    // the loop's invariants in locals: a bool stored may alias them, and they were read back
+    // from memory every ray (issue #21)
+    const int n = scan.count;
+    const T radius = p.radius;
+    for (int k = 0; k < n; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       T r;
       bool has_return;
-      ws.centre_valid[ku] =
+      const bool valid =
           scan.hit[ku] == HitClass::kRobot && ray_range(scan, k, r, has_return) && has_return;
-      if (ws.centre_valid[ku]) {
+      ws.centre_valid[ku] = valid;
+      if (valid) {
         ws.range[ku] = r;
         if (dir != nullptr) {
           // component by component: an Eigen temporary went through the stack as two halves
           // read back as one, a store-forwarding stall that was a fifth of this function
           const Vec2<T>& u = dir[ku];
-          const T reach = r + p.radius;
+          const T reach = r + radius;
           ws.centre[ku] = Vec2<T>(p_W.x() + reach * (h.x() * u.x() - h.y() * u.y()),
                                   p_W.y() + reach * (h.y() * u.x() + h.x() * u.y()));
           ws.centre_exact[ku] = false;
         } else {
-          ws.centre[ku] = p_W + (r + p.radius) * unit(pose.theta + scan.angle[ku]);
+          ws.centre[ku] = p_W + (r + radius) * unit(pose.theta + scan.angle[ku]);
           ws.centre_exact[ku] = true;
         }
       }

@@ -223,9 +223,12 @@ Command<T> bounded(Command<T> cmd, const Params<T>& p) noexcept {
 
 /// Minimum clearance to static and robot returns of a scan.
 template <class T, int N>
-void scan_clearances(const RayScan<T, N>& scan, T radius, T& c_static, T& c_robot) noexcept {
-  c_static = std::numeric_limits<T>::infinity();
-  c_robot = std::numeric_limits<T>::infinity();
+void scan_clearances(const RayScan<T, N>& scan, T radius, T& c_static_out,
+                     T& c_robot_out) noexcept {
+  // in locals, written once: the minima kept in the outputs went through memory every ray (the
+  // outputs may alias the scan), a store-to-load chain that was a tenth of a controller step
+  T c_static = std::numeric_limits<T>::infinity();
+  T c_robot = std::numeric_limits<T>::infinity();
   for (int k = 0; k < scan.count; ++k) {
     T r;
     bool has_return;
@@ -238,6 +241,8 @@ void scan_clearances(const RayScan<T, N>& scan, T radius, T& c_static, T& c_robo
       c_static = std::min(c_static, r - radius);
     }
   }
+  c_static_out = c_static;
+  c_robot_out = c_robot;
 }
 
 }  // namespace vpf::detail
