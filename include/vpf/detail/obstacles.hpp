@@ -143,8 +143,8 @@ class ObstacleField {
     const T theta = pose.theta;
     T clearance = out.clearance;
     for (int k = 0; k < n; ++k) {
-      T r;
-      bool has_return;
+      T r = T(0);
+      bool has_return = false;
       const auto ku = static_cast<std::size_t>(k);
       const bool usable =
           scan.hit[ku] == HitClass::kStatic && ray_range(scan, k, r, has_return) && has_return;

@@ -42,6 +42,13 @@ class RayDirections {
  public:
   /// unit(scan.angle[k]) for k < scan.count; valid until the next call.
   const Vec2<T>* of(const RayScan<T, N>& scan) noexcept {
+    // the common case first: every angle as cached, one block compare (issue #21: the compare
+    // ray by ray was 3 % of a step)
+    if (scan.count > 0 && scan.count <= known_ &&
+        std::memcmp(angle_.data(), scan.angle.data(),
+                    static_cast<std::size_t>(scan.count) * sizeof(T)) == 0) {
+      return unit_.data();
+    }
     for (int k = 0; k < scan.count; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       if (k >= known_ || std::memcmp(&angle_[ku], &scan.angle[ku], sizeof(T)) != 0) {
