@@ -143,17 +143,16 @@ class ObstacleField {
     const T theta = pose.theta;
     T clearance = out.clearance;
     for (int k = 0; k < n; ++k) {
-      T r = T(0);
-      bool has_return = false;
+      T r;
+      bool has_return;
       const auto ku = static_cast<std::size_t>(k);
-      const bool usable =
-          scan.hit[ku] == HitClass::kStatic && ray_range(scan, k, r, has_return) && has_return;
-      const T c = usable ? r - radius : T(0);
-      const bool in = usable && c < rho_or;
-      ws.in_window[ku] = in;
-      if (!usable) {
+      if (scan.hit[ku] != HitClass::kStatic || !ray_range(scan, k, r, has_return) || !has_return) {
+        ws.in_window[ku] = false;
         continue;
       }
+      const T c = r - radius;
+      const bool in = c < rho_or;
+      ws.in_window[ku] = in;
       clearance = std::min(clearance, c);
       if (in) {
         ws.window[static_cast<std::size_t>(nw)] = k;
