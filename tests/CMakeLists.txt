@@ -67,6 +67,11 @@ if(VPF_BUILD_SIM)
     --gtest_filter=*OutcomeBarsScaleSeedsSlide.*)
   set_tests_properties(full.outcome_warehouse_slide PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
+  # ... and with the traffic exit of an escape (docs/method-extensions.md §4.6): about 25 minutes
+  add_test(NAME full.outcome_warehouse_traffic_exit COMMAND outcome_tests
+    --gtest_filter=*OutcomeBarsScaleSeedsTrafficExit.*)
+  set_tests_properties(full.outcome_warehouse_traffic_exit PROPERTIES LABELS full RUN_SERIAL TRUE
+    TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)

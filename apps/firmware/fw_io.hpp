@@ -29,8 +29,8 @@ namespace vpf::fw {
 
 inline constexpr char kMagic[8] = {'v', 'p', 'f', 'c', 't', 'l', '\0', '\0'};
 /// 2: a_brake, command_latency (issue #19); 3: DWA, VFH+; 4: ORCA; 5: memory mode;
-/// 6: slide_clearance; 7: safety_arc
-inline constexpr std::uint32_t kVersion = 7;
+/// 6: slide_clearance; 7: safety_arc; 8: traffic_exit_time
+inline constexpr std::uint32_t kVersion = 8;
 inline constexpr std::uint32_t kTickMarker = 0x4B434954u;   ///< "TICK"
 inline constexpr std::uint32_t kEndMarker = 0x20444E45u;    ///< "END "
 inline constexpr std::uint32_t kReplyMarker = 0x20444D43u;  ///< "CMD "
@@ -60,12 +60,12 @@ void for_each_param(P& p, F&& f) {
   f(p.vfh_mu_goal), f(p.vfh_mu_heading), f(p.vfh_mu_previous);
   f(p.orca_horizon), f(p.orca_horizon_static), f(p.orca_margin);
   f(p.memory), f(p.memory_cell), f(p.memory_lookahead);
-  f(p.slide_clearance), f(p.safety_arc);
+  f(p.slide_clearance), f(p.safety_arc), f(p.traffic_exit_time);
 }
 
-inline constexpr std::uint32_t kParamCount = 83;
-// 83 fields with their padding: a new one changes the size (and the count: kParamCount)
-static_assert(sizeof(Params<float>) == 320, "vpf::Params changed: update for_each_param");
+inline constexpr std::uint32_t kParamCount = 84;
+// 84 fields with their padding: a new one changes the size (and the count: kParamCount)
+static_assert(sizeof(Params<float>) == 324, "vpf::Params changed: update for_each_param");
 
 /// A parameter as the f32 the stream carries.
 template <class X>

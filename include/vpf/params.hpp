@@ -134,6 +134,9 @@ struct Params {
   T stall_time = T(20);  ///< circulating without moving c_ref for this long: stalled (a gap it
                          ///< cannot pass); the episode takes the other hand, the second time it
                          ///< ends [s]; >= 0 (0 = off)
+  T traffic_exit_time = T(0);  ///< an escape episode that traffic (traffic_clearance,
+                               ///< traffic_patience) holds this long without a break ends, not
+                               ///< failed: a crowd holds the robot, not a trap [s]; >= 0 (0 = off)
   // memory mode (method.md §2.9, vpf/local_map.hpp): a local map of the robot's own scans,
   // and the wavefront on it, choose the way round what it has seen. Needs a map attached to
   // the controller (GoalController::attach_memory); without one it is off.
@@ -226,18 +229,19 @@ template <class T>
       positive(p.c_ref) && non_negative(p.k_c) && positive(p.circulation_timeout) &&
       non_negative(p.loop_radius) && non_negative(p.traffic_clearance) &&
       non_negative(p.traffic_patience) && non_negative(p.stationary_time) &&
-      non_negative(p.stall_time) && positive(p.memory_cell) && positive(p.memory_lookahead) &&
-      positive(p.apf_d_star) && positive(p.apf_rho0) && non_negative(p.apf_eta) &&
-      non_negative(p.turn_accel) && positive(p.dwa_horizon) && non_negative(p.dwa_w_heading) &&
-      non_negative(p.dwa_w_clearance) && non_negative(p.dwa_w_speed) &&
-      positive(p.dwa_clearance_cap) && positive(p.vfh_window) && non_negative(p.vfh_tau_low) &&
-      non_negative(p.vfh_tau_high) && p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) &&
-      non_negative(p.vfh_mu_goal) && non_negative(p.vfh_mu_heading) &&
-      non_negative(p.vfh_mu_previous) && positive(p.orca_horizon) &&
-      positive(p.orca_horizon_static) && non_negative(p.orca_margin) && positive(p.offset_d) &&
-      positive(p.a1) && positive(p.a2) && positive(p.est_alpha) && p.est_alpha <= T(1) &&
-      non_negative(p.est_v_threshold) && positive(p.est_window) && non_negative(p.slot_seek_time) &&
-      positive(p.slot_seek_near) && non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
+      non_negative(p.stall_time) && non_negative(p.traffic_exit_time) && positive(p.memory_cell) &&
+      positive(p.memory_lookahead) && positive(p.apf_d_star) && positive(p.apf_rho0) &&
+      non_negative(p.apf_eta) && non_negative(p.turn_accel) && positive(p.dwa_horizon) &&
+      non_negative(p.dwa_w_heading) && non_negative(p.dwa_w_clearance) &&
+      non_negative(p.dwa_w_speed) && positive(p.dwa_clearance_cap) && positive(p.vfh_window) &&
+      non_negative(p.vfh_tau_low) && non_negative(p.vfh_tau_high) &&
+      p.vfh_tau_low <= p.vfh_tau_high && positive(p.vfh_h_m) && non_negative(p.vfh_mu_goal) &&
+      non_negative(p.vfh_mu_heading) && non_negative(p.vfh_mu_previous) &&
+      positive(p.orca_horizon) && positive(p.orca_horizon_static) && non_negative(p.orca_margin) &&
+      positive(p.offset_d) && positive(p.a1) && positive(p.a2) && positive(p.est_alpha) &&
+      p.est_alpha <= T(1) && non_negative(p.est_v_threshold) && positive(p.est_window) &&
+      non_negative(p.slot_seek_time) && positive(p.slot_seek_near) &&
+      non_negative(p.dead_reckon_time) && positive(p.agv_lookahead) &&
       positive(p.agv_safety_distance) && positive(p.agv_safety_sector) &&
       p.agv_safety_sector <= kPi<T>;
   return ok ? Status::kOk : Status::kInvalidParams;

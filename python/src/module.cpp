@@ -597,6 +597,10 @@ PYBIND11_MODULE(_vpf, m) {
                      "it counts toward trap detection (it may be parked for good) [s], >= 0 (0 = "
                      "never traffic). stationary_time + this + trap_window (18 s) is how long the "
                      "escape can take to start: keep it under the simulator's stuck_time (20 s)")
+      .def_readwrite("traffic_exit_time", &P::traffic_exit_time,
+                     "an escape episode that traffic (traffic_clearance, traffic_patience) holds "
+                     "this long without a break ends, not failed: a crowd holds the robot, not a "
+                     "trap [s], >= 0 (0 = off)")
       .def_readwrite(
           "stall_time", &P::stall_time,
           "circulating without moving c_ref for this long: stalled (a gap it cannot pass); the "

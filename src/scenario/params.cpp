@@ -6,6 +6,7 @@
 #include "scenario/params.hpp"
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -134,6 +135,11 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   }
   if (auto it = tab.get("safety_arc")) {
     p.safety_arc = it->boolean();
+  }
+  if (auto it = tab.get("traffic_exit_time")) {
+    const double x = it->number();
+    it->require(std::isfinite(x) && x >= 0, "must be >= 0, got " + fmt(x));
+    p.traffic_exit_time = x;
   }
   for (const auto& [key, member] :
        {std::pair{"memory_cell", &vpf::Params<double>::memory_cell},

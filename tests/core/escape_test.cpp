@@ -47,9 +47,12 @@ struct Trace {
 };
 
 /// Runs one robot (T_c = 0.1 s, 5 sub-steps, as run_goal) and splits the run into episodes.
+/// `escort_from` [s]: from then on another robot (a kRobot disc of radius 0.25 m) is seen 0.6 m
+/// ahead of the robot's centre wherever it goes (traffic, §3.3); negative: never.
 template <class T>
 Trace trace_run(const Params<T>& p, Pose2<double> pose, Vec2<double> goal,
-                const std::vector<Segment>& segs, double cx, double cy, double t_max) {
+                const std::vector<Segment>& segs, double cx, double cy, double t_max,
+                double escort_from = -1) {
   GoalController<T, 360> ctl(p);
   RayScan<T, 360> scan;
   Trace tr;
@@ -59,10 +62,15 @@ Trace trace_run(const Params<T>& p, Pose2<double> pose, Vec2<double> goal,
   bool in = false;
   for (int k = 0; k < static_cast<int>(t_max / tc); ++k) {
     const Pose2<T> pt{T(pose.x), T(pose.y), T(pose.theta)};
-    scan_at(pt, segs, {}, scan);
+    const double t = k * tc;
+    std::vector<testing::Disc> escort;
+    if (escort_from >= 0 && t >= escort_from) {
+      escort.push_back(
+          {pose.x + 0.6 * std::cos(pose.theta), pose.y + 0.6 * std::sin(pose.theta), 0.25, 7});
+    }
+    scan_at(pt, segs, escort, scan);
     Command<T> cmd;
     const Status s = ctl.step(pt, Vec2<T>(T(goal.x()), T(goal.y())), scan, T(tc), cmd);
-    const double t = k * tc;
     const bool circ = ctl.info().mode == Mode::kCirculate;
     const double angle = std::atan2(pose.y - cy, pose.x - cx);
     if (circ && !in) {
@@ -182,13 +190,50 @@ TYPED_TEST(EscapeTyped, EpisodeStartingWhereTheLastBeganTakesTheOtherHand) {
   EXPECT_GT(tr.min_clearance, 0.02);
 }
 
+// The closed room's parameters without the loop check: an episode runs until T_circ (60 s).
+template <class T>
+Params<T> without_loop_check() {
+  Params<T> p = default_params<T>();
+  p.loop_radius = T(0);
+  p.circulation_timeout = T(60);
+  return p;
+}
+
+// An episode that traffic holds for traffic_exit_time without a break ends, and not as a failure:
+// in the closed room without the loop check the first episode runs to T_circ; a robot seen
+// close ahead from 10 s into it on (moving with this one, then standing: traffic for
+// traffic_patience) ends it about traffic_exit_time later. Off (0), the episode goes on.
+TYPED_TEST(EscapeTyped, AnEpisodeHeldByTrafficEndsWithoutFailing) {
+  using T = TypeParam;
+  Params<T> p = without_loop_check<T>();
+  const Trace free = trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, 100);
+  ASSERT_GE(free.episodes.size(), 1u);
+  const double start = free.episodes[0].start;
+  EXPECT_GE(free.episodes[0].end - start, 60 - 0.5);  // T_circ
+  EXPECT_TRUE(free.failed);
+
+  p.circulation_timeout = T(1000);
+  EXPECT_EQ(p.traffic_exit_time, T(0));  // off by default
+  const Trace held_on =
+      trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, start + 30, start + 10);
+  ASSERT_GE(held_on.episodes.size(), 1u);
+  EXPECT_LT(held_on.episodes[0].end, 0.0);  // still circulating, 20 s after the robot appeared
+
+  p.traffic_exit_time = T(5);
+  const Trace held =
+      trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, start + 30, start + 10);
+  ASSERT_GE(held.episodes.size(), 1u);
+  EXPECT_DOUBLE_EQ(held.episodes[0].start, start);  // the same run until the robot appeared
+  EXPECT_GE(held.episodes[0].end, start + 10 + 5 - 0.15);
+  EXPECT_LE(held.episodes[0].end, start + 10 + 5 + 0.25);
+  EXPECT_FALSE(held.failed);
+}
+
 // The same switch with the loop check off: the second episode (after the first timed out)
 // starts near the first one's start and goes round the other way.
 TYPED_TEST(EscapeTyped, SideSwitchAlsoAfterATimeout) {
   using T = TypeParam;
-  Params<T> p = default_params<T>();
-  p.loop_radius = T(0);
-  p.circulation_timeout = T(60);
+  const Params<T> p = without_loop_check<T>();
   const Trace tr = trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, 110);
   ASSERT_GE(tr.episodes.size(), 2u);
   const Episode& a = tr.episodes[0];

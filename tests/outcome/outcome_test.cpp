@@ -1172,5 +1172,15 @@ TEST(OutcomeBarsScaleSeedsSlide, WarehouseTenSeedsSlidingAlongContactDeliverWhat
                    {876, 850, 929, 897, 877, 938, 821, 942, 882, 926});
 }
 
+// README "At scale", docs/method-extensions.md §4.6: the same, and an escape that traffic holds
+// for 8 s ends, not failed (traffic_exit_time = 8 s, not the default yet): 9,293 of 10,000, zero
+// collisions, 10 circulation_failed against 309 without the exit.
+TEST(OutcomeBarsScaleSeedsTrafficExit, WarehouseTenSeedsWithTheTrafficExitDeliverWhatTheNotesSay) {
+  expect_ten_seeds(warehouse_ten_seeds({{"controller.slide_clearance", "0.1"},
+                                        {"controller.safety_arc", "true"},
+                                        {"controller.traffic_exit_time", "8"}}),
+                   {972, 901, 996, 896, 867, 957, 900, 896, 934, 974});
+}
+
 }  // namespace
 }  // namespace vpf::sim

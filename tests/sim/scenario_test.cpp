@@ -398,7 +398,7 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   // a new field of vpf::Params needs a key in src/scenario/params.cpp (param_fields) and a line in
   // data/scenarios/README.md; then update this size. a_brake, turn_accel and command_latency
   // are the robot's drive: they come from [actuators] (resolve_params), not from keys of their own
-  EXPECT_EQ(sizeof(Params<double>), 640u) << "vpf::Params changed: map the new field";
+  EXPECT_EQ(sizeof(Params<double>), 648u) << "vpf::Params changed: map the new field";
   const std::string canon = sim::canonical_text(sim::load_scenario("narrow_passage"));
   for (const char* k : {"radius",
                         "v_max",
@@ -436,6 +436,12 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   const Scenario arc = sim::load_scenario("narrow_passage", {{"controller.safety_arc", "true"}});
   EXPECT_TRUE(arc.robots.at(0).params.safety_arc);
   EXPECT_NE(sim::canonical_text(arc).find("\nsafety_arc = true\n"), std::string::npos);
+  // and the traffic exit of an escape
+  EXPECT_EQ(canon.find("traffic_exit_time"), std::string::npos);
+  const Scenario exit =
+      sim::load_scenario("narrow_passage", {{"controller.traffic_exit_time", "8"}});
+  EXPECT_EQ(exit.robots.at(0).params.traffic_exit_time, 8.0);
+  EXPECT_NE(sim::canonical_text(exit).find("\ntraffic_exit_time = 8.0\n"), std::string::npos);
 }
 
 TEST(ScenarioTest, ScanLabelsAndCommsAreReadPerRobotAndCanonical) {
@@ -885,6 +891,8 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        ":14:16: ", "sensor.label_margin: must be <= 1 m"},
       {"slide clearance", m + "\n[robots.controller]\nslide_clearance = -0.1\n",
        ":14:19: ", "robots[0].controller.slide_clearance: must be >= 0"},
+      {"traffic exit time", m + "\n[controller]\ntraffic_exit_time = -8\n",
+       ":14:21: ", "controller.traffic_exit_time: must be >= 0"},
       {"label depth", m + "\n[sensor]\nlabel_depth = -0.1\n",
        ":14:15: ", "sensor.label_depth: must be >= 0"},
       {"comms loss over 1", m + "\n[comms]\nloss = 1.5\n",

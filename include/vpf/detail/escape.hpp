@@ -100,6 +100,7 @@ class TrapEscape {
     history_head_ = 0;
     circulating_ = false;
     circulation_time_ = T(0);
+    held_ = T(0);
     d_hit_ = T(0);
     last_tangent_ = Vec2<T>::Zero();
     hand_ = 1;
@@ -147,6 +148,16 @@ class TrapEscape {
       return false;
     }
     circulation_time_ += dt;
+    // held by traffic (§3.3) without a break for traffic_exit_time: a crowd holds the robot,
+    // not a trap. Boundary following round robots that stand a moment and move on found no
+    // boundary to leave: in warehouse_1000's jams such episodes turned on the spot until
+    // T_circ, and the robots ended where they stood, as obstacles. The episode ends, not
+    // failed (the hand is not to blame), and trap detection starts afresh, paused in traffic.
+    held_ = traffic ? held_ + dt : T(0);
+    if (p.traffic_exit_time > T(0) && held_ >= p.traffic_exit_time) {
+      end_episode(pose, false);
+      return false;
+    }
     // leave where the goal is nearer than the hit point, or where the scan shows the whole
     // straight run to the goal free (Bug2's rule alone follows the walls of a room round for
     // good when its goal stands in the open middle, farther from every wall than the hit
@@ -215,6 +226,7 @@ class TrapEscape {
     circulating_ = true;
     d_hit_ = rho_g;
     circulation_time_ = T(0);
+    held_ = T(0);
     ++info.circulation_episodes;
     // one hand for the whole episode, the closest cluster's latched (goal-side) one: following
     // the closest cluster with its own sign hops between clusters of a pocket whose signs
@@ -377,6 +389,7 @@ class TrapEscape {
   // circulation state
   bool circulating_ = false;
   T circulation_time_ = T(0);
+  T held_ = T(0);  // how long traffic has held this episode without a break [s]
   T d_hit_ = T(0);
   Vec2<T> last_tangent_ = Vec2<T>::Zero();
   std::int8_t hand_ = 1;  // +1: tangent R(+pi/2) N, for the whole episode
