@@ -200,8 +200,9 @@ std::string shell_words(const std::vector<std::string>& argv) {
 /// DIR/pictures/seed_NNNNNN.svg of `seed`; a failure to draw is a warning, not an error.
 void write_first_picture(const vpf::sim::Scenario& sc, const path& dir, std::uint64_t seed) {
   try {
-    vpfsim::fs::create_directories(dir / "pictures");
-    vpfsim::atomic_write(dir / "pictures" / (vpfsim::seed_stem(seed) + ".svg"),
+    const vpfsim::RunPaths paths(dir);
+    vpfsim::fs::create_directories(paths.pictures);
+    vpfsim::atomic_write(paths.pictures / (vpfsim::seed_stem(seed) + ".svg"),
                          seed_picture(sc, dir, seed));
   } catch (const std::exception& e) {
     std::cerr << "vpfsim: warning: no picture: " << e.what() << "\n";

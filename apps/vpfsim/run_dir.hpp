@@ -239,7 +239,7 @@ inline void remove_recorded_outputs(const fs::path& dir, const Json& manifest) {
   };
   clear(paths.seeds, {".csv", ".json"});
   clear(paths.trajectories, {".csv", ".csv.zst"});
-  clear(dir / "pictures", {".svg"});
+  clear(paths.pictures, {".svg"});
 }
 
 /// Whether DIR may be used by `plan`: new or empty; with --resume a run of the same
@@ -293,6 +293,7 @@ inline void prepare_dir(const RunPlan& plan, DirLock& lock, const std::string& s
   remove_tmp_files(plan.out);
   remove_tmp_files(paths.seeds);
   remove_tmp_files(paths.trajectories);
+  remove_tmp_files(paths.pictures);  // a picture's, when the run was killed while drawing it
   fs::create_directories(paths.seeds);
   if (plan.trajectories) {
     fs::create_directories(paths.trajectories);

@@ -148,7 +148,7 @@ inline std::string signal_name(int sig) {
 }
 
 struct RunPaths {
-  fs::path dir, seeds, trajectories;
+  fs::path dir, seeds, trajectories, pictures;
   std::string trajectory_suffix = ".csv";  ///< ".csv.zst" in a run with --compress zstd
 
   explicit RunPaths(const fs::path& d,
@@ -156,6 +156,7 @@ struct RunPaths {
       : dir(d)
       , seeds(d / "seeds")
       , trajectories(d / "trajectories")
+      , pictures(d / "pictures")
       , trajectory_suffix(vpfsim::trajectory_suffix(compression)) {}
 
   /// The paths of `plan`'s run directory, trajectories named by its compression.

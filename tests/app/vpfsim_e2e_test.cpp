@@ -265,6 +265,31 @@ TEST_F(VpfsimE2E, RepeatedKillsAtRandomMomentsThenResume) {
   EXPECT_EQ(count_tmp(dir_ / "run"), 0);
 }
 
+// A kill while the first seed's picture was being drawn left its temporary file in pictures/,
+// and --resume kept it (found by the test above, 1 run in about 20 on a loaded machine): the
+// run directory then held a file no complete run has.
+TEST_F(VpfsimE2E, ResumeRemovesAPictureKilledWhileBeingDrawn) {
+  const auto args = cat(kShort, {"--seeds", "0:4", "--jobs", "2", "--quiet"});
+  ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
+  const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
+  const fs::path seeds = dir_ / "run" / "seeds";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count_files(seeds, ".csv") < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(::kill(p.pid, SIGKILL), 0);
+  EXPECT_EQ(wait_for(p).status, 128 + SIGKILL);
+  fs::create_directories(dir_ / "run" / "pictures");
+  const fs::path stale = dir_ / "run" / "pictures" / "seed_000000.svg.tmp.4194303.1";
+  std::ofstream(stale) << "<svg";
+  ASSERT_TRUE(fs::exists(stale));
+  const Result r = run(cat(args, {"--out", "run", "--resume"}), dir_);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_EQ(count_tmp(dir_ / "run"), 0);
+  EXPECT_TRUE(same_outputs(dir_ / "ref", dir_ / "run"));
+}
+
 TEST_F(VpfsimE2E, TwoRunsNeverShareADirectory) {
   const auto args = cat(kShort, {"--seeds", "0:2", "--quiet", "--no-trajectories", "--out", "run"});
   ASSERT_EQ(run(args, dir_).status, 0);
