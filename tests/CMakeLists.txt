@@ -56,20 +56,19 @@ if(VPF_BUILD_SIM)
     --gtest_filter=*OutcomeBarsScaleAblations.*)
   set_tests_properties(full.outcome_warehouse_ablations PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
-  # warehouse_1000's ten seeds with the simulator's labels (issue #19): seed 0 is not typical;
-  # about 20 minutes on 2 cores
+  # warehouse_1000's ten seeds with the defaults (issue #19's 90 % bar): about 25 minutes on 2 cores
   add_test(NAME full.outcome_warehouse_seeds COMMAND outcome_tests
-    --gtest_filter=*OutcomeBarsScaleSeeds.*)
+    --gtest_filter=*OutcomeBarsScaleSeedsDefault.*)
   set_tests_properties(full.outcome_warehouse_seeds PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
-  # the same ten seeds sliding along contact (docs/method-extensions.md §5.4): about 40 minutes
-  add_test(NAME full.outcome_warehouse_slide COMMAND outcome_tests
-    --gtest_filter=*OutcomeBarsScaleSeedsSlide.*)
-  set_tests_properties(full.outcome_warehouse_slide PROPERTIES LABELS full RUN_SERIAL TRUE
+  # ... with the simulator's labels (issue #19): seed 0 is not typical; about 25 minutes
+  add_test(NAME full.outcome_warehouse_oracle_labels COMMAND outcome_tests
+    --gtest_filter=*OutcomeBarsScaleSeeds.*)
+  set_tests_properties(full.outcome_warehouse_oracle_labels PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
-  # ... and with the traffic exit of an escape (docs/method-extensions.md §4.6): about 25 minutes
+  # ... and without the traffic exit of an escape (docs/method-extensions.md §4.6): about 25 minutes
   add_test(NAME full.outcome_warehouse_traffic_exit COMMAND outcome_tests
-    --gtest_filter=*OutcomeBarsScaleSeedsTrafficExit.*)
+    --gtest_filter=*OutcomeBarsScaleSeedsNoTrafficExit.*)
   set_tests_properties(full.outcome_warehouse_traffic_exit PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)

@@ -93,10 +93,10 @@ struct Params {
   T c_stop = T(0.05);                       ///< front clearance below which v = 0 [m], >= 0
   T c_slow = T(0.3);                        ///< slow-down band above c_stop [m], >= 0 (0 = off)
   T safety_sector = T(1.0471975511965976);  ///< half-angle of the front sector [rad], (0, pi]
-  T slide_clearance = T(0);  ///< a return closer than this: the VP velocity loses its part into
-                             ///< it, up to two such returns (slide along contact; in an escape
-                             ///< robot returns only) [m], >= 0 (0 = off)
-  bool safety_arc = false;   ///< the swept corridor also follows the arc of the command's turn
+  T slide_clearance = T(0.1);  ///< a return closer than this: the VP velocity loses its part
+                               ///< into it, up to two such returns (slide along contact; in an
+                               ///< escape robot returns only) [m], >= 0 (0 = off)
+  bool safety_arc = true;      ///< the swept corridor also follows the arc of the command's turn
   // the drive (issue #19): the robot's own figures, not gains; set them from the drive's
   // datasheet (the simulator takes them from [actuators]). The defaults are an ideal drive.
   T a_brake = T(0);          ///< deceleration the drive is sure to give [m/s^2], >= 0 (0 = at once)
@@ -134,7 +134,7 @@ struct Params {
   T stall_time = T(20);  ///< circulating without moving c_ref for this long: stalled (a gap it
                          ///< cannot pass); the episode takes the other hand, the second time it
                          ///< ends [s]; >= 0 (0 = off)
-  T traffic_exit_time = T(0);  ///< an escape episode that traffic (traffic_clearance,
+  T traffic_exit_time = T(8);  ///< an escape episode that traffic (traffic_clearance,
                                ///< traffic_patience) holds this long without a break ends, not
                                ///< failed: a crowd holds the robot, not a trap [s]; >= 0 (0 = off)
   // memory mode (method.md §2.9, vpf/local_map.hpp): a local map of the robot's own scans,

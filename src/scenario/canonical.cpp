@@ -129,12 +129,7 @@ void emit_params(Emitter& e, const vpf::Params<double>& p) {
   e.boolean("gnron", p.gnron);
   e.boolean("gap_close", p.gap_close);
   e.boolean("escape", p.escape);
-  if (p.safety_arc) {  // (only then, as the memory mode's keys below)
-    e.boolean("safety_arc", p.safety_arc);
-  }
-  if (p.traffic_exit_time > 0) {  // (likewise)
-    e.num("traffic_exit_time", p.traffic_exit_time);
-  }
+  e.boolean("safety_arc", p.safety_arc);
   if (p.memory) {  // (only then: the texts, and the run identities, of all other runs stand)
     e.boolean("memory", p.memory);
     e.num("memory_cell", p.memory_cell);

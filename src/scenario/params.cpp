@@ -57,6 +57,7 @@ const std::vector<ParamField>& param_fields() {
       {"traffic_patience", &P::traffic_patience, Range::kNonNegative},
       {"stationary_time", &P::stationary_time, Range::kNonNegative},
       {"stall_time", &P::stall_time, Range::kNonNegative},
+      {"traffic_exit_time", &P::traffic_exit_time, Range::kNonNegative},
       {"apf_d_star", &P::apf_d_star, Range::kPositive},
       {"apf_rho0", &P::apf_rho0, Range::kPositive},
       {"apf_eta", &P::apf_eta, Range::kNonNegative},
@@ -135,11 +136,6 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
   }
   if (auto it = tab.get("safety_arc")) {
     p.safety_arc = it->boolean();
-  }
-  if (auto it = tab.get("traffic_exit_time")) {
-    const double x = it->number();
-    it->require(std::isfinite(x) && x >= 0, "must be >= 0, got " + fmt(x));
-    p.traffic_exit_time = x;
   }
   for (const auto& [key, member] :
        {std::pair{"memory_cell", &vpf::Params<double>::memory_cell},

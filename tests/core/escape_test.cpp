@@ -202,7 +202,8 @@ Params<T> without_loop_check() {
 // An episode that traffic holds for traffic_exit_time without a break ends, and not as a failure:
 // in the closed room without the loop check the first episode runs to T_circ; a robot seen
 // close ahead from 10 s into it on (moving with this one, then standing: traffic for
-// traffic_patience) ends it about traffic_exit_time later. Off (0), the episode goes on.
+// traffic_patience) ends it about traffic_exit_time later (8 s by default). Off (0), the
+// episode goes on.
 TYPED_TEST(EscapeTyped, AnEpisodeHeldByTrafficEndsWithoutFailing) {
   using T = TypeParam;
   Params<T> p = without_loop_check<T>();
@@ -213,7 +214,8 @@ TYPED_TEST(EscapeTyped, AnEpisodeHeldByTrafficEndsWithoutFailing) {
   EXPECT_TRUE(free.failed);
 
   p.circulation_timeout = T(1000);
-  EXPECT_EQ(p.traffic_exit_time, T(0));  // off by default
+  EXPECT_EQ(p.traffic_exit_time, T(8));  // the default
+  p.traffic_exit_time = T(0);
   const Trace held_on =
       trace_run(p, kRoomStart, kRoomGoal, closed_room(), kRoomCx, kRoomCy, start + 30, start + 10);
   ASSERT_GE(held_on.episodes.size(), 1u);
@@ -276,8 +278,8 @@ testing::RunResult run(const Params<T>& p, const std::vector<Segment>& world, do
 // With the escape on the robot reaches the goal in t_max without touching anything, after at
 // least `episodes` circulation episodes; the reactive law alone (escape off) does not.
 template <class T>
-void expect_escape_needed(const std::vector<Segment>& world, double t_max, int episodes) {
-  const Params<T> p = default_params<T>();
+void expect_escape_needed(const std::vector<Segment>& world, double t_max, int episodes,
+                          const Params<T>& p = default_params<T>()) {
   const auto e = run(p, world, t_max);
   EXPECT_TRUE(e.delivered);
   EXPECT_GE(e.circulation_episodes, episodes);
@@ -335,12 +337,16 @@ TYPED_TEST(EscapeTyped, StallAtAGapTooNarrowTurnsBack) {
 // again within loop_radius of where that episode ended (far from where it began), the next episode
 // took the closest cluster's latched hand, back the way it came, and the episodes alternated
 // between the two outer corners until the run ended. Now it keeps the hand and goes on
-// round the corner (delivered in 83 s, 2 episodes).
+// round the corner (delivered in 83 s, 2 episodes). The layout was drawn before sliding along
+// contact and the safety arc became the defaults; with them the first episode gets round the
+// corner itself (1 episode), so the premise needs them off.
 TYPED_TEST(EscapeTyped, TrappedWhereTheLastEpisodeLeftKeepsTheHand) {
   using T = TypeParam;
-  const Params<T> p = default_params<T>();
+  Params<T> p = default_params<T>();
+  p.slide_clearance = T(0);
+  p.safety_arc = false;
   const auto world = u_with_box(5.52, -0.30, 0.25, 0.31);
-  expect_escape_needed<T>(world, 130, 2);
+  expect_escape_needed<T>(world, 130, 2, p);
   const Trace tr = trace_run(p, kTrapStart, kTrapGoal, world, 4.5, 0.0, 130);
   EXPECT_TRUE(tr.delivered);
   ASSERT_GE(tr.episodes.size(), 2u);

@@ -290,9 +290,10 @@ TYPED_TEST(LawsTyped, GoalControllerSlidesAlongAFaceItIsPressedAgainst) {
     EXPECT_EQ(ctl.step(pose, goal, scan, T(0.1), cmd), Status::kOk);
     return cmd.omega;
   };
-  const T plain = first_omega(p);
-  p.slide_clearance = T(0.1);
+  EXPECT_EQ(p.slide_clearance, T(0.1));  // the default
   const T sliding = first_omega(p);
+  p.slide_clearance = T(0);
+  const T plain = first_omega(p);
   // facing west, turning toward the face (south) is a positive turn
   EXPECT_EQ(plain, p.omega_max);
   EXPECT_LT(std::abs(sliding), T(0.02));

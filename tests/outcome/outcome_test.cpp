@@ -86,7 +86,7 @@ std::string name_of(const Cell& c) {
 // The table, row by row (README.md, "Does it work?"; docs/compare.md has the details).
 const std::vector<Cell>& readme_table() {
   static const std::vector<Cell> cells = {
-      {"wall", "vpf", 100, 33.9},
+      {"wall", "vpf", 100, 33.8},
       {"wall", "vpf-reactive", 100},
       {"wall", "vpf-paper", 0},
       {"wall", "vpf-kt0", 0},
@@ -94,19 +94,19 @@ const std::vector<Cell>& readme_table() {
       {"wall", "agv", 0},
       {"wall", "dwa", 1},
       {"wall", "vfh", 100, 30.6},
-      {"wall", "amr", 100, 43.7},
+      {"wall", "amr", 100, 43.8},
       {"wall", "orca", 0},
-      {"dish", "vpf", 100, 38.4},
+      {"dish", "vpf", 100, 38.0},
       {"dish", "vpf-reactive", 100},
       {"dish", "vpf-paper", 0},
       {"dish", "vpf-kt0", 0},
       {"dish", "apf", 0},
       {"dish", "agv", 0},
       {"dish", "dwa", 0},
-      {"dish", "vfh", 100, 31.7},
+      {"dish", "vfh", 100, 31.9},
       {"dish", "amr", 100},
       {"dish", "orca", 0},
-      {"u_trap", "vpf", 100, 53.7},
+      {"u_trap", "vpf", 100, 53.3},
       {"u_trap", "vpf-reactive", 0},
       {"u_trap", "vpf-paper", 0},
       {"u_trap", "vpf-kt0", 0},
@@ -114,21 +114,21 @@ const std::vector<Cell>& readme_table() {
       {"u_trap", "agv", 0},
       {"u_trap", "dwa", 0},
       {"u_trap", "vfh", 0},
-      {"u_trap", "amr", 100, 44.6},
+      {"u_trap", "amr", 100, 46.3},
       {"u_trap", "orca", 0},
-      {"clutter", "vpf", 98, 29.0, kNan, 96},
-      {"clutter", "vpf-reactive", 90},
+      {"clutter", "vpf", 99, 28.7, kNan, 98},
+      {"clutter", "vpf-reactive", 87},
       {"clutter", "vpf-paper", 74},
-      {"clutter", "vpf-kt0", 59},
+      {"clutter", "vpf-kt0", 58},
       {"clutter", "apf", 53},
       {"clutter", "agv", 6},
       {"clutter", "dwa", 65},
       {"clutter", "vfh", 91},
       {"clutter", "amr", 100, 42.2},
       {"clutter", "orca", 29},
-      {"narrow_passage", "vpf", 100, 27.4, kNan, 91},
-      {"narrow_passage", "vpf-reactive", 96},
-      {"narrow_passage", "vpf-paper", 93},
+      {"narrow_passage", "vpf", 100, 27.3, kNan, 90},
+      {"narrow_passage", "vpf-reactive", 99},
+      {"narrow_passage", "vpf-paper", 92},
       {"narrow_passage", "vpf-kt0", 99},
       {"narrow_passage", "apf", 98},
       {"narrow_passage", "agv", 0},
@@ -138,7 +138,7 @@ const std::vector<Cell>& readme_table() {
       {"narrow_passage", "orca", 100, 27.2},
       {"transfer_1", "vpf", 100, 21.4},
       {"transfer_1", "vpf-reactive", 100},
-      {"transfer_1", "vpf-paper", 86},
+      {"transfer_1", "vpf-paper", 87},
       {"transfer_1", "vpf-kt0", 100},
       {"transfer_1", "apf", 51},
       {"transfer_1", "agv", 99, 21.6},
@@ -174,14 +174,14 @@ const std::vector<Cell>& readme_table() {
       {"dynamic_obstacle", "agv", 97, 103.6, 45.9, 0},
       {"dynamic_obstacle", "dwa", 100, 67.6},
       {"dynamic_obstacle", "vfh", 99, 49.2},
-      {"dynamic_obstacle", "amr", 100, 39},
+      {"dynamic_obstacle", "amr", 100, 39.0},
       {"dynamic_obstacle", "orca", 100, 32.0},
       // the memory mode (README, "Memory mode"), not in docs/compare.md
-      {"wall", "vpf-memory", 100, 27.5},
-      {"dish", "vpf-memory", 100, 28.2},
-      {"u_trap", "vpf-memory", 100, 27.6},
+      {"wall", "vpf-memory", 100, 27.6},
+      {"dish", "vpf-memory", 100, 27.9},
+      {"u_trap", "vpf-memory", 100, 27.8},
       {"clutter", "vpf-memory", 99},
-      {"narrow_passage", "vpf-memory", 100, 27.4},
+      {"narrow_passage", "vpf-memory", 100, 27.3},
       {"transfer_1", "vpf-memory", 100},
       {"transfer_2", "vpf-memory", 100},
       {"transfer_3", "vpf-memory", 100},
@@ -537,10 +537,9 @@ TEST(OutcomeHow, CirculationPushedOffTheOtherSideGetsOutOfTheClutter) {
 // the boundary following. Clutter seed 76 is where it matters: slid along the boxes, the escape
 // ran into gaps narrower than the robot twice, stood in them for 30 and 35 s until the stall
 // rule turned it back, and timed out at 240 s; sliding only outside escapes it delivers at 208 s.
+// (The slide is the default: slide_clearance 0.1 m.)
 TEST(OutcomeHow, AnEscapeDoesNotSlideIntoAGapNarrowerThanTheRobot) {
-  const Seed r =
-      summarize(run_seed(load_scenario("clutter", {{"controller.slide_clearance", "0.1"}}, "vpf"),
-                         76, no_trajectory()));
+  const Seed r = summarize(run_seed(load_scenario("clutter", {}, "vpf"), 76, no_trajectory()));
   EXPECT_EQ(r.outcome, "success");
   EXPECT_LT(r.time_s, 225);
   EXPECT_EQ(r.collisions, 0);
@@ -549,12 +548,13 @@ TEST(OutcomeHow, AnEscapeDoesNotSlideIntoAGapNarrowerThanTheRobot) {
 // warehouse_1000, seed 0, cut at t_max = 120 s: the README's numbers (791 of 1,000 on seed 0
 // at 900 s) take minutes (OutcomeBarsScale below); 120 s take under two minutes
 // on one core, too short for deliveries (the first comes after 80 s) but long enough for the
-// four flows to leave the docks and meet. Measured on the robot as it is (issue #19; since
-// issue #21's snapshots): 36,595 m driven by the 1,000 robots (0.30 m/s each on average against
-// v_max 0.4), no collision, clearance 0.044 m, nobody stuck, one delivery (37,579 m on the
-// ideal robot, before issue #19). A jam at the docks or where the flows first meet shows as
-// robots that stand; the bound allows a quarter less driving than measured.
-constexpr double kWarehouseShortPathM = 36595;
+// four flows to leave the docks and meet. Measured on the robot as it is (issue #19; with the
+// slide, the arc and the traffic exit, the defaults since 2026-12-25): 36,676 m driven by the
+// 1,000 robots (0.31 m/s each on average against v_max 0.4), no collision, clearance 0.024 m,
+// nobody stuck, one delivery (36,595 m and 0.044 m before those defaults; 37,579 m on the ideal
+// robot, before issue #19). A jam at the docks or where the flows first meet shows as robots
+// that stand; the bound allows a quarter less driving than measured.
+constexpr double kWarehouseShortPathM = 36676;
 
 TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksWithoutCollisions) {
   const Scenario s = load_scenario("warehouse_1000", {{"termination.t_max", "120"}});
@@ -636,18 +636,19 @@ TEST(OutcomeBarsMap, FloorPlanScenariosDeliverAHundredSeeds) {
 }
 
 // README, "Does it work?": the escape was tuned on clutter seeds 0:100; on seeds it was not
-// tuned on it still fails about 1-3 % of the time (100:300: 198/200, 300:600: 293/300, the
-// robot as it is by default) with zero collisions. One collision in 300:600 is what the creep
+// tuned on it still fails about 2-3 % of the time (100:300: 195/200, 300:600: 291/300, the
+// robot as it is by default; 198 and 293 before the slide became the default) with zero
+// collisions. One collision in 300:600 is what the creep
 // after a stall removed (commit 9efcc73, docs/method-extensions.md).
 TEST(OutcomeBarsClutter, SeedsTheEscapeWasNotTunedOn) {
   const Scenario s = load_scenario("clutter", {}, "vpf");
   const std::vector<Seed> a = run_seeds(s, 100, 300, jobs());
   ASSERT_EQ(a.size(), 200u);
-  EXPECT_NEAR(successes(a), 198, kBarTolerance) << outcomes(a);
+  EXPECT_NEAR(successes(a), 195, kBarTolerance) << outcomes(a);
   EXPECT_TRUE(safe(a));
   const std::vector<Seed> b = run_seeds(s, 300, 600, jobs());
   ASSERT_EQ(b.size(), 300u);
-  EXPECT_NEAR(successes(b), 293, kBarTolerance) << outcomes(b);
+  EXPECT_NEAR(successes(b), 291, kBarTolerance) << outcomes(b);
   EXPECT_TRUE(safe(b));
 }
 
@@ -678,36 +679,36 @@ std::string family_name(const ::testing::TestParamInfo<FamilyCell>& i) {
 
 const std::vector<FamilyCell>& family_table() {
   static const std::vector<FamilyCell> cells = {
-      {"rooms", "vpf", 72, 20, 0, 8},
+      {"rooms", "vpf", 72, 21, 0, 7},
       {"rooms", "vpf-reactive", 22},
       {"rooms", "dwa", 6},
       {"rooms", "vfh", 44},
       {"rooms", "orca", 1},
       {"rooms", "amr", 100},
-      {"maze", "vpf", 88, 9, 0, 3},
+      {"maze", "vpf", 89, 9, 0, 2},
       {"maze", "vpf-reactive", 33},
       {"maze", "dwa", 10},
       {"maze", "vfh", 25},
       {"maze", "orca", 10},
       {"maze", "amr", 100},
-      {"corridor_traffic", "vpf", 48, 22, 0, 30, 80.6},
-      {"corridor_traffic", "vpf-reactive", 23, -1, -1, -1, 75.2},
+      {"corridor_traffic", "vpf", 45, 14, 2, 39, 80.4},
+      {"corridor_traffic", "vpf-reactive", 20, -1, -1, -1, 74.1},
       {"dead_ends", "vpf", 96, 0, 0, 4},
       {"dead_ends", "vpf-reactive", 10},
       {"dead_ends", "dwa", 3},
       {"dead_ends", "vfh", 56},
       {"dead_ends", "orca", 0},
       {"dead_ends", "amr", 100},
-      {"rooms_formation", "vpf", 46, 28, 11, 15},
-      {"rooms_formation", "vpf-reactive", 54},
-      {"maze_formation", "vpf", 63, 17, 5, 15},
-      {"maze_formation", "vpf-reactive", 54},
+      {"rooms_formation", "vpf", 49, 25, 13, 13},
+      {"rooms_formation", "vpf-reactive", 51},
+      {"maze_formation", "vpf", 63, 14, 6, 17},
+      {"maze_formation", "vpf-reactive", 53},
       {"rooms", "vpf-memory", 97, 3, 0, 0},
       {"maze", "vpf-memory", 96, 2, 0, 2},
-      {"corridor_traffic", "vpf-memory", 43, 15, 1, 41, 80.3},
+      {"corridor_traffic", "vpf-memory", 44, 6, 3, 47, 77.1},
       {"dead_ends", "vpf-memory", 94, 0, 0, 6},
-      {"rooms_formation", "vpf-memory", 63, 4, 21, 12},
-      {"maze_formation", "vpf-memory", 65, 8, 13, 14},
+      {"rooms_formation", "vpf-memory", 62, 3, 18, 17},
+      {"maze_formation", "vpf-memory", 73, 6, 9, 12},
       {"people", "vpf", 100},
       {"people", "vpf-memory", 100},
       {"people", "vpf-reactive", 100},
@@ -779,24 +780,26 @@ struct HallSeed {
   int pallets;    // pallets delivered
 };
 
-constexpr HallSeed kHallSeeds[] = {{1000, 176, 175, 175},
-                                   {1001, 861, 847, 847},
-                                   {1002, 654, 622, 622},
-                                   {1003, 806, 797, 797},
-                                   {1004, 975, 847, 847}};
-constexpr HallSeed kHallLoopSeeds[] = {{1000, 176, 167, 850},
-                                       {1001, 861, 841, 3458},
-                                       {1002, 654, 632, 1011},
-                                       {1003, 806, 795, 1322},
-                                       {1004, 975, 944, 1342}};
-// The same halls under the memory mode (README, "Memory mode"): vpf-memory, the defaults else.
+constexpr HallSeed kHallSeeds[] = {{1000, 176, 173, 173},
+                                   {1001, 861, 853, 853},
+                                   {1002, 654, 624, 624},
+                                   {1003, 806, 801, 801},
+                                   {1004, 975, 864, 864}};
+constexpr HallSeed kHallLoopSeeds[] = {{1000, 176, 165, 852},
+                                       {1001, 861, 841, 3465},
+                                       {1002, 654, 650, 1097},
+                                       {1003, 806, 800, 1322},
+                                       {1004, 975, 970, 1404}};
+// The same halls under the memory mode (README, "Memory mode"): vpf-memory, measured with the
+// slide, the arc and the traffic exit off (before they became the defaults; not measured again
+// with them yet), the defaults else.
 constexpr HallSeed kHallMemorySeeds[] = {{1000, 176, 175, 175},
                                          {1001, 861, 859, 859},
                                          {1002, 654, 639, 639},
                                          {1003, 806, 797, 797},
                                          {1004, 975, 885, 885}};
 // hall_loop seed 1000 cut at 300 s: the fast suite's prefix of the same run
-constexpr HallSeed kHallLoopPrefix = {1000, 176, 176, 203};
+constexpr HallSeed kHallLoopPrefix = {1000, 176, 175, 204};
 
 void expect_hall(const Seed& got, const HallSeed& want) {
   SCOPED_TRACE(want.seed);
@@ -814,10 +817,19 @@ TEST(OutcomeHall, TheSmallestReportedHallDeliversWhatTheReadmeSays) {
   expect_hall(seeds[0], h);
 }
 
+// the slide, the arc and the traffic exit off: the controller defaults before 2026-12-25
+const std::vector<std::pair<std::string, std::string>>& former_defaults() {
+  static const std::vector<std::pair<std::string, std::string>> o = {
+      {"controller.slide_clearance", "0"},
+      {"controller.safety_arc", "false"},
+      {"controller.traffic_exit_time", "0"}};
+  return o;
+}
+
 TEST(OutcomeHall, TheSmallestReportedHallDeliversWhatTheReadmeSaysUnderTheMemoryMode) {
   const HallSeed& h = kHallMemorySeeds[0];
   const std::vector<Seed> seeds =
-      run_seeds(load_scenario("hall", {}, "vpf-memory"), h.seed, h.seed + 1, 1);
+      run_seeds(load_scenario("hall", former_defaults(), "vpf-memory"), h.seed, h.seed + 1, 1);
   ASSERT_EQ(seeds.size(), 1u);
   expect_hall(seeds[0], h);
 }
@@ -856,7 +868,7 @@ TEST(OutcomeBarsHall, FiveUnseenLoopsDeliverWhatTheReadmeSays) {
 }
 
 TEST(OutcomeBarsHallMemory, FiveUnseenHallsDeliverWhatTheReadmeSaysUnderTheMemoryMode) {
-  expect_halls(load_scenario("hall", {}, "vpf-memory"), kHallMemorySeeds);
+  expect_halls(load_scenario("hall", former_defaults(), "vpf-memory"), kHallMemorySeeds);
 }
 
 // README, "Scan labels", and data/scenarios/README.md (`labels`): vpf with each of the scan
@@ -887,12 +899,12 @@ const std::vector<LabelCell>& label_table() {
       {"u_trap", "none", 100, 0},
       {"u_trap", "neighbours", 100, 0},
       {"u_trap", "oracle", 100, 0},
-      {"clutter", "none", 98, 0},
-      {"clutter", "neighbours", 98, 0},
-      {"clutter", "oracle", 98, 0},
-      {"narrow_passage", "none", 94, 8},
+      {"clutter", "none", 99, 0},
+      {"clutter", "neighbours", 99, 0},
+      {"clutter", "oracle", 99, 0},
+      {"narrow_passage", "none", 95, 8},
       {"narrow_passage", "neighbours", 100, 0},
-      {"narrow_passage", "oracle", 98, 0},
+      {"narrow_passage", "oracle", 97, 0},
       {"transfer_1", "none", 100, 0},
       {"transfer_1", "neighbours", 100, 0},
       {"transfer_1", "oracle", 100, 0},
@@ -983,8 +995,8 @@ const std::vector<SweepCell>& sweep_table() {
     const char* values[] = {"0", "0.05", "0.1", "0.2", "0.4", "0.8"};
     const int wall_vpf[] = {50, 50, 50, 50, 50, 50};
     const int wall_reactive[] = {0, 50, 50, 50, 50, 50};
-    const int clutter_vpf[] = {49, 50, 49, 49, 50, 50};
-    const int clutter_reactive[] = {31, 39, 40, 44, 47, 50};
+    const int clutter_vpf[] = {49, 50, 48, 50, 49, 49};
+    const int clutter_reactive[] = {31, 37, 39, 43, 46, 44};
     std::vector<SweepCell> v;
     for (int k = 0; k < 6; ++k) {
       v.push_back({"wall", "vpf", values[k], wall_vpf[k]});
@@ -1057,17 +1069,18 @@ TEST(OutcomeBarsRobotModel, TheIdealRobotAblationGivesTheDocumentedCounts) {
   }
 }
 
-// README, "At scale": seed 0 of warehouse_1000 delivers 791 of 1,000 within 900 s with zero
-// collisions on the robot as it is (issue #19), 29 robots circulation_failed, 76 stuck
-// (data/scenarios/README.md); about 8.5 minutes of one core. The issue's bar is 90 %: not met.
-// The tolerance, 1 % of the robots, is for another libm.
+// README, "At scale": seed 0 of warehouse_1000 delivers 972 of 1,000 within 900 s with zero
+// collisions on the robot as it is (issue #19), 1 robot circulation_failed, 20 stuck
+// (data/scenarios/README.md); about 8.5 minutes of one core. The tolerance, 1 % of the robots,
+// is for another libm.
 TEST(OutcomeBarsScale, WarehouseSeedZeroDeliversWhatTheReadmeSays) {
   const SeedResult r = run_seed(load_scenario("warehouse_1000"), 0, no_trajectory());
   ASSERT_EQ(r.robots.size(), 1000u);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_GE(r.min_clearance_m, kClearanceFloor);
-  EXPECT_NEAR(r.pallets_delivered, 791, 10);
-  EXPECT_NEAR(robots_ending(r, "circulation_failed"), 29, 10);
+  EXPECT_NEAR(r.pallets_delivered, 972, 10);
+  EXPECT_NEAR(robots_ending(r, "circulation_failed"), 1, 10);
+  EXPECT_NEAR(robots_ending(r, "stuck"), 20, 10);
 }
 
 // data/scenarios/README.md, "warehouse_1000: what limits it" (issue #19): seed 0 with one part
@@ -1086,22 +1099,22 @@ struct WarehouseAblation {
 
 TEST(OutcomeBarsScaleAblations, WarehouseSeedZeroLosesWhatTheTableSaysToEachPartOfTheRobot) {
   const std::vector<WarehouseAblation> rows = {
-      {"labels oracle", {{"sensor.labels", "\"oracle\""}}, 939, 9, 25},
-      {"labels none", {{"sensor.labels", "\"none\""}}, 804, 0, 116},
-      {"localisation oracle", {{"localisation.mode", "\"oracle\""}}, 789, 75, 42},
+      {"labels oracle", {{"sensor.labels", "\"oracle\""}}, 972, 7, 2},
+      {"labels none", {{"sensor.labels", "\"none\""}}, 796, 2, 107},
+      {"localisation oracle", {{"localisation.mode", "\"oracle\""}}, 960, 22, 2},
       {"ideal drive",
        {{"actuators.a_max", "0"}, {"actuators.alpha_max", "0"}, {"actuators.latency", "0"}},
-       948,
-       14,
-       21},
-      {"no latency", {{"actuators.latency", "0"}}, 821, 73, 24},
+       938,
+       23,
+       0},
+      {"no latency", {{"actuators.latency", "0"}}, 986, 9, 1},
       {"no acceleration limits",
        {{"actuators.a_max", "0"}, {"actuators.alpha_max", "0"}},
-       913,
-       37,
-       21},
-      // not a part of the robot: traffic never pauses trap detection (one robot collides)
-      {"no traffic", {{"controller.traffic_clearance", "0.01"}}, 795, 2, 105, 1}};
+       963,
+       23,
+       0},
+      // not a part of the robot: traffic never pauses trap detection
+      {"no traffic", {{"controller.traffic_clearance", "0.01"}}, 762, 4, 128}};
   std::vector<SeedResult> results(rows.size());
   const std::size_t at_once = 2;
   for (std::size_t first = 0; first < rows.size(); first += at_once) {
@@ -1154,32 +1167,38 @@ void expect_ten_seeds(const std::array<SeedResult, 10>& results,
   }
 }
 
-// data/scenarios/README.md, "What each part of the robot costs" (issue #19): seed 0 overstates
-// what the labels cost. With the simulator's labels the ten seeds deliver 8,701 of 10,000, each
-// seed as below, against the radio's 8,618. The tolerance is the one of the seed-0 bar above.
+// data/scenarios/README.md, "What each part of the robot costs" (issue #19): seed 0 understates
+// what the labels are worth. With the simulator's labels the ten seeds deliver 9,517 of 10,000,
+// each seed as below, against the radio's 9,293. The tolerance is the one of the seed-0 bar above.
 TEST(OutcomeBarsScaleSeeds, WarehouseTenSeedsWithOracleLabelsDeliverWhatTheReadmeSays) {
   expect_ten_seeds(warehouse_ten_seeds({{"sensor.labels", "\"oracle\""}}),
-                   {939, 831, 882, 829, 931, 831, 859, 861, 907, 831});
+                   {972, 953, 969, 927, 864, 984, 967, 974, 992, 915});
 }
 
-// README "At scale", docs/method-extensions.md §5.4 and §6: sliding along contact
-// (slide_clearance = 0.1 m) with the safety layer's corridor on the arc of the turn, neither
-// the default yet, on the ten seeds, on the robot as it is otherwise: 8,938 of 10,000, zero
-// collisions (without the arc, 9,143 and one robot against a station's corner in seed 0).
-TEST(OutcomeBarsScaleSeedsSlide, WarehouseTenSeedsSlidingAlongContactDeliverWhatTheNotesSay) {
-  expect_ten_seeds(warehouse_ten_seeds(
-                       {{"controller.slide_clearance", "0.1"}, {"controller.safety_arc", "true"}}),
-                   {876, 850, 929, 897, 877, 938, 821, 942, 882, 926});
+// README "At scale": the ten seeds with the defaults, on the robot as it is: 9,293 of 10,000,
+// zero collisions, 10 robots circulation_failed (docs/method-extensions.md §4.6).
+TEST(OutcomeBarsScaleSeedsDefault, WarehouseTenSeedsDeliverWhatTheReadmeSays) {
+  const std::array<SeedResult, 10> results = warehouse_ten_seeds({});
+  expect_ten_seeds(results, {972, 901, 996, 896, 867, 957, 900, 896, 934, 974});
+  double circulation_failed = 0;
+  for (const SeedResult& r : results) {
+    circulation_failed += robots_ending(r, "circulation_failed");
+  }
+  EXPECT_NEAR(circulation_failed, 10, 10);
 }
 
-// README "At scale", docs/method-extensions.md §4.6: the same, and an escape that traffic holds
-// for 8 s ends, not failed (traffic_exit_time = 8 s, not the default yet): 9,293 of 10,000, zero
-// collisions, 10 circulation_failed against 309 without the exit.
-TEST(OutcomeBarsScaleSeedsTrafficExit, WarehouseTenSeedsWithTheTrafficExitDeliverWhatTheNotesSay) {
-  expect_ten_seeds(warehouse_ten_seeds({{"controller.slide_clearance", "0.1"},
-                                        {"controller.safety_arc", "true"},
-                                        {"controller.traffic_exit_time", "8"}}),
-                   {972, 901, 996, 896, 867, 957, 900, 896, 934, 974});
+// README "At scale", docs/method-extensions.md §4.6: the same ten seeds with the traffic exit of
+// an escape off (traffic_exit_time = 0, the default before it): 8,938 of 10,000, zero
+// collisions; 309 robots circulation_failed.
+TEST(OutcomeBarsScaleSeedsNoTrafficExit, WarehouseTenSeedsWithoutTheTrafficExitDeliverLess) {
+  const std::array<SeedResult, 10> results =
+      warehouse_ten_seeds({{"controller.traffic_exit_time", "0"}});
+  expect_ten_seeds(results, {876, 850, 929, 897, 877, 938, 821, 942, 882, 926});
+  double circulation_failed = 0;
+  for (const SeedResult& r : results) {
+    circulation_failed += robots_ending(r, "circulation_failed");
+  }
+  EXPECT_NEAR(circulation_failed, 309, 30);
 }
 
 }  // namespace

@@ -261,12 +261,17 @@ TEST(ScenarioTest, TrapScenariosUseTheArenaOfSection62) {
   ASSERT_EQ(u.robots.size(), 1u);
   EXPECT_DOUBLE_EQ(u.robots[0].goal.x(), 9);
   ASSERT_EQ(u.obstacles.size(), 3u);
+  // walls of 5 cm, not segments: a laser looking along a segment misses its end
   double arm_len = 0;
+  double back_len = 0;
   for (const auto& o : u.obstacles) {
-    EXPECT_EQ(o.shape.kind, sim::Shape::Kind::kSegment);
-    arm_len = std::max(arm_len, (o.shape.points[1] - o.shape.points[0]).norm());
+    EXPECT_EQ(o.shape.kind, sim::Shape::Kind::kBox);
+    EXPECT_NEAR(2 * std::min(o.shape.half_extents.x(), o.shape.half_extents.y()), 0.05, 1e-12);
+    arm_len = std::max(arm_len, 2 * o.shape.half_extents.x());
+    back_len = std::max(back_len, 2 * o.shape.half_extents.y());
   }
-  EXPECT_DOUBLE_EQ(arm_len, 3.0);  // U3: 3 m deep, 3 m wide
+  EXPECT_NEAR(arm_len, 3.0, 1e-12);    // U3: 3 m deep,
+  EXPECT_NEAR(back_len, 3.05, 1e-12);  // 3 m wide between the arms' centre lines
   EXPECT_EQ(sim::load_scenario("wall").obstacles.size(), 1u);
   EXPECT_EQ(sim::load_scenario("dish").obstacles.size(), 3u);
 }
@@ -421,7 +426,9 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
                         "vfh_mu_previous",
                         "orca_horizon",
                         "orca_margin",
-                        "slide_clearance"}) {
+                        "slide_clearance",
+                        "safety_arc",
+                        "traffic_exit_time"}) {
     EXPECT_NE(canon.find(std::string("\n") + k + " = "), std::string::npos) << k;
   }
   // the memory mode's keys are written only where it is on: every other run's text stands
@@ -431,17 +438,21 @@ TEST(ScenarioTest, EveryParamsFieldIsKnownToTheLoader) {
   for (const char* k : {"memory = true", "memory_cell = 0.2", "memory_lookahead = 3.0"}) {
     EXPECT_NE(mem.find(std::string("\n") + k + "\n"), std::string::npos) << k;
   }
-  // so is the arc of the safety layer's corridor
-  EXPECT_EQ(canon.find("safety_arc"), std::string::npos);
-  const Scenario arc = sim::load_scenario("narrow_passage", {{"controller.safety_arc", "true"}});
-  EXPECT_TRUE(arc.robots.at(0).params.safety_arc);
-  EXPECT_NE(sim::canonical_text(arc).find("\nsafety_arc = true\n"), std::string::npos);
-  // and the traffic exit of an escape
-  EXPECT_EQ(canon.find("traffic_exit_time"), std::string::npos);
-  const Scenario exit =
-      sim::load_scenario("narrow_passage", {{"controller.traffic_exit_time", "8"}});
-  EXPECT_EQ(exit.robots.at(0).params.traffic_exit_time, 8.0);
-  EXPECT_NE(sim::canonical_text(exit).find("\ntraffic_exit_time = 8.0\n"), std::string::npos);
+  // the slide, the arc and the traffic exit are on by default (docs/method-extensions.md §4.6,
+  // §5.4, §6), and each can be switched off
+  EXPECT_NE(canon.find("\nsafety_arc = true\n"), std::string::npos);
+  EXPECT_NE(canon.find("\nslide_clearance = 0.1\n"), std::string::npos);
+  EXPECT_NE(canon.find("\ntraffic_exit_time = 8.0\n"), std::string::npos);
+  const Scenario off =
+      sim::load_scenario("narrow_passage", {{"controller.safety_arc", "false"},
+                                            {"controller.slide_clearance", "0"},
+                                            {"controller.traffic_exit_time", "0"}});
+  EXPECT_FALSE(off.robots.at(0).params.safety_arc);
+  EXPECT_EQ(off.robots.at(0).params.slide_clearance, 0.0);
+  EXPECT_EQ(off.robots.at(0).params.traffic_exit_time, 0.0);
+  const std::string off_text = sim::canonical_text(off);
+  EXPECT_NE(off_text.find("\nsafety_arc = false\n"), std::string::npos);
+  EXPECT_NE(off_text.find("\ntraffic_exit_time = 0.0\n"), std::string::npos);
 }
 
 TEST(ScenarioTest, ScanLabelsAndCommsAreReadPerRobotAndCanonical) {
