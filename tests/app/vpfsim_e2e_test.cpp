@@ -178,16 +178,22 @@ TEST_F(VpfsimE2E, AgvControllerAndTheCompareColumnsOfIssue8) {
   EXPECT_NE(md.find("| waiting / robot [s] | blocked runs |"), std::string::npos) << md;
 }
 
+// Waits (up to 60 s) until a running vpfsim has written `n` seed records into `seeds`, so that
+// a signal sent next lands mid-run.
+void wait_for_records(const fs::path& seeds, int n) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (count_files(seeds, ".csv") < n && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
 TEST_F(VpfsimE2E, KillNineThenResumeIsByteIdentical) {
   const auto args = cat(kShort, {"--seeds", "0:8", "--jobs", "2", "--quiet"});
   ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
   // slow the workers down so that the kill lands mid-run, with records half written
   const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
   const fs::path seeds = dir_ / "run" / "seeds";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (count_files(seeds, ".csv") < 2 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_for_records(seeds, 2);
   ASSERT_EQ(::kill(p.pid, SIGKILL), 0);
   EXPECT_EQ(wait_for(p).status, 128 + SIGKILL);
   // no orphan keeps writing after the kill
@@ -212,10 +218,7 @@ TEST_F(VpfsimE2E, SigtermStopsTheWorkersAndTellsHowToResume) {
   ASSERT_EQ(run(cat(args, {"--out", "ref", "--quiet"}), dir_).status, 0);
   const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
   const fs::path seeds = dir_ / "run" / "seeds";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (count_files(seeds, ".csv") < 1 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_for_records(seeds, 1);
   ASSERT_EQ(::kill(p.pid, SIGTERM), 0);  // only the parent: it must stop its workers itself
   const Result r = wait_for(p);
   EXPECT_EQ(r.status, 128 + SIGTERM) << r.err;
@@ -273,10 +276,7 @@ TEST_F(VpfsimE2E, ResumeRemovesAPictureKilledWhileBeingDrawn) {
   ASSERT_EQ(run(cat(args, {"--out", "ref"}), dir_).status, 0);
   const Proc p = spawn(cat(args, {"--out", "run"}), dir_, {{"VPFSIM_TEST_SEED_DELAY_MS", "400"}});
   const fs::path seeds = dir_ / "run" / "seeds";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (count_files(seeds, ".csv") < 1 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  wait_for_records(seeds, 1);
   ASSERT_EQ(::kill(p.pid, SIGKILL), 0);
   EXPECT_EQ(wait_for(p).status, 128 + SIGKILL);
   fs::create_directories(dir_ / "run" / "pictures");
