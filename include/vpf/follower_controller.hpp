@@ -259,11 +259,12 @@ class FollowerController {
     }
   }
 
-  /// A follower's vortex sense: kTraffic is the goal rule. The robots ahead of a follower are
-  /// its own group, not traffic to meet (with the crowd's sense, narrow_passage's last follower
-  /// timed out in 3 of 100 seeds under the formation law, and in seed 8 under the slot seeker).
+  /// A follower's vortex sense: kTraffic and kIsland are the goal rule. The robots ahead of a
+  /// follower are its own group, not traffic to meet (with the crowd's sense, narrow_passage's last
+  /// follower timed out in 3 of 100 seeds under the formation law, and in seed 8 under the slot
+  /// seeker).
   static constexpr VortexSign group_sign_rule(VortexSign s) noexcept {
-    return s == VortexSign::kTraffic ? VortexSign::kGoal : s;
+    return detail::resolve_sign_rule(s, false);
   }
 
   /// The slot seeker's parameters: the follower's own, with group_sign_rule().

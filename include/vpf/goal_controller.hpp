@@ -9,7 +9,10 @@
 /// (detail/orca.hpp). All of them end in the safety layer (§2.6, detail/safety.hpp).
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
 #include <vpf/config.hpp>
@@ -78,6 +81,25 @@ class GoalController {
             ? static_cast<int>(std::lround(params.trap_window / params.control_period))
             : 1);
     reset();
+  }
+
+  /// Capacity of set_own_group().
+  static constexpr int kMaxOwnGroup = 16;
+
+  /// This robot's own formation, by the ids its scan's robot returns carry (a leader's
+  /// followers, and theirs). The sign rules kTraffic and kIsland do not count them as someone
+  /// to meet: a leader that turns round in a dead end faces its own column, which is not
+  /// traffic (docs/method-extensions.md §1.7). Kept by reset() and set_params(). False, and
+  /// the group unchanged, for count < 0, count > kMaxOwnGroup or a null `ids` with count > 0.
+  bool set_own_group(const std::int32_t* ids, int count) noexcept {
+    if (count < 0 || count > kMaxOwnGroup || (ids == nullptr && count > 0)) {
+      return false;
+    }
+    for (int k = 0; k < count; ++k) {
+      own_group_[static_cast<std::size_t>(k)] = ids[k];
+    }
+    own_count_ = count;
+    return true;
   }
 
   /// Forgets all state kept between ticks: clusters and sign latches, engagement, trap
@@ -225,6 +247,36 @@ class GoalController {
     return to_goal.dot(unit(pose_W.theta)) <= T(0) && rho_g < T(2) * params_.eps_goal;
   }
 
+  /// A robot return in the front half-plane (|alpha| < pi/2) that is not of the own group
+  /// (set_own_group): someone to meet. kTraffic counts moving robots only; kIsland standing
+  /// ones too (classified static by then, they keep their robot_id): a robot standing in a
+  /// crowd is traffic that will move again, and where the warehouse's flows cross most of the
+  /// robots in view stand.
+  bool meets_someone_ahead(const RayScan<T, MaxRays>& scan, const detail::RobotTerm<T>& robot,
+                           bool standing_too) const noexcept {
+    if (own_count_ == 0 && std::isfinite(robot.clearance_ahead)) {
+      return true;
+    }
+    if (own_count_ == 0 && !standing_too) {
+      return false;
+    }
+    const auto own_begin = own_group_.begin();
+    const auto own_end = own_begin + own_count_;
+    for (int k = 0; k < scan.count; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      const bool robot_return =
+          scan.hit[ku] == HitClass::kRobot || (standing_too && scan.robot_id[ku] >= 0);
+      T r;
+      bool has_return;
+      if (robot_return && detail::ray_range(scan, k, r, has_return) && has_return &&
+          std::abs(wrap(scan.angle[ku])) < kPi<T> / T(2) &&
+          std::find(own_begin, own_end, scan.robot_id[ku]) == own_end) {
+        return true;
+      }
+    }
+    return false;
+  }
+
   Status check_inputs(const Pose2<T>& pose_W, const Vec2<T>& goal_W,
                       const RayScan<T, MaxRays>& scan, T dt) const noexcept {
     if (params_status_ != Status::kOk) {
@@ -261,15 +313,17 @@ class GoalController {
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
     Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g_flow;
-    // kTraffic: with a moving robot in view ahead, the crowd's rule (turn right, as at a robot);
-    // alone, the side of the goal. Four flows crossing between stations met head-on at every
-    // corner when each took its goal's side; a robot alone in a gap or a pocket needs its goal's
-    // side (one sense for all sent narrow_passage's leader round the wrong end of its wall).
-    // Any range: a robot seen late is the one met round the station that hid it.
-    const VortexSign sign_rule = p.vortex_sign != VortexSign::kTraffic ? p.vortex_sign
-                                 : std::isfinite(robot.clearance_ahead)
-                                     ? VortexSign::kCounterClockwise
-                                     : VortexSign::kGoal;
+    // kTraffic, kIsland (the default): with a moving robot in view ahead, the crowd's rule
+    // (turn right, as at a robot; kIsland only round an island); alone, the side of the goal.
+    // Four flows crossing between stations met head-on at every corner when each took its
+    // goal's side; a robot alone in a gap or a pocket needs its goal's side (one sense for all
+    // sent narrow_passage's leader round the wrong end of its wall). Any range: a robot seen
+    // late is the one met round the station that hid it. kIsland keeps walls on the goal's
+    // side: passed counter-clockwise, a corridor's wall pushed robots into the ones they met.
+    const bool to_meet =
+        (p.vortex_sign == VortexSign::kTraffic || p.vortex_sign == VortexSign::kIsland) &&
+        meets_someone_ahead(scan, robot, p.vortex_sign == VortexSign::kIsland);
+    const VortexSign sign_rule = detail::resolve_sign_rule(p.vortex_sign, to_meet);
     detail::ObstacleTerm<T> obs =
         field_.update(pose, scan, g_flow, sign_rule, p, p.k_n, p.k_t, dt, work.field);
     overflow = obs.overflow;
@@ -365,6 +419,8 @@ class GoalController {
 
   Params<T> params_{};
   Status params_status_ = Status::kOk;
+  std::array<std::int32_t, static_cast<std::size_t>(kMaxOwnGroup)> own_group_{};
+  int own_count_ = 0;
   StepInfo<T> info_{};
   detail::ObstacleField<T, MaxRays, MaxClusters> field_{};
   detail::StationaryRobots<T, MaxRays> stationary_{};

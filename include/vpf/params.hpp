@@ -36,6 +36,8 @@ enum class VortexSign : std::uint8_t {
   kClockwise = 2,         ///< always -1: every robot turns left
   kTraffic = 3,  ///< kCounterClockwise while a moving robot return is in the front half-plane
                  ///< (someone to meet: turn right, as at a robot), else kGoal
+  kIsland = 4,   ///< as kTraffic, with standing robots too, but the crowd's sense only round an
+                 ///< island (an outline that ends within a few metres, as a station's does)
 };
 
 /// Which law drives a goal-seeking robot.
@@ -79,8 +81,8 @@ struct Params {
   T tau_tie = T(0.1);     ///< |tangent . goal| below this is a tie, in [0, 1)
   bool gap_close = true;  ///< merge clusters across see-through sub-robot gaps (§2.2 2b)
   ObstacleMode obstacle_mode = ObstacleMode::kAllClusters;  ///< cluster combination
-  VortexSign vortex_sign = VortexSign::kGoal;  ///< the vortex's sense around a new cluster: a
-                                               ///< fixed one is a traffic rule for crowds
+  VortexSign vortex_sign = VortexSign::kGoal;  ///< the vortex's sense around a new cluster:
+                                               ///< the goal's side, or a crowd's traffic rule
   T release_factor = T(1.2);  ///< engagement drops beyond release_factor*rho_OR ...
   T release_time = T(1.0);    ///< ... for this long [s]
   // heading law (§2.6)

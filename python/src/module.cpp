@@ -491,7 +491,8 @@ PYBIND11_MODULE(_vpf, m) {
       .value("GOAL", vpf::VortexSign::kGoal)
       .value("COUNTER_CLOCKWISE", vpf::VortexSign::kCounterClockwise)
       .value("CLOCKWISE", vpf::VortexSign::kClockwise)
-      .value("TRAFFIC", vpf::VortexSign::kTraffic);
+      .value("TRAFFIC", vpf::VortexSign::kTraffic)
+      .value("ISLAND", vpf::VortexSign::kIsland);
   py::enum_<vpf::OmegaMode>(m, "OmegaMode", "How omega is computed from the field")
       .value("RESULTANT", vpf::OmegaMode::kResultant)
       .value("PAPER_SUM", vpf::OmegaMode::kPaperSum);

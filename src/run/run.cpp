@@ -439,6 +439,20 @@ struct Simulation::Impl {
       }
       bots[i].root = k;
     }
+    // a leader's own column is not traffic to meet (GoalController::set_own_group); a group
+    // beyond its capacity keeps none, and every robot ahead counts
+    for (std::size_t j = 0; j < n; ++j) {
+      if (bots[j].goal_ctl == nullptr) {
+        continue;
+      }
+      std::vector<std::int32_t> own;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (i != j && bots[i].root == static_cast<int>(j)) {
+          own.push_back(static_cast<std::int32_t>(i));
+        }
+      }
+      (void)bots[j].goal_ctl->set_own_group(own.data(), static_cast<int>(own.size()));
+    }
     for (auto& b : bots) {
       const bool no_task =
           b.agv_ctl == nullptr &&

@@ -140,6 +140,7 @@ void emit_params(Emitter& e, const vpf::Params<double>& p) {
   e.str("vortex_sign", p.vortex_sign == vpf::VortexSign::kCounterClockwise ? "ccw"
                        : p.vortex_sign == vpf::VortexSign::kClockwise      ? "cw"
                        : p.vortex_sign == vpf::VortexSign::kTraffic        ? "traffic"
+                       : p.vortex_sign == vpf::VortexSign::kIsland         ? "island"
                                                                            : "goal");
   e.str("omega_mode", p.omega_mode == vpf::OmegaMode::kPaperSum ? "paper_sum" : "resultant");
   e.str("speed_mode", p.speed_mode == vpf::SpeedMode::kMagnitude ? "magnitude" : "projection");

@@ -151,10 +151,10 @@ void apply_params(const Ctx& ctx, const toml::table& t, const std::string& path,
                                                                    : vpf::ObstacleMode::kClosest;
   }
   if (auto it = tab.get("vortex_sign")) {
-    constexpr std::array<vpf::VortexSign, 4> kSigns{
+    constexpr std::array<vpf::VortexSign, 5> kSigns{
         vpf::VortexSign::kGoal, vpf::VortexSign::kCounterClockwise, vpf::VortexSign::kClockwise,
-        vpf::VortexSign::kTraffic};
-    p.vortex_sign = kSigns[it->choice({"goal", "ccw", "cw", "traffic"})];
+        vpf::VortexSign::kTraffic, vpf::VortexSign::kIsland};
+    p.vortex_sign = kSigns[it->choice({"goal", "ccw", "cw", "traffic", "island"})];
   }
   if (auto it = tab.get("omega_mode")) {
     p.omega_mode = it->choice({"resultant", "paper_sum"}) == 0 ? vpf::OmegaMode::kResultant

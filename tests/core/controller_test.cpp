@@ -137,6 +137,21 @@ TYPED_TEST(ControllerTyped, FixedVortexSignTurnsTheSameWayWhateverTheGoalSide) {
   EXPECT_GT(first_omega(VortexSign::kClockwise, T(-0.8)), T(0.1));
 }
 
+// The turn rate of a fresh controller's first step at the origin, goal (5, 0.8), under a sign
+// rule, among `walls` and `robots`
+template <class T>
+T first_step_omega(VortexSign sign, const std::vector<Segment>& walls,
+                   const std::vector<testing::Disc>& robots) {
+  RayScan<T, 360> s;
+  scan_at(Pose2<T>{}, walls, robots, s);
+  Params<T> p = default_params<T>();
+  p.vortex_sign = sign;
+  GoalController<T, 360> ctl(p);
+  Command<T> cmd;
+  EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0.8)), s, T(0.1), cmd), Status::kOk);
+  return cmd.omega;
+}
+
 // kTraffic: the crowd's sense (+1, a right turn) only while a moving robot is in
 // view ahead; alone, or with the robot behind, the goal's side
 TYPED_TEST(ControllerTyped, TrafficVortexSignTurnsRightOnlyWithARobotAhead) {
@@ -144,20 +159,68 @@ TYPED_TEST(ControllerTyped, TrafficVortexSignTurnsRightOnlyWithARobotAhead) {
   using testing::Disc;
   const std::vector<Segment> wall = {{0.7, -1.0, 0.7, 1.5}};
   const auto first_omega = [&wall](const std::vector<Disc>& robots) {
-    RayScan<T, 360> s;
-    scan_at(Pose2<T>{}, wall, robots, s);
-    Params<T> p = default_params<T>();
-    p.vortex_sign = VortexSign::kTraffic;
-    GoalController<T, 360> ctl(p);
-    Command<T> cmd;
-    EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0.8)), s, T(0.1), cmd), Status::kOk);
-    return cmd.omega;
+    return first_step_omega<T>(VortexSign::kTraffic, wall, robots);
   };
   // robots 1.1 m from this one's body (beyond the robot term's window): they steer nothing but
   // the rule; one ahead and to the left, one behind
   EXPECT_GT(first_omega({}), T(0.1));                       // alone: the goal's side, left
   EXPECT_LT(first_omega({{0.2, 1.6, 0.25, 7}}), T(-0.1));   // someone to meet: right
   EXPECT_GT(first_omega({{-1.55, 0.3, 0.25, 7}}), T(0.1));  // behind it: not met
+}
+
+// kIsland: as kTraffic, but the crowd's sense only round an island, an outline that ends
+// within a few metres as a station's does; at a wall that runs on, the goal's side even with
+// a robot to meet (corridor_traffic: a wall passed counter-clockwise pushed robots into the
+// ones they met, docs/method-extensions.md §1.7)
+TYPED_TEST(ControllerTyped, IslandVortexSignTurnsRightOnlyRoundAnIslandWithARobotAhead) {
+  using T = TypeParam;
+  using testing::Disc;
+  const std::vector<Segment> station = {{0.7, -1.0, 0.7, 1.5}};
+  const std::vector<Segment> long_wall = {{0.7, -8.0, 0.7, 8.0}};
+  const auto first_omega = [](const std::vector<Segment>& walls, const std::vector<Disc>& robots) {
+    return first_step_omega<T>(VortexSign::kIsland, walls, robots);
+  };
+  const std::vector<Disc> ahead = {{0.2, 1.6, 0.25, 7}};
+  EXPECT_LT(first_omega(station, ahead), T(-0.1));   // an island and someone to meet: right
+  EXPECT_GT(first_omega(long_wall, ahead), T(0.1));  // a wall: the goal's side, left
+  EXPECT_GT(first_omega(station, {}), T(0.1));       // alone: the goal's side
+}
+
+// Who counts as someone to meet. kIsland counts a robot standing ahead (a crowd that will move
+// again), kTraffic only a moving one; neither counts the robot's own group (set_own_group: a
+// leader facing its own column). The station comes into the window after the robot ahead has
+// stood for 2.5 s (stationary_time 2 s), so its cluster is new in the last tick.
+TYPED_TEST(ControllerTyped, IslandRuleCountsStandingRobotsButNotTheOwnGroup) {
+  using T = TypeParam;
+  using testing::Disc;
+  const std::vector<Disc> ahead = {{0.2, 1.6, 0.25, 7}};
+  const std::vector<Segment> station = {{0.7, -1.0, 0.7, 1.5}};
+  const auto last_omega = [&](VortexSign sign, const std::vector<std::int32_t>& own) {
+    Params<T> p = default_params<T>();
+    p.vortex_sign = sign;
+    GoalController<T, 360> ctl(p);
+    EXPECT_TRUE(ctl.set_own_group(own.data(), static_cast<int>(own.size())));
+    Command<T> cmd;
+    RayScan<T, 360> s;
+    scan_at(Pose2<T>{}, {}, ahead, s);  // the robot ahead alone, standing
+    for (int k = 0; k < 25; ++k) {
+      EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0.8)), s, T(0.1), cmd), Status::kOk);
+    }
+    scan_at(Pose2<T>{}, station, ahead, s);
+    EXPECT_EQ(ctl.step(Pose2<T>{}, Vec2<T>(T(5), T(0.8)), s, T(0.1), cmd), Status::kOk);
+    return cmd.omega;
+  };
+  EXPECT_LT(last_omega(VortexSign::kIsland, {}), T(-0.1));  // standing, but traffic: right
+  EXPECT_GT(last_omega(VortexSign::kTraffic, {}), T(0.1));  // standing is not traffic here
+  EXPECT_GT(last_omega(VortexSign::kIsland, {7}), T(0.1));  // its own column: the goal's side
+  EXPECT_GT(last_omega(VortexSign::kIsland, {3, 7}), T(0.1));
+  EXPECT_LT(last_omega(VortexSign::kIsland, {3}), T(-0.1));  // another robot's
+  GoalController<T, 360> ctl;
+  const std::int32_t ids[GoalController<T, 360>::kMaxOwnGroup + 1] = {};
+  EXPECT_FALSE(ctl.set_own_group(ids, GoalController<T, 360>::kMaxOwnGroup + 1));
+  EXPECT_FALSE(ctl.set_own_group(nullptr, 1));
+  EXPECT_FALSE(ctl.set_own_group(ids, -1));
+  EXPECT_TRUE(ctl.set_own_group(nullptr, 0));
 }
 
 TYPED_TEST(ControllerTyped, CorridorWallsCancel) {

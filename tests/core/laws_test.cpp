@@ -409,7 +409,9 @@ detail::ObstacleTerm<T> field_step(Field<T>& f, FieldWork<T>& ws, const std::vec
                                    const Vec2<T>& g_ref, const Params<T>& p) {
   RayScan<T, 360> scan;
   scan_at(Pose2<T>{}, walls, {}, scan);
-  return f.update(Pose2<T>{}, scan, g_ref, p.vortex_sign, p, p.k_n, p.k_t, T(0.1), ws);
+  // a robot alone: nobody to meet
+  return f.update(Pose2<T>{}, scan, g_ref, detail::resolve_sign_rule(p.vortex_sign, false), p,
+                  p.k_n, p.k_t, T(0.1), ws);
 }
 
 // A wall ahead, N = (-1, 0): the goal side decides a new cluster's sign (tau = R(pi/2) N . g).

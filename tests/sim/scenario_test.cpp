@@ -534,6 +534,10 @@ TEST(ScenarioTest, VortexSignIsTheWarehouseTrafficRuleAndGoalElsewhere) {
       "traffic.toml", std::string(kMinimal) + "[robots.controller]\nvortex_sign = \"traffic\"\n"));
   EXPECT_EQ(traffic.robots[0].params.vortex_sign, VortexSign::kTraffic);
   EXPECT_NE(sim::canonical_text(traffic).find("\nvortex_sign = \"traffic\"\n"), std::string::npos);
+  const Scenario island = sim::load_scenario(dir.write(
+      "island.toml", std::string(kMinimal) + "[robots.controller]\nvortex_sign = \"island\"\n"));
+  EXPECT_EQ(island.robots[0].params.vortex_sign, VortexSign::kIsland);
+  EXPECT_NE(sim::canonical_text(island).find("\nvortex_sign = \"island\"\n"), std::string::npos);
 }
 
 TEST(ScenarioTest, ControllerTablesLayerAndFileControllerNameApplies) {
@@ -894,7 +898,7 @@ TEST(ScenarioTest, ErrorsNameFileLineColAndKey) {
        ":14:14: ", "robots[0].controller.omega_mode: unknown value \"paper\""},
       {"bad vortex sign", m + "\n[robots.controller]\nvortex_sign = \"right\"\n", ":14:15: ",
        "robots[0].controller.vortex_sign: unknown value \"right\" (expected one of \"goal\", "
-       "\"ccw\", \"cw\", \"traffic\")"},
+       "\"ccw\", \"cw\", \"traffic\", \"island\")"},
       {"bad labels", m + "\n[robots.sensor]\nlabels = \"truth\"\n", ":14:10: ",
        "robots[0].sensor.labels: unknown value \"truth\" (expected one of \"none\", "
        "\"neighbours\", \"oracle\")"},

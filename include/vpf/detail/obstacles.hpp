@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 #include <vpf/config.hpp>
@@ -21,6 +22,19 @@
 #include <vpf/types.hpp>
 
 namespace vpf::detail {
+
+/// The sign rule a field's update() takes, from the parameter: kTraffic gives the crowd's
+/// sense (kCounterClockwise) and kIsland the island rule only with someone to meet (a moving
+/// robot ahead, not of the own group); without, both are the goal's side (§2.4).
+constexpr VortexSign resolve_sign_rule(VortexSign rule, bool someone_to_meet) noexcept {
+  if (rule != VortexSign::kTraffic && rule != VortexSign::kIsland) {
+    return rule;
+  }
+  if (!someone_to_meet) {
+    return VortexSign::kGoal;
+  }
+  return rule == VortexSign::kTraffic ? VortexSign::kCounterClockwise : VortexSign::kIsland;
+}
 
 /// One obstacle cluster of this tick (§2.2 step 3).
 template <class T>
@@ -72,6 +86,9 @@ struct RawCluster {
 /// Hit points kept per cluster for the association of §2.2 step 4.
 inline constexpr int kClusterSamples = 12;
 
+/// The largest outline kIsland calls an island: a box diagonal [m] (hall stations: up to 4 x 2).
+inline constexpr double kIslandSize = 5.0;
+
 /// Scratch of ObstacleField::update() for one step (see vpf::Workspace): every entry is
 /// written before it is read within the step, so one serves any number of fields in turn.
 template <class T, int MaxRays, int MaxClusters>
@@ -83,6 +100,7 @@ struct FieldScratch {
   Buf<int, MaxClusters> samples_n{};
   Buf<int, MaxClusters> rays{};
   Buf<int, MaxClusters> seen{};
+  Buf<int, MaxClusters> first_ray{};  ///< a cluster's first window ray (kIsland's start)
   Buf<Buf<Vec2<T>, kClusterSamples>, MaxClusters> samples{};
   Buf<bool, MaxRays> in_window{};
   Buf<int, MaxRays> window{};
@@ -125,9 +143,8 @@ class ObstacleField {
   }
 
   /// Computes O for this tick. `g_ref` is the unit reference direction for new signs (§2.4).
-  /// `sign_rule` is the rule new clusters take their sign by: p.vortex_sign, with kTraffic
-  /// already resolved by the caller (who knows whether a moving robot is ahead; passed as it
-  /// is, kTraffic takes the goal side).
+  /// `sign_rule` is the rule new clusters take their sign by: resolve_sign_rule() of
+  /// p.vortex_sign (the caller knows whether someone is there to meet).
   ObstacleTerm<T> update(const Pose2<T>& pose, const RayScan<T, MaxRays>& scan,
                          const Vec2<T>& g_ref, VortexSign sign_rule, const Params<T>& p, T k_n,
                          T k_t, T dt, Scratch& ws) noexcept {
@@ -359,6 +376,9 @@ class ObstacleField {
       }
       const auto su = static_cast<std::size_t>(slot);
       const int idx = ws.seen[su]++;
+      if (idx == 0) {
+        ws.first_ray[su] = ws.window[static_cast<std::size_t>(i)];
+      }
       const int rays = ws.rays[su];
       // keep ray idx when it falls on one of kSamples even positions (first and last included)
       const int want = ws.samples_n[su];
@@ -418,6 +438,11 @@ class ObstacleField {
         cl.sign = sign_rule == VortexSign::kCounterClockwise ? 1 : -1;
         continue;
       }
+      // kIsland (resolved by the caller like kTraffic): the crowd's sense only round an island
+      if (sign_rule == VortexSign::kIsland && is_island(scan, pose, ws.first_ray[cu], p)) {
+        cl.sign = 1;
+        continue;
+      }
       const Vec2<T> t_plus = perp(cl.normal);
       const T tau = t_plus.dot(g_ref);
       if (std::abs(tau) > p.tau_tie) {
@@ -429,6 +454,63 @@ class ObstacleField {
         cl.sign = f_plus >= f_minus - T(0.01) ? 1 : -1;
       }
     }
+  }
+
+  /// The outline through ray `k0`, followed ray by ray beyond the window at any range while
+  /// consecutive static hit points lie within d_link, ends on both sides (a ray that passes it,
+  /// one with no return, or a robot in front of it) within a box of diagonal kIslandSize:
+  /// a station's outline does, a corridor's or a hall's wall runs on. Unknown (false) where it
+  /// runs out of a partial scan's field of view or closes round the robot.
+  static bool is_island(const RayScan<T, MaxRays>& scan, const Pose2<T>& pose, int k0,
+                        const Params<T>& p) noexcept {
+    const int n = scan.count;
+    const Vec2<T> p_WR = pose.position();
+    const auto hit_at = [&](int k, Vec2<T>& h) {
+      T r;
+      bool has_return;
+      if (scan.hit[static_cast<std::size_t>(k)] != HitClass::kStatic ||
+          !ray_range(scan, k, r, has_return) || !has_return) {
+        return false;
+      }
+      h = p_WR + r * unit(pose.theta + scan.angle[static_cast<std::size_t>(k)]);
+      return true;
+    };
+    Vec2<T> h0;
+    if (k0 < 0 || k0 >= n || !hit_at(k0, h0)) {
+      return false;
+    }
+    Vec2<T> lo = h0;
+    Vec2<T> hi = h0;
+    const T size_sq = T(kIslandSize * kIslandSize);
+    const T link_sq = p.d_link * p.d_link;
+    int steps = 0;
+    for (const int step : {1, -1}) {
+      Vec2<T> prev = h0;
+      int k = k0;
+      for (;;) {
+        k += step;
+        if (k < 0 || k >= n) {
+          if (!scan.full_circle) {
+            return false;
+          }
+          k = (k + n) % n;
+        }
+        if (k == k0 || ++steps > n) {
+          return false;
+        }
+        Vec2<T> h;
+        if (!hit_at(k, h) || !((h - prev).squaredNorm() < link_sq)) {
+          break;
+        }
+        lo = lo.cwiseMin(h);
+        hi = hi.cwiseMax(h);
+        if ((hi - lo).squaredNorm() > size_sq) {
+          return false;
+        }
+        prev = h;
+      }
+    }
+    return true;
   }
 
   // mean range of the rays within +-45 degrees of a world direction (no return = range_max)
