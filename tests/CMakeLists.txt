@@ -71,6 +71,11 @@ if(VPF_BUILD_SIM)
     --gtest_filter=*OutcomeBarsScaleSeedsNoTrafficExit.*)
   set_tests_properties(full.outcome_warehouse_traffic_exit PROPERTIES LABELS full RUN_SERIAL TRUE
     TIMEOUT 3600)
+  # ... and under the island sign rule in place of the scenario's "ccw" (issue #20): about 25 minutes
+  add_test(NAME full.outcome_warehouse_island COMMAND outcome_tests
+    --gtest_filter=*OutcomeBarsScaleSeedsIsland.*)
+  set_tests_properties(full.outcome_warehouse_island PROPERTIES LABELS full RUN_SERIAL TRUE
+    TIMEOUT 3600)
   # a real single-node Slurm: array + merge equal a local run byte for byte (issue #6)
   add_test(NAME cluster.slurm_roundtrip
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/slurm_cluster_test.sh $<TARGET_FILE:vpfsim>)

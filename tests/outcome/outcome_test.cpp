@@ -569,6 +569,26 @@ TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksWithoutCollisions) {
   }
 }
 
+// The same 120 s under the island sign rule in place of the scenario's "ccw"
+// (docs/method-extensions.md §1.7, `--set 'controller.vortex_sign="island"'`): 36,749 m, no
+// collision, clearance 0.053 m, nobody stuck, one delivery. The bounds are a quarter either way.
+constexpr double kWarehouseShortPathIslandM = 36749;
+
+TEST(OutcomeScale, WarehouseFlowsLeaveTheDocksUnderTheIslandRule) {
+  const Scenario s = load_scenario(
+      "warehouse_1000", {{"termination.t_max", "120"}, {"controller.vortex_sign", "\"island\""}});
+  const SeedResult r = run_seed(s, 0, no_trajectory());
+  ASSERT_EQ(r.robots.size(), 1000u);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_GE(r.min_clearance_m, kClearanceFloor);
+  EXPECT_GE(r.path_length_m, 0.75 * kWarehouseShortPathIslandM);
+  EXPECT_LE(r.path_length_m, 1.25 * kWarehouseShortPathIslandM);
+  for (const RobotResult& b : r.robots) {
+    ASSERT_NE(b.outcome, "stuck") << b.name;
+    ASSERT_NE(b.outcome, "collision") << b.name;
+  }
+}
+
 // data/scenarios/README.md, "Shipped scenarios" (issue #22): the floor-plan scenarios with the
 // default parameters. plant_map (a traced map_server map, a column and two robots) and
 // svg_plan (an SVG plan) deliver 100/100 over seeds 0:100 with zero collisions
@@ -1199,6 +1219,13 @@ TEST(OutcomeBarsScaleSeedsNoTrafficExit, WarehouseTenSeedsWithoutTheTrafficExitD
     circulation_failed += robots_ending(r, "circulation_failed");
   }
   EXPECT_NEAR(circulation_failed, 309, 30);
+}
+
+// README "At scale", docs/method-extensions.md §1.7: the ten seeds with the island sign rule in
+// place of the scenario's "ccw" traffic rule: 9,205 of 10,000, zero collisions.
+TEST(OutcomeBarsScaleSeedsIsland, WarehouseTenSeedsUnderTheIslandRuleDeliverWhatTheReadmeSays) {
+  expect_ten_seeds(warehouse_ten_seeds({{"controller.vortex_sign", "\"island\""}}),
+                   {983, 894, 872, 860, 931, 910, 903, 969, 900, 983});
 }
 
 }  // namespace
