@@ -313,8 +313,8 @@ class GoalController {
     // eqs 11, 12, 15, 21: uniform flow toward the goal, slowed near it
     const T f_g = std::exp(-rho_g / p.rho_gr);
     Vec2<T> a = p.k_a * p.v_max * (T(1) - f_g) * g_flow;
-    // kTraffic, kIsland (the default): with a moving robot in view ahead, the crowd's rule
-    // (turn right, as at a robot; kIsland only round an island); alone, the side of the goal.
+    // kTraffic, kIsland: with a moving robot in view ahead (kIsland: or a standing one), the
+    // crowd's rule (turn right, as at a robot; kIsland only round an island); alone, the goal's.
     // Four flows crossing between stations met head-on at every corner when each took its
     // goal's side; a robot alone in a gap or a pocket needs its goal's side (one sense for all
     // sent narrow_passage's leader round the wrong end of its wall). Any range: a robot seen
