@@ -440,18 +440,19 @@ struct Simulation::Impl {
       bots[i].root = k;
     }
     // a leader's own column is not traffic to meet (GoalController::set_own_group); a group
-    // beyond its capacity keeps none, and every robot ahead counts
+    // beyond its capacity keeps none, and every robot ahead counts. One pass over the robots:
+    // a crowd of thousands has no groups.
+    std::vector<std::vector<std::int32_t>> own(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto root = static_cast<std::size_t>(bots[i].root);
+      if (root != i) {
+        own[root].push_back(static_cast<std::int32_t>(i));
+      }
+    }
     for (std::size_t j = 0; j < n; ++j) {
-      if (bots[j].goal_ctl == nullptr) {
-        continue;
+      if (bots[j].goal_ctl != nullptr && !own[j].empty()) {
+        (void)bots[j].goal_ctl->set_own_group(own[j].data(), static_cast<int>(own[j].size()));
       }
-      std::vector<std::int32_t> own;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (i != j && bots[i].root == static_cast<int>(j)) {
-          own.push_back(static_cast<std::int32_t>(i));
-        }
-      }
-      (void)bots[j].goal_ctl->set_own_group(own.data(), static_cast<int>(own.size()));
     }
     for (auto& b : bots) {
       const bool no_task =

@@ -24,8 +24,9 @@
 namespace vpf::detail {
 
 /// The sign rule a field's update() takes, from the parameter: kTraffic gives the crowd's
-/// sense (kCounterClockwise) and kIsland the island rule only with someone to meet (a moving
-/// robot ahead, not of the own group); without, both are the goal's side (§2.4).
+/// sense (kCounterClockwise) and kIsland the island rule only with someone to meet (a robot
+/// ahead, moving, or for kIsland standing too, not of the own group); without, both are the
+/// goal's side (§2.4).
 constexpr VortexSign resolve_sign_rule(VortexSign rule, bool someone_to_meet) noexcept {
   if (rule != VortexSign::kTraffic && rule != VortexSign::kIsland) {
     return rule;
